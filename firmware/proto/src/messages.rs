@@ -1,0 +1,154 @@
+//! Requests (host → finger) and replies (finger → host), serialised with postcard.
+
+use serde::{Deserialize, Serialize};
+
+/// A command or query sent by the host. Each one is answered by exactly one [`Reply`]
+/// carrying the same sequence number.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Request {
+    /// Liveness and version check; answered with [`Reply::Pong`].
+    Ping,
+    /// Start (or restart) homing of the steering shaft on the optical switch; answered with
+    /// [`Reply::Ack`] at once. Poll [`Request::ReadTelemetry`] until [`HomingState::Homed`].
+    Home,
+    /// Move the steering shaft (the direction of the vibration force) to an absolute angle.
+    /// Refused with [`NakReason::NotHomed`] before homing has finished.
+    SetSteeringAngle {
+        /// Target shaft angle in degrees, relative to the homing reference.
+        angle_deg: f32,
+    },
+    /// Spin the ERM at a frequency in a given sense; `frequency_hz == 0` turns it off.
+    SetErm {
+        /// Rotation frequency of the eccentric mass, Hz (0 = off).
+        frequency_hz: u16,
+        /// Sense of rotation, which decides the sense of the stick-slip drift.
+        spin: Spin,
+    },
+    /// Stop everything: ERM off, steering motor unpowered, any homing aborted.
+    Stop,
+    /// Clear latched faults (host silence, homing timeout) once the host has dealt with them.
+    ClearFault,
+    /// Read a [`Telemetry`] snapshot.
+    ReadTelemetry,
+}
+
+impl Request {
+    /// Whether sending this request twice has the same effect as sending it once, which is what
+    /// makes it safe for the host to retry after a lost reply. `Home` restarts homing, so it is not.
+    pub const fn is_idempotent(&self) -> bool {
+        !matches!(self, Request::Home)
+    }
+}
+
+/// The finger's answer to one [`Request`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Reply {
+    /// Answer to [`Request::Ping`].
+    Pong {
+        /// The protocol version the firmware speaks (also in every frame header).
+        protocol_version: u8,
+        /// Version of the firmware build.
+        firmware_version: FirmwareVersion,
+    },
+    /// The request was accepted.
+    Ack,
+    /// The request was refused; nothing changed.
+    Nak(NakReason),
+    /// Answer to [`Request::ReadTelemetry`].
+    Telemetry(Telemetry),
+}
+
+/// Why a request was refused. Stable numeric meaning only within one protocol version.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum NakReason {
+    /// A parameter is outside its limits (angle range, ERM frequency range, not finite).
+    OutOfRange,
+    /// Steering needs a homed shaft (homing not done yet, in progress, or failed).
+    NotHomed,
+    /// A latched fault forbids this command; send [`Request::ClearFault`] first.
+    Faulted,
+    /// The request frame carried another protocol version; the reply header carries ours.
+    BadVersion,
+    /// The request frame failed its CRC (the echoed sequence number is a best guess).
+    BadCrc,
+    /// The frame passed its CRC but its body is not a request of this version.
+    Malformed,
+}
+
+/// Sense of rotation of the ERM, i.e. the H-bridge polarity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Spin {
+    /// Positive sense (H-bridge forward).
+    #[default]
+    Forward,
+    /// Negative sense (H-bridge reversed).
+    Reverse,
+}
+
+/// Progress of the homing state machine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum HomingState {
+    /// No reference yet (power-up before homing starts, after `Stop` during homing, or after a timeout).
+    #[default]
+    NotHomed,
+    /// The switch was blocked at the start: moving off it before the approach.
+    BackingOff,
+    /// Moving towards the switch edge.
+    Seeking,
+    /// Reference found; steering commands are accepted.
+    Homed,
+}
+
+/// Latched faults. Each stays set until [`Request::ClearFault`] (or a new `Home` for the homing one).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Faults {
+    /// No valid frame arrived for the silence timeout while the ERM ran, so the ERM was stopped.
+    pub host_silence: bool,
+    /// Homing did not see the optical switch within its timeout.
+    pub homing_timeout: bool,
+}
+
+impl Faults {
+    /// Whether any fault is latched.
+    pub const fn any(&self) -> bool {
+        self.host_silence || self.homing_timeout
+    }
+}
+
+/// Firmware build version, semver-like.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct FirmwareVersion {
+    /// Major version.
+    pub major: u8,
+    /// Minor version.
+    pub minor: u8,
+    /// Patch version.
+    pub patch: u8,
+}
+
+/// Snapshot of the finger's state, sensors and actuator commands.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Telemetry {
+    /// Milliseconds since the firmware started (wraps after ~49 days).
+    pub uptime_ms: u32,
+    /// Homing progress.
+    pub homing: HomingState,
+    /// Latched faults.
+    pub faults: Faults,
+    /// Measured steering shaft angle, degrees (meaningful once homed).
+    pub steering_angle_deg: f32,
+    /// Steering set point, degrees, when the position loop is active.
+    pub steering_target_deg: Option<f32>,
+    /// Steering motor command, -1..=1 (sign = direction).
+    pub steering_duty: f32,
+    /// Extended (wrap-free) encoder count since power-up.
+    pub encoder_count: i32,
+    /// Optical homing switch: true when the flag blocks the beam.
+    pub optical_switch_blocked: bool,
+    /// Commanded ERM frequency, Hz (0 = off).
+    pub erm_frequency_hz: u16,
+    /// Commanded ERM sense of rotation.
+    pub erm_spin: Spin,
+    /// ERM PWM duty, 0..=1.
+    pub erm_duty: f32,
+}
