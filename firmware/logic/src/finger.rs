@@ -1,0 +1,247 @@
+//! The finger state machine: requests in, actuator commands out.
+
+use vfm_proto::{Faults, HomingState, NakReason, Reply, Request, Spin, Telemetry, PROTOCOL_VERSION};
+
+use crate::config::FingerConfig;
+use crate::encoder::EncoderExtender;
+use crate::erm::{erm_drive, ErmDrive};
+use crate::homing::{Homing, HomingCommand};
+use crate::pi::PiController;
+use crate::time::elapsed_ms;
+use crate::watchdog::HostWatchdog;
+use crate::FIRMWARE_VERSION;
+
+/// Sensor readings for one control tick.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SensorInputs {
+    /// Raw 16-bit quadrature counter of the steering motor encoder.
+    pub encoder_raw: u16,
+    /// Optical homing switch: true when the flag blocks the beam.
+    pub optical_switch_blocked: bool,
+}
+
+/// Actuator commands for one control tick.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ActuatorOutputs {
+    /// Steering motor duty, -1..=1; positive turns the shaft towards increasing encoder counts.
+    pub steering_duty: f32,
+    /// ERM H-bridge drive.
+    pub erm: ErmDrive,
+}
+
+/// Longest tick gap the integrator accepts, ms: a stalled loop (debugger, flash write) must not
+/// turn into one huge integral step.
+const MAX_TICK_MS: i32 = 20;
+
+/// The finger: homing, steering position loop, ERM, limits and host watchdog.
+///
+/// Pure logic: call [`Finger::handle_request`] for each valid request frame and
+/// [`Finger::step`] once per control tick (1 kHz on the boards) with fresh sensor readings.
+#[derive(Debug, Clone)]
+pub struct Finger {
+    config: FingerConfig,
+    encoder: Option<EncoderExtender>,
+    homing: Homing,
+    homing_requested: bool,
+    /// Extended encoder count at the switch edge, once homed.
+    home_count: Option<i32>,
+    steering_target_deg: Option<f32>,
+    pi: PiController,
+    erm_frequency_hz: u16,
+    erm_spin: Spin,
+    faults: Faults,
+    watchdog: HostWatchdog,
+    boot_ms: u32,
+    last_tick_ms: Option<u32>,
+    sensors: SensorInputs,
+    outputs: ActuatorOutputs,
+}
+
+impl Finger {
+    /// A finger that has just powered up at `now_ms`.
+    pub fn new(config: FingerConfig, now_ms: u32) -> Self {
+        Self {
+            config,
+            encoder: None,
+            homing: Homing::new(),
+            homing_requested: config.home_on_power_up,
+            home_count: None,
+            steering_target_deg: None,
+            pi: PiController::new(config.steering_pi),
+            erm_frequency_hz: 0,
+            erm_spin: Spin::Forward,
+            faults: Faults::default(),
+            watchdog: HostWatchdog::new(now_ms, config.host_silence_timeout_ms),
+            boot_ms: now_ms,
+            last_tick_ms: None,
+            sensors: SensorInputs::default(),
+            outputs: ActuatorOutputs::default(),
+        }
+    }
+
+    /// The configuration in use.
+    pub fn config(&self) -> &FingerConfig {
+        &self.config
+    }
+
+    /// Homing progress.
+    pub fn homing_state(&self) -> HomingState {
+        self.homing.state()
+    }
+
+    /// Latched faults.
+    pub fn faults(&self) -> Faults {
+        self.faults
+    }
+
+    /// The outputs computed by the last [`Finger::step`].
+    pub fn outputs(&self) -> ActuatorOutputs {
+        self.outputs
+    }
+
+    /// Shaft angle in degrees: from the homing reference once homed, from power-up before.
+    pub fn steering_angle_deg(&self) -> f32 {
+        let count = self.encoder.map_or(0, |e| e.count());
+        let deg_per_count = self.config.shaft_deg_per_count();
+        match self.home_count {
+            Some(home) => {
+                count.wrapping_sub(home) as f32 * deg_per_count + self.config.home_angle_deg
+            }
+            None => count as f32 * deg_per_count,
+        }
+    }
+
+    /// Act on one valid request that arrived at `now_ms`; returns the reply to send.
+    pub fn handle_request(&mut self, request: Request, now_ms: u32) -> Reply {
+        self.watchdog.feed(now_ms);
+        match request {
+            Request::Ping => Reply::Pong {
+                protocol_version: PROTOCOL_VERSION,
+                firmware_version: FIRMWARE_VERSION,
+            },
+            Request::Home => {
+                self.faults.homing_timeout = false;
+                self.home_count = None;
+                self.steering_target_deg = None;
+                // Started on the next tick, which has a fresh switch reading.
+                self.homing_requested = true;
+                self.homing.abort();
+                Reply::Ack
+            }
+            Request::SetSteeringAngle { angle_deg } => {
+                let in_range = angle_deg.is_finite()
+                    && angle_deg >= self.config.steering_min_deg
+                    && angle_deg <= self.config.steering_max_deg;
+                if !in_range {
+                    Reply::Nak(NakReason::OutOfRange)
+                } else if self.homing.state() != HomingState::Homed || self.homing_requested {
+                    Reply::Nak(NakReason::NotHomed)
+                } else {
+                    if self.steering_target_deg.is_none() {
+                        self.pi.reset();
+                    }
+                    self.steering_target_deg = Some(angle_deg);
+                    Reply::Ack
+                }
+            }
+            Request::SetErm { frequency_hz, spin } => {
+                let in_range = frequency_hz == 0
+                    || (self.config.erm_min_hz..=self.config.erm_max_hz).contains(&frequency_hz);
+                if !in_range {
+                    Reply::Nak(NakReason::OutOfRange)
+                } else if frequency_hz != 0 && self.faults.host_silence {
+                    // Turning the ERM off is always allowed; turning it on needs the host to
+                    // acknowledge that it went silent.
+                    Reply::Nak(NakReason::Faulted)
+                } else {
+                    self.erm_frequency_hz = frequency_hz;
+                    self.erm_spin = spin;
+                    Reply::Ack
+                }
+            }
+            Request::Stop => {
+                self.erm_frequency_hz = 0;
+                self.steering_target_deg = None;
+                self.homing_requested = false;
+                self.homing.abort();
+                Reply::Ack
+            }
+            Request::ClearFault => {
+                self.faults = Faults::default();
+                Reply::Ack
+            }
+            Request::ReadTelemetry => Reply::Telemetry(self.telemetry(now_ms)),
+        }
+    }
+
+    /// One control tick at `now_ms` with fresh sensor readings; returns what to apply.
+    pub fn step(&mut self, now_ms: u32, sensors: SensorInputs) -> ActuatorOutputs {
+        let dt_ms = self
+            .last_tick_ms
+            .map_or(0, |last| elapsed_ms(now_ms, last).clamp(0, MAX_TICK_MS));
+        self.last_tick_ms = Some(now_ms);
+        let dt_s = dt_ms as f32 / 1000.0;
+        self.sensors = sensors;
+        let count = self
+            .encoder
+            .get_or_insert_with(|| EncoderExtender::new(sensors.encoder_raw))
+            .update(sensors.encoder_raw);
+
+        if core::mem::take(&mut self.homing_requested) {
+            self.homing.start(now_ms, sensors.optical_switch_blocked);
+        }
+        let homing = self.homing.step(
+            now_ms,
+            sensors.optical_switch_blocked,
+            count,
+            self.config.homing_seek_duty,
+            self.config.homing_timeout_ms,
+        );
+        let steering_duty = match homing {
+            HomingCommand::Drive { duty } => duty,
+            HomingCommand::Found { count } => {
+                self.home_count = Some(count);
+                // Hold the reference so the shaft rests at a known angle, not wherever it coasts.
+                self.steering_target_deg = Some(self.config.home_angle_deg);
+                self.pi.reset();
+                0.0
+            }
+            HomingCommand::TimedOut => {
+                self.faults.homing_timeout = true;
+                0.0
+            }
+            HomingCommand::Idle => match self.steering_target_deg {
+                Some(target_deg) if self.home_count.is_some() => {
+                    self.pi.update(target_deg - self.steering_angle_deg(), dt_s)
+                }
+                _ => 0.0,
+            },
+        };
+
+        if self.erm_frequency_hz != 0 && self.watchdog.expired(now_ms) {
+            self.erm_frequency_hz = 0;
+            self.faults.host_silence = true;
+        }
+        let erm = erm_drive(self.erm_frequency_hz, self.erm_spin, self.config.erm_hz_at_full_duty);
+
+        self.outputs = ActuatorOutputs { steering_duty, erm };
+        self.outputs
+    }
+
+    /// A snapshot for the host.
+    pub fn telemetry(&self, now_ms: u32) -> Telemetry {
+        Telemetry {
+            uptime_ms: now_ms.wrapping_sub(self.boot_ms),
+            homing: self.homing.state(),
+            faults: self.faults,
+            steering_angle_deg: self.steering_angle_deg(),
+            steering_target_deg: self.steering_target_deg,
+            steering_duty: self.outputs.steering_duty,
+            encoder_count: self.encoder.map_or(0, |e| e.count()),
+            optical_switch_blocked: self.sensors.optical_switch_blocked,
+            erm_frequency_hz: self.erm_frequency_hz,
+            erm_spin: self.erm_spin,
+            erm_duty: self.outputs.erm.duty,
+        }
+    }
+}

@@ -1,0 +1,268 @@
+//! Host tests of the finger logic against the simulated plant, stepped in simulated milliseconds.
+
+use vfm_logic::*;
+use vfm_proto::*;
+
+/// A finger wired to a simulated plant, with a simulated clock.
+struct Rig {
+    finger: Finger,
+    plant: SimPlant,
+    now_ms: u32,
+}
+
+impl Rig {
+    fn new(finger_config: FingerConfig, plant_config: PlantConfig) -> Self {
+        // Start near the u32 wrap so every timeout is exercised across it.
+        let now_ms = u32::MAX - 1500;
+        Self { finger: Finger::new(finger_config, now_ms), plant: SimPlant::new(plant_config), now_ms }
+    }
+
+    fn default() -> Self {
+        Self::new(FingerConfig::default(), PlantConfig::default())
+    }
+
+    fn run_ms(&mut self, ms: u32) {
+        for _ in 0..ms {
+            self.now_ms = self.now_ms.wrapping_add(1);
+            let outputs = self.finger.step(self.now_ms, self.plant.sensors());
+            self.plant.step(1, &outputs);
+        }
+    }
+
+    fn request(&mut self, request: Request) -> Reply {
+        self.finger.handle_request(request, self.now_ms)
+    }
+
+    fn telemetry(&mut self) -> Telemetry {
+        match self.request(Request::ReadTelemetry) {
+            Reply::Telemetry(t) => t,
+            other => panic!("expected telemetry, got {other:?}"),
+        }
+    }
+
+    /// Run until homed (or give up after `limit_ms`), returning whether it homed.
+    fn run_until_homed(&mut self, limit_ms: u32) -> bool {
+        for _ in 0..limit_ms {
+            self.run_ms(1);
+            if self.finger.homing_state() == HomingState::Homed {
+                return true;
+            }
+        }
+        false
+    }
+}
+
+#[test]
+fn homes_at_power_up_on_the_switch_edge() {
+    let mut rig = Rig::default();
+    assert!(rig.run_until_homed(10_000));
+    // The shaft rests on the reference it found, and the finger agrees with the plant.
+    rig.run_ms(1000);
+    let t = rig.telemetry();
+    assert_eq!(t.homing, HomingState::Homed);
+    assert!(!t.faults.any());
+    assert!(rig.plant.shaft_angle_deg().abs() < 1.0, "plant at {}", rig.plant.shaft_angle_deg());
+    assert!((t.steering_angle_deg - rig.plant.shaft_angle_deg()).abs() < 0.5);
+}
+
+#[test]
+fn homing_starting_on_the_switch_backs_off_first() {
+    let plant = PlantConfig { initial_shaft_deg: -3.0, ..PlantConfig::default() };
+    let mut rig = Rig::new(FingerConfig::default(), plant);
+    rig.run_ms(1);
+    assert_eq!(rig.finger.homing_state(), HomingState::BackingOff);
+    assert!(rig.run_until_homed(10_000));
+    rig.run_ms(1000);
+    assert!(rig.plant.shaft_angle_deg().abs() < 1.0);
+}
+
+#[test]
+fn homing_times_out_into_a_fault_when_the_switch_never_trips() {
+    let plant = PlantConfig { switch_connected: false, ..PlantConfig::default() };
+    let mut rig = Rig::new(FingerConfig::default(), plant);
+    assert!(!rig.run_until_homed(FingerConfig::default().homing_timeout_ms + 100));
+    let t = rig.telemetry();
+    assert_eq!(t.homing, HomingState::NotHomed);
+    assert!(t.faults.homing_timeout);
+    assert_eq!(t.steering_duty, 0.0, "motor must stop after the timeout");
+    assert_eq!(rig.request(Request::SetSteeringAngle { angle_deg: 10.0 }), Reply::Nak(NakReason::NotHomed));
+    // A new Home clears the fault and tries again.
+    assert_eq!(rig.request(Request::Home), Reply::Ack);
+    assert!(!rig.telemetry().faults.homing_timeout);
+}
+
+#[test]
+fn steering_is_refused_before_homing() {
+    let config = FingerConfig { home_on_power_up: false, ..FingerConfig::default() };
+    let mut rig = Rig::new(config, PlantConfig::default());
+    rig.run_ms(10);
+    assert_eq!(rig.request(Request::SetSteeringAngle { angle_deg: 10.0 }), Reply::Nak(NakReason::NotHomed));
+    assert_eq!(rig.request(Request::Home), Reply::Ack);
+    rig.run_ms(5);
+    // Still homing: refused too.
+    assert_eq!(rig.request(Request::SetSteeringAngle { angle_deg: 10.0 }), Reply::Nak(NakReason::NotHomed));
+    assert!(rig.run_until_homed(10_000));
+    assert_eq!(rig.request(Request::SetSteeringAngle { angle_deg: 10.0 }), Reply::Ack);
+}
+
+#[test]
+fn pi_step_response_settles_within_one_degree() {
+    for target_deg in [90.0, -135.0, 2.0, 180.0] {
+        let mut rig = Rig::default();
+        assert!(rig.run_until_homed(10_000));
+        assert_eq!(rig.request(Request::SetSteeringAngle { angle_deg: target_deg }), Reply::Ack);
+        rig.run_ms(1500);
+        // Settled means it stays within 1° from here on, by the true (plant) angle.
+        for _ in 0..1000 {
+            rig.run_ms(1);
+            let error = rig.plant.shaft_angle_deg() - target_deg;
+            assert!(error.abs() < 1.0, "target {target_deg}: error {error}");
+        }
+    }
+}
+
+#[test]
+fn out_of_range_commands_are_refused_and_change_nothing() {
+    let mut rig = Rig::default();
+    assert!(rig.run_until_homed(10_000));
+    for angle_deg in [180.5, -181.0, f32::NAN, f32::INFINITY] {
+        assert_eq!(rig.request(Request::SetSteeringAngle { angle_deg }), Reply::Nak(NakReason::OutOfRange));
+    }
+    for frequency_hz in [1, 49, 301, u16::MAX] {
+        assert_eq!(
+            rig.request(Request::SetErm { frequency_hz, spin: Spin::Forward }),
+            Reply::Nak(NakReason::OutOfRange)
+        );
+    }
+    let t = rig.telemetry();
+    assert_eq!(t.erm_frequency_hz, 0);
+    assert_eq!(t.steering_target_deg, Some(0.0));
+}
+
+#[test]
+fn erm_frequency_and_spin_reach_the_bridge() {
+    let mut rig = Rig::default();
+    assert_eq!(rig.request(Request::SetErm { frequency_hz: 160, spin: Spin::Reverse }), Reply::Ack);
+    rig.run_ms(300);
+    let out = rig.finger.outputs();
+    assert_eq!(out.erm, ErmDrive { duty: 0.5, direction: BridgeDirection::Reverse });
+    assert!(rig.plant.erm_hz() < -150.0, "plant ERM at {} Hz", rig.plant.erm_hz());
+    assert_eq!(rig.request(Request::SetErm { frequency_hz: 0, spin: Spin::Reverse }), Reply::Ack);
+    rig.run_ms(1);
+    assert!(!rig.finger.outputs().erm.is_on());
+}
+
+#[test]
+fn host_silence_stops_the_erm_and_latches_a_fault() {
+    let mut rig = Rig::default();
+    assert_eq!(rig.request(Request::SetErm { frequency_hz: 250, spin: Spin::Forward }), Reply::Ack);
+    // Regular traffic keeps it running well past the timeout.
+    for _ in 0..10 {
+        rig.run_ms(400);
+        rig.request(Request::Ping);
+    }
+    assert!(rig.finger.outputs().erm.is_on());
+    rig.run_ms(600);
+    assert!(!rig.finger.outputs().erm.is_on(), "ERM still on after 600 ms of silence");
+    let t = rig.telemetry();
+    assert!(t.faults.host_silence);
+    assert_eq!(t.erm_frequency_hz, 0);
+    // Latched: no restart until the host clears it.
+    assert_eq!(rig.request(Request::SetErm { frequency_hz: 250, spin: Spin::Forward }), Reply::Nak(NakReason::Faulted));
+    assert_eq!(rig.request(Request::ClearFault), Reply::Ack);
+    assert_eq!(rig.request(Request::SetErm { frequency_hz: 250, spin: Spin::Forward }), Reply::Ack);
+}
+
+#[test]
+fn silence_with_the_erm_off_is_not_a_fault() {
+    let mut rig = Rig::default();
+    rig.run_ms(2000);
+    assert!(!rig.telemetry().faults.host_silence);
+}
+
+#[test]
+fn stop_turns_everything_off() {
+    let mut rig = Rig::default();
+    assert!(rig.run_until_homed(10_000));
+    rig.request(Request::SetSteeringAngle { angle_deg: 45.0 });
+    rig.request(Request::SetErm { frequency_hz: 200, spin: Spin::Forward });
+    rig.run_ms(50);
+    assert_eq!(rig.request(Request::Stop), Reply::Ack);
+    rig.run_ms(1);
+    assert_eq!(rig.finger.outputs(), ActuatorOutputs { steering_duty: 0.0, erm: ErmDrive::OFF });
+    assert_eq!(rig.telemetry().homing, HomingState::Homed, "a finished homing survives Stop");
+}
+
+#[test]
+fn encoder_count_is_extended_across_the_counter_wrap() {
+    // The plant's raw counter starts at 65 500 and homing turns the shaft negative by 40°,
+    // i.e. ~267 counts: the 16-bit counter wraps, the extended count must not jump.
+    let mut rig = Rig::default();
+    assert!(rig.run_until_homed(10_000));
+    let t = rig.telemetry();
+    assert!(t.encoder_count < -200 && t.encoder_count > -400, "count {}", t.encoder_count);
+    // A full turn positive and back, crossing the wrap again.
+    rig.request(Request::SetSteeringAngle { angle_deg: 179.0 });
+    rig.run_ms(2000);
+    rig.request(Request::SetSteeringAngle { angle_deg: -179.0 });
+    rig.run_ms(3000);
+    assert!((rig.plant.shaft_angle_deg() + 179.0).abs() < 1.0);
+}
+
+#[test]
+fn ping_reports_the_protocol_version() {
+    let mut rig = Rig::default();
+    assert_eq!(
+        rig.request(Request::Ping),
+        Reply::Pong { protocol_version: PROTOCOL_VERSION, firmware_version: FIRMWARE_VERSION }
+    );
+}
+
+fn decode_reply(bytes: &[u8]) -> Result<Frame<Reply>, DecodeError> {
+    let mut decoder = FrameDecoder::<Reply>::new();
+    let mut frames: Vec<_> = bytes.iter().filter_map(|&b| decoder.push(b)).collect();
+    assert_eq!(frames.len(), 1);
+    frames.remove(0)
+}
+
+fn serve(server: &mut FingerServer, bytes: &[u8]) -> Vec<Vec<u8>> {
+    let mut out = Vec::new();
+    let mut reply = [0u8; MAX_ENCODED_FRAME_LEN];
+    for &b in bytes {
+        if let Some(len) = server.on_byte(b, 0, &mut reply) {
+            out.push(reply[..len].to_vec());
+        }
+    }
+    out
+}
+
+#[test]
+fn server_answers_frames_and_refuses_another_version() {
+    let mut server = FingerServer::new(Finger::new(FingerConfig::default(), 0));
+    let mut frame = [0u8; MAX_ENCODED_FRAME_LEN];
+    let len = encode_frame(41, &Request::Ping, &mut frame).unwrap();
+    let mut stream = b"noise".to_vec();
+    stream.extend_from_slice(&frame[..len]);
+    let len = encode_frame_with_version(PROTOCOL_VERSION + 1, 42, &Request::Ping, &mut frame).unwrap();
+    stream.extend_from_slice(&frame[..len]);
+
+    let replies = serve(&mut server, &stream);
+    assert_eq!(replies.len(), 2, "noise must not be answered");
+    assert!(matches!(decode_reply(&replies[0]), Ok(Frame { seq: 41, message: Reply::Pong { .. } })));
+    assert_eq!(decode_reply(&replies[1]), Ok(Frame { seq: 42, message: Reply::Nak(NakReason::BadVersion) }));
+    // Its header carries our version, so the other side can name the mismatch.
+    let mut raw = replies[1][1..replies[1].len() - 1].to_vec();
+    cobs::decode_in_place(&mut raw).unwrap();
+    assert_eq!(raw[0], PROTOCOL_VERSION);
+}
+
+#[test]
+fn server_naks_a_corrupt_frame() {
+    let mut server = FingerServer::new(Finger::new(FingerConfig::default(), 0));
+    let mut frame = [0u8; MAX_ENCODED_FRAME_LEN];
+    let len = encode_frame(7, &Request::SetSteeringAngle { angle_deg: 1.0 }, &mut frame).unwrap();
+    frame[len - 2] ^= 0x01; // last CRC byte
+    let replies = serve(&mut server, &frame[..len]);
+    assert_eq!(replies.len(), 1);
+    assert_eq!(decode_reply(&replies[0]).unwrap().message, Reply::Nak(NakReason::BadCrc));
+}
