@@ -65,26 +65,36 @@ pub struct Link {
 
 impl std::fmt::Debug for Link {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Link").field("path", &self.path).field("next_seq", &self.next_seq).finish()
+        f.debug_struct("Link")
+            .field("path", &self.path)
+            .field("next_seq", &self.next_seq)
+            .finish()
     }
 }
 
 fn open_port(path: &str, baud_rate: u32) -> Result<Box<dyn SerialPort>, LinkError> {
     if !Path::new(path).exists() {
-        return Err(LinkError::PortNotFound { path: path.to_owned() });
+        return Err(LinkError::PortNotFound {
+            path: path.to_owned(),
+        });
     }
-    serialport::new(path, baud_rate).timeout(READ_POLL).open().map_err(|source| {
-        let path = path.to_owned();
-        match source.kind() {
-            // serialport reports a held TIOCEXCL/flock as NoDevice; the path exists, so it is busy.
-            serialport::ErrorKind::NoDevice => LinkError::PortBusy { path },
-            serialport::ErrorKind::Io(io::ErrorKind::NotFound) => LinkError::PortNotFound { path },
-            serialport::ErrorKind::Io(io::ErrorKind::PermissionDenied) => {
-                LinkError::PermissionDenied { path }
+    serialport::new(path, baud_rate)
+        .timeout(READ_POLL)
+        .open()
+        .map_err(|source| {
+            let path = path.to_owned();
+            match source.kind() {
+                // serialport reports a held TIOCEXCL/flock as NoDevice; the path exists, so it is busy.
+                serialport::ErrorKind::NoDevice => LinkError::PortBusy { path },
+                serialport::ErrorKind::Io(io::ErrorKind::NotFound) => {
+                    LinkError::PortNotFound { path }
+                }
+                serialport::ErrorKind::Io(io::ErrorKind::PermissionDenied) => {
+                    LinkError::PermissionDenied { path }
+                }
+                _ => LinkError::Open { path, source },
             }
-            _ => LinkError::Open { path, source },
-        }
-    })
+        })
 }
 
 /// Whether an I/O error means the device went away (USB unplug, QEMU exit, pty closed).
@@ -92,17 +102,33 @@ fn open_port(path: &str, baud_rate: u32) -> Result<Box<dyn SerialPort>, LinkErro
 /// serialport turns errno into text for most errors, so besides the kind and the raw errno the
 /// message is matched against the libc descriptions of EIO, ENXIO, ENODEV and EPIPE.
 fn is_disconnect(error: &io::Error) -> bool {
-    const LOST: [i32; 4] = [5 /* EIO */, 6 /* ENXIO */, 19 /* ENODEV */, 32 /* EPIPE */];
-    if matches!(error.kind(), io::ErrorKind::BrokenPipe | io::ErrorKind::NotConnected) {
+    const LOST: [i32; 4] = [
+        5,  /* EIO */
+        6,  /* ENXIO */
+        19, /* ENODEV */
+        32, /* EPIPE */
+    ];
+    if matches!(
+        error.kind(),
+        io::ErrorKind::BrokenPipe | io::ErrorKind::NotConnected
+    ) {
         return true;
     }
-    if error.raw_os_error().is_some_and(|code| LOST.contains(&code)) {
+    if error
+        .raw_os_error()
+        .is_some_and(|code| LOST.contains(&code))
+    {
         return true;
     }
     let text = error.to_string();
-    ["I/O error", "No such device", "Broken pipe", "Input/output error"]
-        .iter()
-        .any(|lost| text.contains(lost))
+    [
+        "I/O error",
+        "No such device",
+        "Broken pipe",
+        "Input/output error",
+    ]
+    .iter()
+    .any(|lost| text.contains(lost))
 }
 
 /// How one attempt ended.
@@ -117,7 +143,13 @@ impl Link {
     /// Nothing is sent; call [`Link::ping`] to check the firmware and its protocol version.
     pub fn open(path: &str, config: LinkConfig) -> Result<Self, LinkError> {
         let port = open_port(path, config.baud_rate)?;
-        Ok(Self { port, path: Some(path.to_owned()), config, next_seq: 0, decoder: FrameDecoder::new() })
+        Ok(Self {
+            port,
+            path: Some(path.to_owned()),
+            config,
+            next_seq: 0,
+            decoder: FrameDecoder::new(),
+        })
     }
 
     /// Use an already open port, e.g. one end of `serialport::TTYPort::pair()`.
@@ -125,7 +157,13 @@ impl Link {
     pub fn from_port(mut port: Box<dyn SerialPort>, config: LinkConfig) -> Self {
         // Best effort: a pty end may refuse the timeout setting, and the default works too.
         let _ = port.set_timeout(READ_POLL);
-        Self { port, path: None, config, next_seq: 0, decoder: FrameDecoder::new() }
+        Self {
+            port,
+            path: None,
+            config,
+            next_seq: 0,
+            decoder: FrameDecoder::new(),
+        }
     }
 
     /// The path this link was opened with, if any.
@@ -134,7 +172,10 @@ impl Link {
     }
 
     fn port_name(&self) -> String {
-        self.path.clone().or_else(|| self.port.name()).unwrap_or_else(|| "<unnamed>".into())
+        self.path
+            .clone()
+            .or_else(|| self.port.name())
+            .unwrap_or_else(|| "<unnamed>".into())
     }
 
     /// Send `request` and return the finger's reply, NAKs included.
@@ -142,14 +183,22 @@ impl Link {
     /// Idempotent requests are retried on timeout or on a CRC NAK; replies with a stale sequence
     /// number (late answers to an earlier attempt) are dropped; a lost port is reopened.
     pub fn request(&mut self, request: Request) -> Result<Reply, LinkError> {
-        let attempts = if request.is_idempotent() { self.config.attempts.max(1) } else { 1 };
+        let attempts = if request.is_idempotent() {
+            self.config.attempts.max(1)
+        } else {
+            1
+        };
         for _ in 0..attempts {
             match self.attempt(request)? {
                 Attempt::Replied(reply) => return Ok(reply),
                 Attempt::TimedOut | Attempt::CorruptedOnTheWay => continue,
             }
         }
-        Err(LinkError::Timeout { request, attempts, timeout: self.config.reply_timeout })
+        Err(LinkError::Timeout {
+            request,
+            attempts,
+            timeout: self.config.reply_timeout,
+        })
     }
 
     fn attempt(&mut self, request: Request) -> Result<Attempt, LinkError> {
@@ -157,7 +206,11 @@ impl Link {
         self.next_seq = self.next_seq.wrapping_add(1);
         let mut frame = [0u8; MAX_ENCODED_FRAME_LEN];
         let len = encode_frame(seq, &request, &mut frame).expect("every request fits a frame");
-        if let Err(error) = self.port.write_all(&frame[..len]).and_then(|()| self.port.flush()) {
+        if let Err(error) = self
+            .port
+            .write_all(&frame[..len])
+            .and_then(|()| self.port.flush())
+        {
             self.recover(error)?;
             // Reopened: this attempt is lost, the caller's retry loop sends again.
             return Ok(Attempt::TimedOut);
@@ -169,7 +222,16 @@ impl Link {
             let read = match self.port.read(&mut buffer) {
                 Ok(0) => continue,
                 Ok(n) => n,
-                Err(e) if matches!(e.kind(), io::ErrorKind::TimedOut | io::ErrorKind::WouldBlock | io::ErrorKind::Interrupted) => continue,
+                Err(e)
+                    if matches!(
+                        e.kind(),
+                        io::ErrorKind::TimedOut
+                            | io::ErrorKind::WouldBlock
+                            | io::ErrorKind::Interrupted
+                    ) =>
+                {
+                    continue
+                }
                 Err(error) => {
                     self.recover(error)?;
                     return Ok(Attempt::TimedOut);
@@ -184,7 +246,10 @@ impl Link {
                         });
                     }
                     Some(Err(DecodeError::VersionMismatch { version, .. })) => {
-                        return Err(LinkError::VersionMismatch { host: PROTOCOL_VERSION, firmware: version });
+                        return Err(LinkError::VersionMismatch {
+                            host: PROTOCOL_VERSION,
+                            firmware: version,
+                        });
                     }
                     // Stale replies and line noise: the sequence number and CRC protect us.
                     _ => {}
@@ -198,10 +263,16 @@ impl Link {
     fn recover(&mut self, error: io::Error) -> Result<(), LinkError> {
         let name = self.port_name();
         if !is_disconnect(&error) {
-            return Err(LinkError::Io { path: name, source: error });
+            return Err(LinkError::Io {
+                path: name,
+                source: error,
+            });
         }
         let Some(path) = self.path.clone() else {
-            return Err(LinkError::Disconnected { path: name, source: error });
+            return Err(LinkError::Disconnected {
+                path: name,
+                source: error,
+            });
         };
         for _ in 0..self.config.reconnect_attempts {
             thread::sleep(self.config.reconnect_delay);
@@ -211,7 +282,10 @@ impl Link {
                 return Ok(());
             }
         }
-        Err(LinkError::Disconnected { path, source: error })
+        Err(LinkError::Disconnected {
+            path,
+            source: error,
+        })
     }
 
     /// Send a command that is answered with `Ack`; a NAK becomes [`LinkError::Refused`].
@@ -226,14 +300,27 @@ impl Link {
     /// Check that the finger answers and speaks our protocol version.
     pub fn ping(&mut self) -> Result<FirmwareInfo, LinkError> {
         match self.request(Request::Ping)? {
-            Reply::Pong { protocol_version, firmware_version } if protocol_version == PROTOCOL_VERSION => {
-                Ok(FirmwareInfo { protocol_version, firmware_version })
-            }
-            Reply::Pong { protocol_version, .. } => {
-                Err(LinkError::VersionMismatch { host: PROTOCOL_VERSION, firmware: protocol_version })
-            }
-            Reply::Nak(reason) => Err(LinkError::Refused { request: Request::Ping, reason }),
-            reply => Err(LinkError::UnexpectedReply { request: Request::Ping, reply }),
+            Reply::Pong {
+                protocol_version,
+                firmware_version,
+            } if protocol_version == PROTOCOL_VERSION => Ok(FirmwareInfo {
+                protocol_version,
+                firmware_version,
+            }),
+            Reply::Pong {
+                protocol_version, ..
+            } => Err(LinkError::VersionMismatch {
+                host: PROTOCOL_VERSION,
+                firmware: protocol_version,
+            }),
+            Reply::Nak(reason) => Err(LinkError::Refused {
+                request: Request::Ping,
+                reason,
+            }),
+            reply => Err(LinkError::UnexpectedReply {
+                request: Request::Ping,
+                reply,
+            }),
         }
     }
 
@@ -251,7 +338,8 @@ impl Link {
             if telemetry.homing == HomingState::Homed {
                 return Ok(telemetry);
             }
-            let given_up = telemetry.faults.homing_timeout && telemetry.homing == HomingState::NotHomed;
+            let given_up =
+                telemetry.faults.homing_timeout && telemetry.homing == HomingState::NotHomed;
             if given_up || Instant::now() >= deadline {
                 return Err(LinkError::HomingFailed {
                     timeout,
@@ -287,8 +375,14 @@ impl Link {
     pub fn read_telemetry(&mut self) -> Result<Telemetry, LinkError> {
         match self.request(Request::ReadTelemetry)? {
             Reply::Telemetry(telemetry) => Ok(telemetry),
-            Reply::Nak(reason) => Err(LinkError::Refused { request: Request::ReadTelemetry, reason }),
-            reply => Err(LinkError::UnexpectedReply { request: Request::ReadTelemetry, reply }),
+            Reply::Nak(reason) => Err(LinkError::Refused {
+                request: Request::ReadTelemetry,
+                reason,
+            }),
+            reply => Err(LinkError::UnexpectedReply {
+                request: Request::ReadTelemetry,
+                reply,
+            }),
         }
     }
 }

@@ -67,9 +67,18 @@ pub fn spawn(config: VirtualFingerConfig) -> Result<VirtualFinger, LinkError> {
         thread::Builder::new()
             .name("vfm-virtual-finger".into())
             .spawn(move || serve(device_end, config, &stop, &snapshot))
-            .map_err(|source| LinkError::Io { path: path.clone(), source })?
+            .map_err(|source| LinkError::Io {
+                path: path.clone(),
+                source,
+            })?
     };
-    Ok(VirtualFinger { path, host_port: Some(host_end), stop, snapshot, thread: Some(thread) })
+    Ok(VirtualFinger {
+        path,
+        host_port: Some(host_end),
+        stop,
+        snapshot,
+        thread: Some(thread),
+    })
 }
 
 fn serve(

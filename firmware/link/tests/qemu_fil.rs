@@ -45,13 +45,20 @@ fn start_qemu(qemu: &str, elf: &str) -> (Qemu, String) {
     // QEMU 7 prints "char device redirected to /dev/pts/N (label serial1)"; watch both streams.
     let stdout = child.stdout.take().unwrap();
     let stderr = child.stderr.take().unwrap();
-    for stream in [Box::new(stdout) as Box<dyn std::io::Read + Send>, Box::new(stderr)] {
+    for stream in [
+        Box::new(stdout) as Box<dyn std::io::Read + Send>,
+        Box::new(stderr),
+    ] {
         let tx = tx.clone();
         thread::spawn(move || {
             for line in BufReader::new(stream).lines().map_while(Result::ok) {
                 eprintln!("qemu: {line}");
                 if let Some(rest) = line.split("redirected to ").nth(1) {
-                    let path = rest.split_whitespace().next().unwrap_or_default().to_owned();
+                    let path = rest
+                        .split_whitespace()
+                        .next()
+                        .unwrap_or_default()
+                        .to_owned();
                     let _ = tx.send((path, line.contains("serial1")));
                 }
             }
@@ -59,7 +66,9 @@ fn start_qemu(qemu: &str, elf: &str) -> (Qemu, String) {
     }
     let qemu = Qemu(child);
     let deadline = Instant::now() + Duration::from_secs(20);
-    while let Ok((path, is_usart2)) = rx.recv_timeout(deadline.saturating_duration_since(Instant::now())) {
+    while let Ok((path, is_usart2)) =
+        rx.recv_timeout(deadline.saturating_duration_since(Instant::now()))
+    {
         if is_usart2 {
             return (qemu, path);
         }
@@ -74,11 +83,19 @@ fn qemu_firmware_in_the_loop() {
         return;
     };
     let qemu = env::var("VFM_QEMU_BIN").unwrap_or_else(|_| "qemu-system-arm".into());
-    if Command::new(&qemu).arg("--version").stdout(Stdio::null()).status().is_err() {
+    if Command::new(&qemu)
+        .arg("--version")
+        .stdout(Stdio::null())
+        .status()
+        .is_err()
+    {
         skip("qemu-system-arm not found (apt-get install qemu-system-arm)");
         return;
     }
-    assert!(std::path::Path::new(&elf).exists(), "VFM_QEMU_ELF={elf} does not exist");
+    assert!(
+        std::path::Path::new(&elf).exists(),
+        "VFM_QEMU_ELF={elf} does not exist"
+    );
 
     let (_qemu, pty) = start_qemu(&qemu, &elf);
     let mut link = Link::open(&pty, LinkConfig::default()).expect("open QEMU's pty");
@@ -96,7 +113,9 @@ fn qemu_firmware_in_the_loop() {
     let ping_us = started.elapsed().as_micros() / pings;
 
     link.home().unwrap();
-    let homed = link.wait_homed(Duration::from_secs(60)).expect("homing finishes in QEMU");
+    let homed = link
+        .wait_homed(Duration::from_secs(60))
+        .expect("homing finishes in QEMU");
     assert_eq!(homed.homing, HomingState::Homed);
 
     let target_deg = 45.0;
@@ -107,7 +126,10 @@ fn qemu_firmware_in_the_loop() {
         if (t.steering_angle_deg - target_deg).abs() < 1.0 && t.uptime_ms > 0 {
             break t;
         }
-        assert!(Instant::now() < deadline, "steering never reached {target_deg}°: {t:?}");
+        assert!(
+            Instant::now() < deadline,
+            "steering never reached {target_deg}°: {t:?}"
+        );
         thread::sleep(Duration::from_millis(50));
     };
 
@@ -122,7 +144,10 @@ fn qemu_firmware_in_the_loop() {
         assert!(Instant::now() < deadline, "ERM never driven: {t:?}");
         thread::sleep(Duration::from_millis(5));
     };
-    assert_eq!((erm_on.erm_frequency_hz, erm_on.erm_spin), (200, Spin::Forward));
+    assert_eq!(
+        (erm_on.erm_frequency_hz, erm_on.erm_spin),
+        (200, Spin::Forward)
+    );
 
     // Host silence. Each telemetry read feeds the watchdog, so stay silent for longer and longer
     // until the guest's own clock has seen more than 500 ms between two frames.
@@ -138,7 +163,10 @@ fn qemu_firmware_in_the_loop() {
         last_frame_uptime_ms = t.uptime_ms;
         silence *= 2;
     };
-    assert_eq!(after_silence.erm_frequency_hz, 0, "ERM still on after host silence: {after_silence:?}");
+    assert_eq!(
+        after_silence.erm_frequency_hz, 0,
+        "ERM still on after host silence: {after_silence:?}"
+    );
     assert_eq!(after_silence.erm_duty, 0.0);
     assert!(after_silence.faults.host_silence);
 

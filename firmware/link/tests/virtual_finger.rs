@@ -44,18 +44,32 @@ fn ping_home_steer_erm_then_silence_stops_the_erm() {
     link.set_erm(200, Spin::Reverse).unwrap();
     let t = link.read_telemetry().unwrap();
     assert_eq!((t.erm_frequency_hz, t.erm_spin), (200, Spin::Reverse));
-    assert!(finger.plant().outputs.erm.is_on() || eventually(Duration::from_secs(1), || finger.plant().outputs.erm.is_on()));
+    assert!(
+        finger.plant().outputs.erm.is_on()
+            || eventually(Duration::from_secs(1), || finger
+                .plant()
+                .outputs
+                .erm
+                .is_on())
+    );
 
     // The host goes quiet: the finger must stop the ERM on its own.
     assert!(
-        eventually(Duration::from_secs(5), || !finger.plant().outputs.erm.is_on()),
+        eventually(Duration::from_secs(5), || !finger
+            .plant()
+            .outputs
+            .erm
+            .is_on()),
         "ERM still driven after host silence"
     );
     let t = link.read_telemetry().unwrap();
     assert!(t.faults.host_silence);
     assert_eq!(t.erm_frequency_hz, 0);
     match link.set_erm(200, Spin::Forward) {
-        Err(LinkError::Refused { reason: NakReason::Faulted, .. }) => {}
+        Err(LinkError::Refused {
+            reason: NakReason::Faulted,
+            ..
+        }) => {}
         other => panic!("expected a Faulted refusal, got {other:?}"),
     }
     link.clear_fault().unwrap();
@@ -66,17 +80,26 @@ fn ping_home_steer_erm_then_silence_stops_the_erm() {
 #[test]
 fn refusals_are_typed() {
     let config = VirtualFingerConfig {
-        finger: FingerConfig { home_on_power_up: false, ..FingerConfig::default() },
+        finger: FingerConfig {
+            home_on_power_up: false,
+            ..FingerConfig::default()
+        },
         plant: PlantConfig::default(),
     };
     let mut finger = virtual_finger::spawn(config).unwrap();
     let mut link = finger.connect(LinkConfig::default()).unwrap();
     match link.set_steering_angle_deg(10.0) {
-        Err(LinkError::Refused { reason: NakReason::NotHomed, .. }) => {}
+        Err(LinkError::Refused {
+            reason: NakReason::NotHomed,
+            ..
+        }) => {}
         other => panic!("expected NotHomed, got {other:?}"),
     }
     match link.set_erm(1000, Spin::Forward) {
-        Err(LinkError::Refused { reason: NakReason::OutOfRange, .. }) => {}
+        Err(LinkError::Refused {
+            reason: NakReason::OutOfRange,
+            ..
+        }) => {}
         other => panic!("expected OutOfRange, got {other:?}"),
     }
 }
@@ -84,8 +107,14 @@ fn refusals_are_typed() {
 #[test]
 fn homing_timeout_is_reported() {
     let config = VirtualFingerConfig {
-        finger: FingerConfig { homing_timeout_ms: 300, ..FingerConfig::default() },
-        plant: PlantConfig { switch_connected: false, ..PlantConfig::default() },
+        finger: FingerConfig {
+            homing_timeout_ms: 300,
+            ..FingerConfig::default()
+        },
+        plant: PlantConfig {
+            switch_connected: false,
+            ..PlantConfig::default()
+        },
     };
     let mut finger = virtual_finger::spawn(config).unwrap();
     let mut link = finger.connect(LinkConfig::default()).unwrap();
@@ -99,7 +128,9 @@ fn homing_timeout_is_reported() {
 #[test]
 fn missing_port_is_named() {
     match Link::open("/dev/vfm-no-such-port", LinkConfig::default()) {
-        Err(e @ LinkError::PortNotFound { .. }) => assert!(e.to_string().contains("/dev/vfm-no-such-port")),
+        Err(e @ LinkError::PortNotFound { .. }) => {
+            assert!(e.to_string().contains("/dev/vfm-no-such-port"))
+        }
         other => panic!("expected PortNotFound, got {other:?}"),
     }
 }
@@ -153,20 +184,26 @@ fn frame(seq: u16, reply: &Reply) -> Vec<u8> {
 }
 
 fn fast() -> LinkConfig {
-    LinkConfig { reply_timeout: Duration::from_millis(100), ..LinkConfig::default() }
+    LinkConfig {
+        reply_timeout: Duration::from_millis(100),
+        ..LinkConfig::default()
+    }
 }
 
 #[test]
 fn firmware_of_another_version_is_refused_clearly() {
     let (host, _fw) = fake_firmware(|seq, _, _| {
         let mut out = [0u8; MAX_ENCODED_FRAME_LEN];
-        let len = encode_frame_with_version(PROTOCOL_VERSION + 1, seq, &Reply::Ack, &mut out).unwrap();
+        let len =
+            encode_frame_with_version(PROTOCOL_VERSION + 1, seq, &Reply::Ack, &mut out).unwrap();
         out[..len].to_vec()
     });
     let mut link = Link::from_port(Box::new(host), fast());
     match link.ping() {
         Err(e @ LinkError::VersionMismatch { .. }) => {
-            assert!(matches!(e, LinkError::VersionMismatch { host: PROTOCOL_VERSION, firmware } if firmware == PROTOCOL_VERSION + 1));
+            assert!(
+                matches!(e, LinkError::VersionMismatch { host: PROTOCOL_VERSION, firmware } if firmware == PROTOCOL_VERSION + 1)
+            );
             assert!(e.to_string().contains("version mismatch"));
         }
         other => panic!("expected VersionMismatch, got {other:?}"),
@@ -181,7 +218,13 @@ fn lost_replies_are_retried_and_stale_ones_ignored() {
         _ => {
             let mut bytes = frame(seq.wrapping_sub(1), &Reply::Ack);
             bytes.extend_from_slice(b"\x01\x02garbage");
-            bytes.extend(frame(seq, &Reply::Telemetry(Telemetry { uptime_ms: 77, ..Telemetry::default() })));
+            bytes.extend(frame(
+                seq,
+                &Reply::Telemetry(Telemetry {
+                    uptime_ms: 77,
+                    ..Telemetry::default()
+                }),
+            ));
             bytes
         }
     });
@@ -195,7 +238,14 @@ fn lost_replies_are_retried_and_stale_ones_ignored() {
 #[test]
 fn a_crc_nak_is_retried() {
     let (host, fw) = fake_firmware(|seq, _, call| {
-        frame(seq, &if call == 0 { Reply::Nak(NakReason::BadCrc) } else { Reply::Ack })
+        frame(
+            seq,
+            &if call == 0 {
+                Reply::Nak(NakReason::BadCrc)
+            } else {
+                Reply::Ack
+            },
+        )
     });
     let mut link = Link::from_port(Box::new(host), fast());
     link.stop().unwrap();

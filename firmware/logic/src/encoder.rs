@@ -13,7 +13,10 @@ pub struct EncoderExtender {
 impl EncoderExtender {
     /// Start from the counter's current raw value; the extended count starts at 0.
     pub const fn new(raw: u16) -> Self {
-        Self { last_raw: raw, count: 0 }
+        Self {
+            last_raw: raw,
+            count: 0,
+        }
     }
 
     /// Feed the current raw counter value; returns the extended count.

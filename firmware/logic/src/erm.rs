@@ -25,7 +25,10 @@ pub struct ErmDrive {
 
 impl ErmDrive {
     /// The ERM unpowered.
-    pub const OFF: ErmDrive = ErmDrive { duty: 0.0, direction: BridgeDirection::Coast };
+    pub const OFF: ErmDrive = ErmDrive {
+        duty: 0.0,
+        direction: BridgeDirection::Coast,
+    };
 
     /// Whether the ERM is being driven.
     pub fn is_on(&self) -> bool {
@@ -56,7 +59,13 @@ mod tests {
     #[test]
     fn duty_scales_with_frequency_and_spin_sets_polarity() {
         let d = erm_drive(160, Spin::Reverse, 320.0);
-        assert_eq!(d, ErmDrive { duty: 0.5, direction: BridgeDirection::Reverse });
+        assert_eq!(
+            d,
+            ErmDrive {
+                duty: 0.5,
+                direction: BridgeDirection::Reverse
+            }
+        );
         assert_eq!(erm_drive(400, Spin::Forward, 320.0).duty, 1.0);
         assert_eq!(erm_drive(0, Spin::Forward, 320.0), ErmDrive::OFF);
         assert!(!ErmDrive::OFF.is_on());

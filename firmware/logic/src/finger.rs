@@ -1,6 +1,8 @@
 //! The finger state machine: requests in, actuator commands out.
 
-use vfm_proto::{Faults, HomingState, NakReason, Reply, Request, Spin, Telemetry, PROTOCOL_VERSION};
+use vfm_proto::{
+    Faults, HomingState, NakReason, Reply, Request, Spin, Telemetry, PROTOCOL_VERSION,
+};
 
 use crate::config::FingerConfig;
 use crate::encoder::EncoderExtender;
@@ -222,7 +224,11 @@ impl Finger {
             self.erm_frequency_hz = 0;
             self.faults.host_silence = true;
         }
-        let erm = erm_drive(self.erm_frequency_hz, self.erm_spin, self.config.erm_hz_at_full_duty);
+        let erm = erm_drive(
+            self.erm_frequency_hz,
+            self.erm_spin,
+            self.config.erm_hz_at_full_duty,
+        );
 
         self.outputs = ActuatorOutputs { steering_duty, erm };
         self.outputs

@@ -43,7 +43,10 @@ impl Default for Homing {
 impl Homing {
     /// Not homed, not running.
     pub const fn new() -> Self {
-        Self { state: HomingState::NotHomed, started_ms: 0 }
+        Self {
+            state: HomingState::NotHomed,
+            started_ms: 0,
+        }
     }
 
     /// Current state.
@@ -59,7 +62,11 @@ impl Homing {
     /// Begin (or restart) homing; any previous reference is forgotten.
     pub fn start(&mut self, now_ms: u32, switch_blocked: bool) {
         self.started_ms = now_ms;
-        self.state = if switch_blocked { HomingState::BackingOff } else { HomingState::Seeking };
+        self.state = if switch_blocked {
+            HomingState::BackingOff
+        } else {
+            HomingState::Seeking
+        };
     }
 
     /// Stop a homing in progress without a reference. A finished homing is kept.
@@ -109,10 +116,19 @@ mod tests {
     fn backs_off_a_blocked_switch_then_seeks_the_edge() {
         let mut h = Homing::new();
         h.start(0, true);
-        assert_eq!(h.step(1, true, 0, -0.25, 1000), HomingCommand::Drive { duty: 0.25 });
-        assert_eq!(h.step(2, false, 5, -0.25, 1000), HomingCommand::Drive { duty: -0.25 });
+        assert_eq!(
+            h.step(1, true, 0, -0.25, 1000),
+            HomingCommand::Drive { duty: 0.25 }
+        );
+        assert_eq!(
+            h.step(2, false, 5, -0.25, 1000),
+            HomingCommand::Drive { duty: -0.25 }
+        );
         assert_eq!(h.state(), HomingState::Seeking);
-        assert_eq!(h.step(3, true, 4, -0.25, 1000), HomingCommand::Found { count: 4 });
+        assert_eq!(
+            h.step(3, true, 4, -0.25, 1000),
+            HomingCommand::Found { count: 4 }
+        );
         assert_eq!(h.state(), HomingState::Homed);
         assert_eq!(h.step(4, true, 4, -0.25, 1000), HomingCommand::Idle);
     }
@@ -121,7 +137,10 @@ mod tests {
     fn times_out_without_an_edge() {
         let mut h = Homing::new();
         h.start(u32::MAX - 10, false); // across the tick wrap on purpose
-        assert_eq!(h.step(500, false, 0, -0.25, 1000), HomingCommand::Drive { duty: -0.25 });
+        assert_eq!(
+            h.step(500, false, 0, -0.25, 1000),
+            HomingCommand::Drive { duty: -0.25 }
+        );
         assert_eq!(h.step(990, false, 0, -0.25, 1000), HomingCommand::TimedOut);
         assert_eq!(h.state(), HomingState::NotHomed);
     }

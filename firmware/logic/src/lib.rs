@@ -30,5 +30,8 @@ pub use time::elapsed_ms;
 pub use watchdog::HostWatchdog;
 
 /// Version of this firmware logic, reported in [`vfm_proto::Reply::Pong`].
-pub const FIRMWARE_VERSION: vfm_proto::FirmwareVersion =
-    vfm_proto::FirmwareVersion { major: 0, minor: 1, patch: 0 };
+pub const FIRMWARE_VERSION: vfm_proto::FirmwareVersion = vfm_proto::FirmwareVersion {
+    major: 0,
+    minor: 1,
+    patch: 0,
+};

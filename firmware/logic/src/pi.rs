@@ -14,7 +14,11 @@ pub struct PiConfig {
 
 impl Default for PiConfig {
     fn default() -> Self {
-        Self { kp_duty_per_deg: 0.03, ki_duty_per_deg_s: 0.15, max_duty: 0.8 }
+        Self {
+            kp_duty_per_deg: 0.03,
+            ki_duty_per_deg_s: 0.15,
+            max_duty: 0.8,
+        }
     }
 }
 
@@ -29,7 +33,10 @@ pub struct PiController {
 impl PiController {
     /// A controller with an empty integrator.
     pub const fn new(config: PiConfig) -> Self {
-        Self { config, integral_duty: 0.0 }
+        Self {
+            config,
+            integral_duty: 0.0,
+        }
     }
 
     /// Empty the integrator, e.g. when the loop is (re-)engaged.

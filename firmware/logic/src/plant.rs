@@ -76,7 +76,12 @@ fn floor_f32(x: f32) -> f32 {
 impl SimPlant {
     /// A plant at rest at its initial angle.
     pub fn new(config: PlantConfig) -> Self {
-        Self { config, shaft_deg: config.initial_shaft_deg, shaft_speed_deg_s: 0.0, erm_hz: 0.0 }
+        Self {
+            config,
+            shaft_deg: config.initial_shaft_deg,
+            shaft_speed_deg_s: 0.0,
+            erm_hz: 0.0,
+        }
     }
 
     /// Advance by `dt_ms` under constant `outputs`.
@@ -110,14 +115,17 @@ impl SimPlant {
         let c = &self.config;
         let deg_per_count = 360.0 / (c.encoder_counts_per_motor_rev * c.bevel_gear_ratio);
         let counts = floor_f32(self.shaft_deg / deg_per_count) as i32;
-        let raw = c.initial_encoder_raw.wrapping_add(
-            (counts - floor_f32(c.initial_shaft_deg / deg_per_count) as i32) as u16,
-        );
+        let raw = c
+            .initial_encoder_raw
+            .wrapping_add((counts - floor_f32(c.initial_shaft_deg / deg_per_count) as i32) as u16);
         // The flag passes the beam once per shaft revolution.
         let from_edge = self.shaft_deg - c.switch_edge_deg;
         let wrapped = from_edge - 360.0 * floor_f32((from_edge + 180.0) / 360.0);
         let blocked = c.switch_connected && wrapped <= 0.0 && wrapped >= -c.switch_width_deg;
-        SensorInputs { encoder_raw: raw, optical_switch_blocked: blocked }
+        SensorInputs {
+            encoder_raw: raw,
+            optical_switch_blocked: blocked,
+        }
     }
 
     /// True shaft angle from the switch edge, deg (not wrapped).

@@ -15,7 +15,10 @@ pub struct FingerServer {
 impl FingerServer {
     /// Serve `finger`.
     pub fn new(finger: Finger) -> Self {
-        Self { finger, decoder: FrameDecoder::new() }
+        Self {
+            finger,
+            decoder: FrameDecoder::new(),
+        }
     }
 
     /// The finger being served.
@@ -40,7 +43,9 @@ impl FingerServer {
             Ok(frame) => (frame.seq, self.finger.handle_request(frame.message, now_ms)),
             // Answered so the host learns at once why, instead of waiting for a timeout. The
             // version NAK goes out in our version: the header tells the host what we speak.
-            Err(DecodeError::VersionMismatch { seq, .. }) => (seq, Reply::Nak(NakReason::BadVersion)),
+            Err(DecodeError::VersionMismatch { seq, .. }) => {
+                (seq, Reply::Nak(NakReason::BadVersion))
+            }
             Err(DecodeError::BadCrc { seq }) => (seq, Reply::Nak(NakReason::BadCrc)),
             Err(DecodeError::Malformed { seq }) => (seq, Reply::Nak(NakReason::Malformed)),
             // No header to answer to: line noise, resync leftovers. Stay quiet.

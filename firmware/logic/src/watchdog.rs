@@ -15,7 +15,10 @@ pub struct HostWatchdog {
 impl HostWatchdog {
     /// A watchdog fed at `now_ms`.
     pub const fn new(now_ms: u32, timeout_ms: u32) -> Self {
-        Self { last_valid_frame_ms: now_ms, timeout_ms }
+        Self {
+            last_valid_frame_ms: now_ms,
+            timeout_ms,
+        }
     }
 
     /// A valid frame arrived.

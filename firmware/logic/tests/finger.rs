@@ -14,7 +14,11 @@ impl Rig {
     fn new(finger_config: FingerConfig, plant_config: PlantConfig) -> Self {
         // Start near the u32 wrap so every timeout is exercised across it.
         let now_ms = u32::MAX - 1500;
-        Self { finger: Finger::new(finger_config, now_ms), plant: SimPlant::new(plant_config), now_ms }
+        Self {
+            finger: Finger::new(finger_config, now_ms),
+            plant: SimPlant::new(plant_config),
+            now_ms,
+        }
     }
 
     fn default() -> Self {
@@ -61,13 +65,20 @@ fn homes_at_power_up_on_the_switch_edge() {
     let t = rig.telemetry();
     assert_eq!(t.homing, HomingState::Homed);
     assert!(!t.faults.any());
-    assert!(rig.plant.shaft_angle_deg().abs() < 1.0, "plant at {}", rig.plant.shaft_angle_deg());
+    assert!(
+        rig.plant.shaft_angle_deg().abs() < 1.0,
+        "plant at {}",
+        rig.plant.shaft_angle_deg()
+    );
     assert!((t.steering_angle_deg - rig.plant.shaft_angle_deg()).abs() < 0.5);
 }
 
 #[test]
 fn homing_starting_on_the_switch_backs_off_first() {
-    let plant = PlantConfig { initial_shaft_deg: -3.0, ..PlantConfig::default() };
+    let plant = PlantConfig {
+        initial_shaft_deg: -3.0,
+        ..PlantConfig::default()
+    };
     let mut rig = Rig::new(FingerConfig::default(), plant);
     rig.run_ms(1);
     assert_eq!(rig.finger.homing_state(), HomingState::BackingOff);
@@ -78,14 +89,20 @@ fn homing_starting_on_the_switch_backs_off_first() {
 
 #[test]
 fn homing_times_out_into_a_fault_when_the_switch_never_trips() {
-    let plant = PlantConfig { switch_connected: false, ..PlantConfig::default() };
+    let plant = PlantConfig {
+        switch_connected: false,
+        ..PlantConfig::default()
+    };
     let mut rig = Rig::new(FingerConfig::default(), plant);
     assert!(!rig.run_until_homed(FingerConfig::default().homing_timeout_ms + 100));
     let t = rig.telemetry();
     assert_eq!(t.homing, HomingState::NotHomed);
     assert!(t.faults.homing_timeout);
     assert_eq!(t.steering_duty, 0.0, "motor must stop after the timeout");
-    assert_eq!(rig.request(Request::SetSteeringAngle { angle_deg: 10.0 }), Reply::Nak(NakReason::NotHomed));
+    assert_eq!(
+        rig.request(Request::SetSteeringAngle { angle_deg: 10.0 }),
+        Reply::Nak(NakReason::NotHomed)
+    );
     // A new Home clears the fault and tries again.
     assert_eq!(rig.request(Request::Home), Reply::Ack);
     assert!(!rig.telemetry().faults.homing_timeout);
@@ -93,16 +110,28 @@ fn homing_times_out_into_a_fault_when_the_switch_never_trips() {
 
 #[test]
 fn steering_is_refused_before_homing() {
-    let config = FingerConfig { home_on_power_up: false, ..FingerConfig::default() };
+    let config = FingerConfig {
+        home_on_power_up: false,
+        ..FingerConfig::default()
+    };
     let mut rig = Rig::new(config, PlantConfig::default());
     rig.run_ms(10);
-    assert_eq!(rig.request(Request::SetSteeringAngle { angle_deg: 10.0 }), Reply::Nak(NakReason::NotHomed));
+    assert_eq!(
+        rig.request(Request::SetSteeringAngle { angle_deg: 10.0 }),
+        Reply::Nak(NakReason::NotHomed)
+    );
     assert_eq!(rig.request(Request::Home), Reply::Ack);
     rig.run_ms(5);
     // Still homing: refused too.
-    assert_eq!(rig.request(Request::SetSteeringAngle { angle_deg: 10.0 }), Reply::Nak(NakReason::NotHomed));
+    assert_eq!(
+        rig.request(Request::SetSteeringAngle { angle_deg: 10.0 }),
+        Reply::Nak(NakReason::NotHomed)
+    );
     assert!(rig.run_until_homed(10_000));
-    assert_eq!(rig.request(Request::SetSteeringAngle { angle_deg: 10.0 }), Reply::Ack);
+    assert_eq!(
+        rig.request(Request::SetSteeringAngle { angle_deg: 10.0 }),
+        Reply::Ack
+    );
 }
 
 #[test]
@@ -110,7 +139,12 @@ fn pi_step_response_settles_within_one_degree() {
     for target_deg in [90.0, -135.0, 2.0, 180.0] {
         let mut rig = Rig::default();
         assert!(rig.run_until_homed(10_000));
-        assert_eq!(rig.request(Request::SetSteeringAngle { angle_deg: target_deg }), Reply::Ack);
+        assert_eq!(
+            rig.request(Request::SetSteeringAngle {
+                angle_deg: target_deg
+            }),
+            Reply::Ack
+        );
         rig.run_ms(1500);
         // Settled means it stays within 1° from here on, by the true (plant) angle.
         for _ in 0..1000 {
@@ -126,11 +160,17 @@ fn out_of_range_commands_are_refused_and_change_nothing() {
     let mut rig = Rig::default();
     assert!(rig.run_until_homed(10_000));
     for angle_deg in [180.5, -181.0, f32::NAN, f32::INFINITY] {
-        assert_eq!(rig.request(Request::SetSteeringAngle { angle_deg }), Reply::Nak(NakReason::OutOfRange));
+        assert_eq!(
+            rig.request(Request::SetSteeringAngle { angle_deg }),
+            Reply::Nak(NakReason::OutOfRange)
+        );
     }
     for frequency_hz in [1, 49, 301, u16::MAX] {
         assert_eq!(
-            rig.request(Request::SetErm { frequency_hz, spin: Spin::Forward }),
+            rig.request(Request::SetErm {
+                frequency_hz,
+                spin: Spin::Forward
+            }),
             Reply::Nak(NakReason::OutOfRange)
         );
     }
@@ -142,12 +182,34 @@ fn out_of_range_commands_are_refused_and_change_nothing() {
 #[test]
 fn erm_frequency_and_spin_reach_the_bridge() {
     let mut rig = Rig::default();
-    assert_eq!(rig.request(Request::SetErm { frequency_hz: 160, spin: Spin::Reverse }), Reply::Ack);
+    assert_eq!(
+        rig.request(Request::SetErm {
+            frequency_hz: 160,
+            spin: Spin::Reverse
+        }),
+        Reply::Ack
+    );
     rig.run_ms(300);
     let out = rig.finger.outputs();
-    assert_eq!(out.erm, ErmDrive { duty: 0.5, direction: BridgeDirection::Reverse });
-    assert!(rig.plant.erm_hz() < -150.0, "plant ERM at {} Hz", rig.plant.erm_hz());
-    assert_eq!(rig.request(Request::SetErm { frequency_hz: 0, spin: Spin::Reverse }), Reply::Ack);
+    assert_eq!(
+        out.erm,
+        ErmDrive {
+            duty: 0.5,
+            direction: BridgeDirection::Reverse
+        }
+    );
+    assert!(
+        rig.plant.erm_hz() < -150.0,
+        "plant ERM at {} Hz",
+        rig.plant.erm_hz()
+    );
+    assert_eq!(
+        rig.request(Request::SetErm {
+            frequency_hz: 0,
+            spin: Spin::Reverse
+        }),
+        Reply::Ack
+    );
     rig.run_ms(1);
     assert!(!rig.finger.outputs().erm.is_on());
 }
@@ -155,7 +217,13 @@ fn erm_frequency_and_spin_reach_the_bridge() {
 #[test]
 fn host_silence_stops_the_erm_and_latches_a_fault() {
     let mut rig = Rig::default();
-    assert_eq!(rig.request(Request::SetErm { frequency_hz: 250, spin: Spin::Forward }), Reply::Ack);
+    assert_eq!(
+        rig.request(Request::SetErm {
+            frequency_hz: 250,
+            spin: Spin::Forward
+        }),
+        Reply::Ack
+    );
     // Regular traffic keeps it running well past the timeout.
     for _ in 0..10 {
         rig.run_ms(400);
@@ -163,14 +231,29 @@ fn host_silence_stops_the_erm_and_latches_a_fault() {
     }
     assert!(rig.finger.outputs().erm.is_on());
     rig.run_ms(600);
-    assert!(!rig.finger.outputs().erm.is_on(), "ERM still on after 600 ms of silence");
+    assert!(
+        !rig.finger.outputs().erm.is_on(),
+        "ERM still on after 600 ms of silence"
+    );
     let t = rig.telemetry();
     assert!(t.faults.host_silence);
     assert_eq!(t.erm_frequency_hz, 0);
     // Latched: no restart until the host clears it.
-    assert_eq!(rig.request(Request::SetErm { frequency_hz: 250, spin: Spin::Forward }), Reply::Nak(NakReason::Faulted));
+    assert_eq!(
+        rig.request(Request::SetErm {
+            frequency_hz: 250,
+            spin: Spin::Forward
+        }),
+        Reply::Nak(NakReason::Faulted)
+    );
     assert_eq!(rig.request(Request::ClearFault), Reply::Ack);
-    assert_eq!(rig.request(Request::SetErm { frequency_hz: 250, spin: Spin::Forward }), Reply::Ack);
+    assert_eq!(
+        rig.request(Request::SetErm {
+            frequency_hz: 250,
+            spin: Spin::Forward
+        }),
+        Reply::Ack
+    );
 }
 
 #[test]
@@ -185,12 +268,25 @@ fn stop_turns_everything_off() {
     let mut rig = Rig::default();
     assert!(rig.run_until_homed(10_000));
     rig.request(Request::SetSteeringAngle { angle_deg: 45.0 });
-    rig.request(Request::SetErm { frequency_hz: 200, spin: Spin::Forward });
+    rig.request(Request::SetErm {
+        frequency_hz: 200,
+        spin: Spin::Forward,
+    });
     rig.run_ms(50);
     assert_eq!(rig.request(Request::Stop), Reply::Ack);
     rig.run_ms(1);
-    assert_eq!(rig.finger.outputs(), ActuatorOutputs { steering_duty: 0.0, erm: ErmDrive::OFF });
-    assert_eq!(rig.telemetry().homing, HomingState::Homed, "a finished homing survives Stop");
+    assert_eq!(
+        rig.finger.outputs(),
+        ActuatorOutputs {
+            steering_duty: 0.0,
+            erm: ErmDrive::OFF
+        }
+    );
+    assert_eq!(
+        rig.telemetry().homing,
+        HomingState::Homed,
+        "a finished homing survives Stop"
+    );
 }
 
 #[test]
@@ -200,7 +296,11 @@ fn encoder_count_is_extended_across_the_counter_wrap() {
     let mut rig = Rig::default();
     assert!(rig.run_until_homed(10_000));
     let t = rig.telemetry();
-    assert!(t.encoder_count < -200 && t.encoder_count > -400, "count {}", t.encoder_count);
+    assert!(
+        t.encoder_count < -200 && t.encoder_count > -400,
+        "count {}",
+        t.encoder_count
+    );
     // A full turn positive and back, crossing the wrap again.
     rig.request(Request::SetSteeringAngle { angle_deg: 179.0 });
     rig.run_ms(2000);
@@ -214,7 +314,10 @@ fn ping_reports_the_protocol_version() {
     let mut rig = Rig::default();
     assert_eq!(
         rig.request(Request::Ping),
-        Reply::Pong { protocol_version: PROTOCOL_VERSION, firmware_version: FIRMWARE_VERSION }
+        Reply::Pong {
+            protocol_version: PROTOCOL_VERSION,
+            firmware_version: FIRMWARE_VERSION
+        }
     );
 }
 
@@ -243,13 +346,26 @@ fn server_answers_frames_and_refuses_another_version() {
     let len = encode_frame(41, &Request::Ping, &mut frame).unwrap();
     let mut stream = b"noise".to_vec();
     stream.extend_from_slice(&frame[..len]);
-    let len = encode_frame_with_version(PROTOCOL_VERSION + 1, 42, &Request::Ping, &mut frame).unwrap();
+    let len =
+        encode_frame_with_version(PROTOCOL_VERSION + 1, 42, &Request::Ping, &mut frame).unwrap();
     stream.extend_from_slice(&frame[..len]);
 
     let replies = serve(&mut server, &stream);
     assert_eq!(replies.len(), 2, "noise must not be answered");
-    assert!(matches!(decode_reply(&replies[0]), Ok(Frame { seq: 41, message: Reply::Pong { .. } })));
-    assert_eq!(decode_reply(&replies[1]), Ok(Frame { seq: 42, message: Reply::Nak(NakReason::BadVersion) }));
+    assert!(matches!(
+        decode_reply(&replies[0]),
+        Ok(Frame {
+            seq: 41,
+            message: Reply::Pong { .. }
+        })
+    ));
+    assert_eq!(
+        decode_reply(&replies[1]),
+        Ok(Frame {
+            seq: 42,
+            message: Reply::Nak(NakReason::BadVersion)
+        })
+    );
     // Its header carries our version, so the other side can name the mismatch.
     let mut raw = replies[1][1..replies[1].len() - 1].to_vec();
     cobs::decode_in_place(&mut raw).unwrap();
@@ -264,5 +380,8 @@ fn server_naks_a_corrupt_frame() {
     frame[len - 2] ^= 0x01; // last CRC byte
     let replies = serve(&mut server, &frame[..len]);
     assert_eq!(replies.len(), 1);
-    assert_eq!(decode_reply(&replies[0]).unwrap().message, Reply::Nak(NakReason::BadCrc));
+    assert_eq!(
+        decode_reply(&replies[0]).unwrap().message,
+        Reply::Nak(NakReason::BadCrc)
+    );
 }

@@ -63,7 +63,11 @@ fn main() -> ! {
     let dp = pac::Peripherals::take().expect("taken once at boot");
     let mut cp = cortex_m::Peripherals::take().expect("taken once at boot");
     // The ST-LINK feeds an 8 MHz clock into OSC_IN (HSE bypass); 84 MHz is plenty for a 1 kHz loop.
-    let mut rcc = dp.RCC.freeze(Config::hse(8.MHz()).bypass_hse_oscillator().sysclk(84.MHz()));
+    let mut rcc = dp.RCC.freeze(
+        Config::hse(8.MHz())
+            .bypass_hse_oscillator()
+            .sysclk(84.MHz()),
+    );
     let gpioa = dp.GPIOA.split(&mut rcc);
     let gpiob = dp.GPIOB.split(&mut rcc);
     let gpioc = dp.GPIOC.split(&mut rcc);
@@ -91,7 +95,11 @@ fn main() -> ! {
 
     let serial = dp
         .USART2
-        .serial::<u8>((gpioa.pa2, gpioa.pa3), SerialConfig::default().baudrate(115_200.bps()), &mut rcc)
+        .serial::<u8>(
+            (gpioa.pa2, gpioa.pa3),
+            SerialConfig::default().baudrate(115_200.bps()),
+            &mut rcc,
+        )
         .expect("115200 8N1 is reachable from 42 MHz APB1");
     let (mut tx, mut rx) = serial.split();
 
@@ -138,7 +146,7 @@ fn main() -> ! {
 
             // LD2: steady once homed, blinking at 2 Hz while not.
             let homed = server.finger().homing_state() == vfm_proto::HomingState::Homed;
-            set(&mut led, homed || (tick_ms / 250) % 2 == 0);
+            set(&mut led, homed || (tick_ms / 250) & 1 == 0);
         }
         // Errors (overrun, framing) lose a byte; the CRC and the host's retry handle that.
         if let Ok(byte) = embedded_hal_nb::serial::Read::read(&mut rx) {

@@ -27,7 +27,12 @@ impl<M: DeserializeOwned> Default for FrameDecoder<M> {
 impl<M: DeserializeOwned> FrameDecoder<M> {
     /// An empty decoder.
     pub const fn new() -> Self {
-        Self { buffer: [0; MAX_ENCODED_FRAME_LEN], len: 0, overflowed: false, _message: PhantomData }
+        Self {
+            buffer: [0; MAX_ENCODED_FRAME_LEN],
+            len: 0,
+            overflowed: false,
+            _message: PhantomData,
+        }
     }
 
     /// Drop any partial frame, e.g. after reopening a port.

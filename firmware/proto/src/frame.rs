@@ -68,7 +68,11 @@ pub enum DecodeError {
 
 /// Encode `message` with sequence number `seq` in our [`PROTOCOL_VERSION`] into `out`,
 /// delimiters included; returns the number of bytes written.
-pub fn encode_frame<M: Serialize>(seq: u16, message: &M, out: &mut [u8]) -> Result<usize, EncodeError> {
+pub fn encode_frame<M: Serialize>(
+    seq: u16,
+    message: &M,
+    out: &mut [u8],
+) -> Result<usize, EncodeError> {
     encode_frame_with_version(PROTOCOL_VERSION, seq, message, out)
 }
 
@@ -124,7 +128,7 @@ pub fn decode_frame<M: DeserializeOwned>(encoded: &mut [u8]) -> Result<Frame<M>,
     }
     match postcard::take_from_bytes::<M>(&checked[HEADER_LEN..]) {
         // Trailing bytes mean the body is not what the sender meant: refuse rather than guess.
-        Ok((message, rest)) if rest.is_empty() => Ok(Frame { seq, message }),
+        Ok((message, [])) => Ok(Frame { seq, message }),
         _ => Err(DecodeError::Malformed { seq }),
     }
 }

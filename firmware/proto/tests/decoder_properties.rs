@@ -11,7 +11,11 @@ fn request_strategy() -> impl Strategy<Value = Request> {
         any::<f32>().prop_map(|angle_deg| Request::SetSteeringAngle { angle_deg }),
         (any::<u16>(), any::<bool>()).prop_map(|(frequency_hz, reverse)| Request::SetErm {
             frequency_hz,
-            spin: if reverse { Spin::Reverse } else { Spin::Forward },
+            spin: if reverse {
+                Spin::Reverse
+            } else {
+                Spin::Forward
+            },
         }),
         Just(Request::Stop),
         Just(Request::ClearFault),
@@ -23,9 +27,10 @@ fn request_strategy() -> impl Strategy<Value = Request> {
 fn same(a: &Frame<Request>, b: &Frame<Request>) -> bool {
     a.seq == b.seq
         && match (a.message, b.message) {
-            (Request::SetSteeringAngle { angle_deg: x }, Request::SetSteeringAngle { angle_deg: y }) => {
-                x.to_bits() == y.to_bits()
-            }
+            (
+                Request::SetSteeringAngle { angle_deg: x },
+                Request::SetSteeringAngle { angle_deg: y },
+            ) => x.to_bits() == y.to_bits(),
             (x, y) => x == y,
         }
 }
@@ -33,7 +38,11 @@ fn same(a: &Frame<Request>, b: &Frame<Request>) -> bool {
 fn config() -> Config {
     // A fixed seed keeps CI deterministic: a random garbage run passes the version byte and the
     // CRC with odds of about 2^-24, which is rare but not impossible across many random runs.
-    Config { cases: 512, rng_seed: RngSeed::Fixed(0x5646_4D31), ..Config::default() }
+    Config {
+        cases: 512,
+        rng_seed: RngSeed::Fixed(0x5646_4D31),
+        ..Config::default()
+    }
 }
 
 proptest! {

@@ -7,8 +7,14 @@ fn all_requests() -> Vec<Request> {
         Request::Ping,
         Request::Home,
         Request::SetSteeringAngle { angle_deg: -123.5 },
-        Request::SetErm { frequency_hz: 250, spin: Spin::Reverse },
-        Request::SetErm { frequency_hz: 0, spin: Spin::Forward },
+        Request::SetErm {
+            frequency_hz: 250,
+            spin: Spin::Reverse,
+        },
+        Request::SetErm {
+            frequency_hz: 0,
+            spin: Spin::Forward,
+        },
         Request::Stop,
         Request::ClearFault,
         Request::ReadTelemetry,
@@ -19,7 +25,10 @@ fn full_telemetry() -> Telemetry {
     Telemetry {
         uptime_ms: u32::MAX,
         homing: HomingState::Homed,
-        faults: Faults { host_silence: true, homing_timeout: true },
+        faults: Faults {
+            host_silence: true,
+            homing_timeout: true,
+        },
         steering_angle_deg: f32::MAX,
         steering_target_deg: Some(f32::MIN),
         steering_duty: -1.0,
@@ -33,7 +42,14 @@ fn full_telemetry() -> Telemetry {
 
 fn all_replies() -> Vec<Reply> {
     let mut replies = vec![
-        Reply::Pong { protocol_version: PROTOCOL_VERSION, firmware_version: FirmwareVersion { major: 1, minor: 2, patch: 3 } },
+        Reply::Pong {
+            protocol_version: PROTOCOL_VERSION,
+            firmware_version: FirmwareVersion {
+                major: 1,
+                minor: 2,
+                patch: 3,
+            },
+        },
         Reply::Ack,
         Reply::Telemetry(Telemetry::default()),
         Reply::Telemetry(full_telemetry()),
@@ -67,7 +83,13 @@ fn every_request_round_trips() {
     for (i, request) in all_requests().into_iter().enumerate() {
         let seq = 0xFFF0 + i as u16;
         let decoded = decode_all::<Request>(&encode(seq, &request));
-        assert_eq!(decoded, vec![Ok(Frame { seq, message: request })]);
+        assert_eq!(
+            decoded,
+            vec![Ok(Frame {
+                seq,
+                message: request
+            })]
+        );
     }
 }
 
@@ -76,7 +98,13 @@ fn every_reply_round_trips() {
     for (i, reply) in all_replies().into_iter().enumerate() {
         let seq = i as u16;
         let decoded = decode_all::<Reply>(&encode(seq, &reply));
-        assert_eq!(decoded, vec![Ok(Frame { seq, message: reply })]);
+        assert_eq!(
+            decoded,
+            vec![Ok(Frame {
+                seq,
+                message: reply
+            })]
+        );
     }
 }
 
@@ -88,7 +116,13 @@ fn largest_reply_fits_the_body_limit() {
 
 #[test]
 fn frame_starts_and_ends_with_a_delimiter_and_has_no_inner_zero() {
-    let bytes = encode(0, &Request::SetErm { frequency_hz: 0, spin: Spin::Forward });
+    let bytes = encode(
+        0,
+        &Request::SetErm {
+            frequency_hz: 0,
+            spin: Spin::Forward,
+        },
+    );
     assert_eq!(bytes[0], 0);
     assert_eq!(*bytes.last().unwrap(), 0);
     assert!(bytes[1..bytes.len() - 1].iter().all(|&b| b != 0));
@@ -102,7 +136,10 @@ fn every_single_bit_flip_is_rejected() {
             let mut bad = good.clone();
             bad[byte] ^= 1 << bit;
             for result in decode_all::<Reply>(&bad) {
-                assert!(result.is_err(), "flip of byte {byte} bit {bit} decoded as {result:?}");
+                assert!(
+                    result.is_err(),
+                    "flip of byte {byte} bit {bit} decoded as {result:?}"
+                );
             }
         }
     }
@@ -119,7 +156,10 @@ fn corrupt_crc_is_reported_with_its_sequence_number() {
     let mut bytes = vec![0];
     bytes.extend(cobs::encode_vec(&raw));
     bytes.push(0);
-    assert_eq!(decode_all::<Request>(&bytes), vec![Err(DecodeError::BadCrc { seq: 0x0BAD })]);
+    assert_eq!(
+        decode_all::<Request>(&bytes),
+        vec![Err(DecodeError::BadCrc { seq: 0x0BAD })]
+    );
 }
 
 #[test]
@@ -130,7 +170,11 @@ fn truncated_frames_are_rejected() {
         truncated.push(0);
         let results = decode_all::<Request>(&truncated);
         assert_eq!(results.len(), 1, "cut at {cut}");
-        assert!(results[0].is_err(), "cut at {cut} decoded as {:?}", results[0]);
+        assert!(
+            results[0].is_err(),
+            "cut at {cut} decoded as {:?}",
+            results[0]
+        );
     }
 }
 
@@ -142,16 +186,31 @@ fn decoder_resynchronises_after_garbage() {
     stream.extend(encode(2, &Request::Stop));
     stream.extend([0x42, 0x43]); // a frame cut short by its own delimiter-less tail...
     stream.extend(encode(3, &Request::Home)); // ...is ended by the next frame's leading 0x00
-    let frames: Vec<_> = decode_all::<Request>(&stream).into_iter().filter_map(Result::ok).collect();
+    let frames: Vec<_> = decode_all::<Request>(&stream)
+        .into_iter()
+        .filter_map(Result::ok)
+        .collect();
     assert_eq!(
         frames,
         vec![
-            Frame { seq: 1, message: Request::Ping },
-            Frame { seq: 2, message: Request::Stop },
-            Frame { seq: 3, message: Request::Home },
+            Frame {
+                seq: 1,
+                message: Request::Ping
+            },
+            Frame {
+                seq: 2,
+                message: Request::Stop
+            },
+            Frame {
+                seq: 3,
+                message: Request::Home
+            },
         ]
     );
-    let errors: Vec<_> = decode_all::<Request>(&stream).into_iter().filter_map(Result::err).collect();
+    let errors: Vec<_> = decode_all::<Request>(&stream)
+        .into_iter()
+        .filter_map(Result::err)
+        .collect();
     assert!(errors.contains(&DecodeError::TooLong));
 }
 
@@ -161,7 +220,10 @@ fn frame_of_another_version_is_refused_with_its_version() {
     let len = encode_frame_with_version(PROTOCOL_VERSION + 1, 9, &Request::Ping, &mut out).unwrap();
     assert_eq!(
         decode_all::<Request>(&out[..len]),
-        vec![Err(DecodeError::VersionMismatch { version: PROTOCOL_VERSION + 1, seq: 9 })]
+        vec![Err(DecodeError::VersionMismatch {
+            version: PROTOCOL_VERSION + 1,
+            seq: 9
+        })]
     );
 }
 
@@ -176,12 +238,19 @@ fn reply_bytes_are_not_a_request() {
 #[test]
 fn small_output_buffer_is_an_error_not_a_panic() {
     let mut out = [0u8; 4];
-    assert_eq!(encode_frame(0, &Request::Ping, &mut out), Err(EncodeError::BufferTooSmall));
+    assert_eq!(
+        encode_frame(0, &Request::Ping, &mut out),
+        Err(EncodeError::BufferTooSmall)
+    );
 }
 
 #[test]
 fn only_home_is_not_idempotent() {
     for request in all_requests() {
-        assert_eq!(request.is_idempotent(), request != Request::Home, "{request:?}");
+        assert_eq!(
+            request.is_idempotent(),
+            request != Request::Home,
+            "{request:?}"
+        );
     }
 }
