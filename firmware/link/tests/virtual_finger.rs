@@ -280,3 +280,13 @@ fn a_lost_unnamed_port_is_a_disconnect() {
         other => panic!("expected Disconnected, got {other:?}"),
     }
 }
+
+#[test]
+fn the_virtual_finger_survives_the_host_closing_and_reopening_its_port() {
+    let mut finger = virtual_finger::spawn(VirtualFingerConfig::default()).unwrap();
+    drop(finger.take_port()); // nobody holds the host end now
+    for _ in 0..3 {
+        let mut link = Link::open(finger.path(), LinkConfig::default()).unwrap();
+        link.ping().unwrap();
+    }
+}
