@@ -1,1 +1,7 @@
+//! The integration tests: one binary, one module per area.
 
+mod util;
+
+mod cli;
+mod models;
+mod twin_physics;

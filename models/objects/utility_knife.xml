@@ -1,0 +1,20 @@
+<!-- Table 5.3: stainless blade 0.2 mm, 4.68 g. 110 x 27 mm assumed: steel (7.9 g/cm3) at that mass and thickness.
+     Frame: origin at the centre of mass, z along the pad normal (frame O's z), mid-plane at z = 0.
+     The object moves in the plane of frame O (slides x, y, yaw) and along the normal (z) so that gravity
+     and the grip load the contacts; tilting out of the plane is locked because the object is clamped
+     flat between the pad and the ball. -->
+<mujoco>
+  <body name="object" childclass="object">
+    <joint name="object_x" type="slide" axis="1 0 0" damping="1e-5"/>
+    <joint name="object_y" type="slide" axis="0 1 0" damping="1e-5"/>
+    <joint name="object_z" type="slide" axis="0 0 1" damping="1e-5"/>
+    <joint name="object_yaw" type="hinge" axis="0 0 1" damping="1e-8"/>
+    <inertial pos="0 0 0" mass="0.00468" diaginertia="2.843256000e-07 4.719015600e-06 5.003310000e-06"/>
+    <geom name="object_visual" type="box" size="0.055 0.0135 0.0001" material="steel" mass="0"/>
+    <geom name="object_collision" class="object_collision" type="box" size="0.055 0.0135 0.0001" mass="0"/>
+    <site name="object_com" size="0.001" group="4"/>
+    <!-- ArUco marker, 16 mm printed size, on the camera-facing side; textured by the camera pipeline -->
+    <site name="object_marker" pos="0.03 0.0 0.0001" size="0.008 0.008 0.0001" type="box" group="4"/>
+    <geom name="object_marker" class="object_marker" size="0.008 0.008 0.00002" pos="0.03 0.0 0.00012" mass="0"/>
+  </body>
+</mujoco>

@@ -1,0 +1,32 @@
+<!-- The full VFM rig: Kinova Gen3 -> Robotiq 2F-85 -> VFM finger + passive roller-ball finger, a grasped
+     thin object and the overhead camera. `object.xml` and `object_contacts.xml` are written into MuJoCo's
+     virtual file system by the twin for the object chosen at run time (src/twin/scene.rs). -->
+<mujoco model="vfm_rig">
+  <compiler angle="degree" autolimits="true"/>
+  <!-- Stick-slip needs stiff pad contacts and dt <= 2e-5 s (softer or coarser gives x3-x10 wrong drift
+       speeds and even the wrong sign). Elliptic cones with impratio 100 hold the object without creep. -->
+  <option timestep="2e-5" integrator="implicitfast" cone="elliptic" impratio="100"/>
+  <visual>
+    <global offwidth="640" offheight="480"/>
+    <quality shadowsize="1024" offsamples="4"/>
+    <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>
+  </visual>
+  <include file="defaults.xml"/>
+  <include file="materials.xml"/>
+  <worldbody>
+    <geom name="floor" type="plane" size="2 2 0.05" material="floor"/>
+    <light name="key" pos="0.6 -0.4 1.8" dir="-0.3 0.2 -1" directional="false" diffuse="0.6 0.6 0.6"/>
+    <geom name="pedestal" class="scene_visual" type="cylinder" size="0.08 0.2" pos="0 0 0.2" material="pedestal"/>
+    <body name="arm_mount" pos="0 0 0.4">
+      <include file="kinova_gen3/gen3.xml"/>
+    </body>
+    <!-- Overhead webcam (thesis §5.1): 640x480, looking straight down on the grasp; fovy of a typical
+         USB webcam (~43 deg vertical). Its pose is fixed in the world, so inclining the arm tilts the
+         object away from the image plane as on the real rig. -->
+    <camera name="overhead" pos="0.58 0 1.3" xyaxes="0 -1 0 1 0 0" fovy="43"/>
+  </worldbody>
+  <include file="kinova_gen3/gen3_actuators.xml"/>
+  <include file="robotiq_2f85/2f85_actuators.xml"/>
+  <include file="vfm/vfm_actuators.xml"/>
+  <include file="object_contacts.xml"/>
+</mujoco>

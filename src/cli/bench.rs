@@ -1,0 +1,80 @@
+//! `vfm bench`: steps per second of the twin's stepping loop against raw `mj_step` on the same model and
+//! state, for the finger-only and the full scene. Reports ratios measured in one run.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+use serde::Serialize;
+
+use vfm::twin::{SceneKind, Spin, Twin, TwinConfig};
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Simulated seconds per measurement.
+    #[arg(long, default_value_t = 0.5)]
+    pub duration_s: f64,
+    /// Measurements per loop (the fastest counts: least disturbed by the rest of the machine).
+    #[arg(long, default_value_t = 3)]
+    pub repeats: usize,
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+#[derive(Debug, Serialize)]
+struct SceneBench {
+    scene: String,
+    timestep_s: f64,
+    steps: usize,
+    loop_steps_per_s: f64,
+    raw_steps_per_s: f64,
+    /// Simulated seconds per wall second of our loop, on one core.
+    real_time_factor: f64,
+    /// Our loop's time over raw mj_step's, minus one (0.03 = 3 % slower).
+    loop_overhead: f64,
+}
+
+pub fn run(args: BenchArgs) -> anyhow::Result<()> {
+    let mut results = Vec::new();
+    for scene in [SceneKind::Finger, SceneKind::Full] {
+        let mut twin = Twin::new(TwinConfig { scene, ..TwinConfig::default() })?;
+        twin.set_erm(200.0, Spin::Ccw);
+        twin.step_n(twin.steps_for(0.05))?; // past the spin-up transient
+        let steps = twin.steps_for(args.duration_s);
+        let (mut best_loop, mut best_raw) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..args.repeats.max(1) {
+            let t = Instant::now();
+            twin.step_n(steps)?;
+            best_loop = best_loop.min(t.elapsed().as_secs_f64());
+            let data = twin.data_mut();
+            let t = Instant::now();
+            for _ in 0..steps {
+                data.step();
+            }
+            best_raw = best_raw.min(t.elapsed().as_secs_f64());
+        }
+        twin.check_health()?;
+        let result = SceneBench {
+            scene: format!("{scene:?}").to_lowercase(),
+            timestep_s: twin.timestep_s(),
+            steps,
+            loop_steps_per_s: steps as f64 / best_loop,
+            raw_steps_per_s: steps as f64 / best_raw,
+            real_time_factor: args.duration_s / best_loop,
+            loop_overhead: best_loop / best_raw - 1.0,
+        };
+        println!(
+            "{:>6} scene: {:>8.0} steps/s (raw mj_step {:>8.0}), {:.2}x real time, loop overhead {:+.1} %",
+            result.scene,
+            result.loop_steps_per_s,
+            result.raw_steps_per_s,
+            result.real_time_factor,
+            result.loop_overhead * 100.0
+        );
+        results.push(result);
+    }
+    if let Some(path) = &args.json {
+        super::write_json_atomically(path, &results)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,106 @@
+//! `vfm sim`: one open-loop drift run of the twin.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Args;
+
+use vfm::twin::drift::{run_drift, DriftRun};
+use vfm::twin::{Grip, ModelSource, ObjectKind, SceneKind, Spin, TwinConfig};
+
+#[derive(Debug, Args)]
+pub struct SimArgs {
+    /// ERM frequency (Hz); 0 leaves the ERM off.
+    #[arg(long, default_value_t = 200.0, allow_negative_numbers = true)]
+    pub freq_hz: f64,
+    /// ERM spin direction (ccw drives along +θ).
+    #[arg(long, value_enum, default_value_t = Spin::Ccw)]
+    pub spin: Spin,
+    /// Steering angle θ in frame O (deg).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub steer_deg: f64,
+    /// Grip preload f_b set directly (N).
+    #[arg(long, default_value_t = 0.5, conflicts_with = "gripper_command", allow_negative_numbers = true)]
+    pub grip_n: f64,
+    /// Grip by the 2F-85 position command instead (0 open .. 255 closed; the disk is touched near 199).
+    #[arg(long)]
+    pub gripper_command: Option<u8>,
+    /// Tilt of the object plane from level (deg), commanded through the arm.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub inclination_deg: f64,
+    /// Object: disk, utility_knife, ruler, id_card, paper_sheet, paperboard, cardboard.
+    #[arg(long, default_value = "disk")]
+    pub object: String,
+    /// Simulated duration (s).
+    #[arg(long, default_value_t = 2.0)]
+    pub duration_s: f64,
+    /// Scene: the full rig, or the finger alone (faster).
+    #[arg(long, value_enum, default_value_t = SceneKind::Full)]
+    pub scene: SceneKind,
+    /// Initial COM position in frame O (mm).
+    #[arg(long, num_args = 2, value_names = ["X", "Y"], default_values_t = [0.0, 0.0], allow_negative_numbers = true)]
+    pub start_mm: Vec<f64>,
+    /// Read the models from this directory instead of the embedded copy.
+    #[arg(long)]
+    pub models: Option<PathBuf>,
+    /// Trajectory sampling rate (Hz).
+    #[arg(long, default_value_t = 1000.0)]
+    pub sample_hz: f64,
+    /// Write the summary and trajectory here.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+pub fn run(args: SimArgs) -> anyhow::Result<()> {
+    let object: ObjectKind = args.object.parse()?;
+    if !(args.freq_hz.is_finite() && args.freq_hz >= 0.0) {
+        anyhow::bail!("--freq-hz must be >= 0 (got {}); reverse the drift with --spin cw", args.freq_hz);
+    }
+    if !(args.sample_hz > 0.0) {
+        anyhow::bail!("--sample-hz must be > 0");
+    }
+    let grip = match args.gripper_command {
+        Some(command) => Grip::GripperCommand { command },
+        None => Grip::Force { newtons: args.grip_n },
+    };
+    let config = TwinConfig {
+        scene: args.scene,
+        object,
+        inclination_deg: args.inclination_deg,
+        grip,
+        object_start_m: [args.start_mm[0] * 1e-3, args.start_mm[1] * 1e-3],
+        models: args.models.clone().map(ModelSource::Dir).unwrap_or_default(),
+        ..TwinConfig::default()
+    };
+    let run = DriftRun {
+        freq_hz: args.freq_hz,
+        spin: args.spin,
+        steer_rad: args.steer_deg.to_radians(),
+        duration_s: args.duration_s,
+        sample_hz: args.sample_hz,
+    };
+    let bar = super::progress_bar(1000, "simulating");
+    let summary = run_drift(config, run, |fraction| bar.set_position((fraction * 1000.0) as u64)).context("twin run failed")?;
+    bar.finish_and_clear();
+    println!("object            {} ({} scene)", summary.object, summary.scene);
+    println!("ERM               {:.0} Hz {:?}, θ = {:.1}°", summary.freq_hz, summary.spin, summary.steer_deg);
+    println!("grip f_b          {:.3} N (at rest)", summary.grip_n);
+    println!("inclination       {:.2}° (measured)", summary.inclination_deg);
+    println!(
+        "mean velocity     [{:.3}, {:.3}] mm/s in frame O (fit over {:.2}-{:.2} s)",
+        summary.mean_velocity_mm_s[0], summary.mean_velocity_mm_s[1], summary.fit_window_s[0], summary.fit_window_s[1]
+    );
+    println!("speed             {:.3} mm/s towards {:.1}°", summary.speed_mm_s, summary.drift_direction_deg);
+    println!("rotation          {:.3}°", summary.rotation_deg);
+    println!(
+        "time              {:.2} s simulated in {:.2} s wall ({:.2}x real time)",
+        summary.sim_time_s,
+        summary.wall_time_s,
+        summary.sim_time_s / summary.wall_time_s
+    );
+    if let Some(path) = &args.json {
+        super::write_json_atomically(path, &summary)?;
+        println!("wrote             {}", path.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,3 @@
+//! VFM Twin: the MuJoCo digital twin and the rig software of the Vibratory Finger Manipulator.
+
+pub mod twin;

@@ -1,0 +1,35 @@
+//! The MuJoCo twin: the scene, the ERM and steering actuators, the arm's pose, and stepping.
+
+pub mod arm;
+pub mod drift;
+pub mod names;
+pub mod objects;
+pub mod scene;
+pub mod sim;
+
+use std::path::PathBuf;
+
+pub use objects::ObjectKind;
+pub use scene::{ModelSource, SceneKind};
+pub use sim::{Grip, Spin, Twin, TwinConfig};
+
+/// What can go wrong building or stepping the twin.
+#[derive(Debug, thiserror::Error)]
+pub enum TwinError {
+    #[error("unknown object `{name}` (known: {known})")]
+    UnknownObject { name: String, known: String },
+    #[error("cannot read model file {path}: {reason}")]
+    ModelFile { path: PathBuf, reason: String },
+    #[error("MuJoCo cannot compile {scene}: {reason}")]
+    ModelCompile { scene: String, reason: String },
+    #[error("model is missing the {kind} `{name}` the twin drives")]
+    MissingName { kind: &'static str, name: String },
+    #[error("twin parameters: {reason}")]
+    Params { reason: String },
+    #[error("gen3.urdf: {reason}")]
+    Urdf { reason: String },
+    #[error("invalid setting: {0}")]
+    InvalidSetting(String),
+    #[error("simulation diverged at t = {time_s:.4} s: {reason}")]
+    Diverged { time_s: f64, reason: String },
+}

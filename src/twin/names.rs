@@ -1,0 +1,32 @@
+//! MJCF names the code drives or reads. A test checks that every one exists in the scenes.
+
+/// Gen3 joints (and their position actuators, which carry the same names).
+pub const ARM_JOINTS: [&str; 7] = ["joint_1", "joint_2", "joint_3", "joint_4", "joint_5", "joint_6", "joint_7"];
+/// 2F-85 joints: driver, follower and spring link of each finger.
+pub const GRIPPER_JOINTS: [&str; 6] =
+    ["right_driver", "right_follower", "right_spring_link", "left_driver", "left_follower", "left_spring_link"];
+pub const GRIPPER_ACTUATOR: &str = "gripper";
+/// The passive fixture's opening slide in the finger-only scene.
+pub const PASSIVE_OPENING: &str = "passive_opening";
+
+pub const STEER_MOTOR_JOINT: &str = "vfm_steer_motor";
+pub const STEER_SHAFT_JOINT: &str = "vfm_steer";
+pub const STEER_ACTUATOR: &str = "vfm_steer_motor";
+pub const ERM_JOINT: &str = "vfm_erm";
+pub const ERM_ACTUATOR: &str = "vfm_erm";
+pub const SLEEVE_ACTUATOR: &str = "vfm_sleeve_preload";
+pub const PAD_JOINTS: [&str; 3] = ["vfm_pad_xi", "vfm_pad_eta", "vfm_pad_zeta"];
+
+pub const OBJECT_JOINTS: [&str; 4] = ["object_x", "object_y", "object_z", "object_yaw"];
+pub const OBJECT_BODY: &str = "object";
+
+/// Frame O (thesis §4.1.2): on the shaft axis at the pad's contact plane, z = pad normal.
+pub const FRAME_O_SITE: &str = "vfm_O";
+pub const OBJECT_MARKER_SITE: &str = "object_marker";
+pub const PAD_GEOM: &str = "vfm_pad_contact";
+pub const BALL_GEOM: &str = "passive_ball";
+pub const OBJECT_COLLISION_GEOM: &str = "object_collision";
+pub const OVERHEAD_CAMERA: &str = "overhead";
+
+/// Bevel gear between the steering motor and the shaft: shaft = motor / ratio.
+pub const BEVEL_GEAR_RATIO: f64 = 2.0;

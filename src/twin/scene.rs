@@ -1,0 +1,116 @@
+//! Loading the MJCF scenes: the embedded model files (or a user's copy of `models/`) go into MuJoCo's
+//! virtual file system together with the generated `object.xml` and `object_contacts.xml` for the chosen
+//! object, so one set of files serves every object without copies.
+
+use std::path::{Path, PathBuf};
+use mujoco_rs::prelude::*;
+use mujoco_rs::wrappers::mj_auxiliary::MjVfs;
+
+use super::objects::{ObjectKind, ObjectParams};
+use super::TwinError;
+
+/// The model files the scenes are built from, relative to `models/`.
+const MODEL_FILES: &[(&str, &str)] = &[
+    ("scene.xml", include_str!("../../models/scene.xml")),
+    ("finger_scene.xml", include_str!("../../models/finger_scene.xml")),
+    ("defaults.xml", include_str!("../../models/defaults.xml")),
+    ("materials.xml", include_str!("../../models/materials.xml")),
+    ("kinova_gen3/gen3.xml", include_str!("../../models/kinova_gen3/gen3.xml")),
+    ("kinova_gen3/gen3_actuators.xml", include_str!("../../models/kinova_gen3/gen3_actuators.xml")),
+    ("robotiq_2f85/2f85.xml", include_str!("../../models/robotiq_2f85/2f85.xml")),
+    ("robotiq_2f85/2f85_actuators.xml", include_str!("../../models/robotiq_2f85/2f85_actuators.xml")),
+    ("vfm/vfm_finger.xml", include_str!("../../models/vfm/vfm_finger.xml")),
+    ("vfm/passive_finger.xml", include_str!("../../models/vfm/passive_finger.xml")),
+    ("vfm/vfm_actuators.xml", include_str!("../../models/vfm/vfm_actuators.xml")),
+    ("vfm/params.json", include_str!("../../models/vfm/params.json")),
+    ("objects/disk.xml", include_str!("../../models/objects/disk.xml")),
+    ("objects/utility_knife.xml", include_str!("../../models/objects/utility_knife.xml")),
+    ("objects/ruler.xml", include_str!("../../models/objects/ruler.xml")),
+    ("objects/id_card.xml", include_str!("../../models/objects/id_card.xml")),
+    ("objects/paper_sheet.xml", include_str!("../../models/objects/paper_sheet.xml")),
+    ("objects/paperboard.xml", include_str!("../../models/objects/paperboard.xml")),
+    ("objects/cardboard.xml", include_str!("../../models/objects/cardboard.xml")),
+];
+
+/// The Gen3 description, shipped as URDF too: the one source of truth for the arm's chain.
+pub const GEN3_URDF: &str = include_str!("../../models/kinova_gen3/gen3.urdf");
+
+/// Which scene to build.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum SceneKind {
+    /// Gen3 arm + 2F-85 gripper + VFM + passive finger + object + overhead camera.
+    Full,
+    /// The VFM and the passive finger on fixed fixtures + object (no arm, no gripper).
+    Finger,
+}
+
+impl SceneKind {
+    fn root_file(self) -> &'static str {
+        match self {
+            SceneKind::Full => "scene.xml",
+            SceneKind::Finger => "finger_scene.xml",
+        }
+    }
+}
+
+/// Where the model files come from.
+#[derive(Debug, Clone, Default)]
+pub enum ModelSource {
+    /// The files compiled into the binary (the default scene needs nothing on disk).
+    #[default]
+    Embedded,
+    /// A directory laid out like the repository's `models/`.
+    Dir(PathBuf),
+}
+
+impl ModelSource {
+    /// Reads one model file by its path relative to `models/`.
+    pub fn read(&self, relative: &str) -> Result<String, TwinError> {
+        match self {
+            ModelSource::Embedded => MODEL_FILES
+                .iter()
+                .find(|(name, _)| *name == relative)
+                .map(|(_, text)| text.to_string())
+                .ok_or_else(|| TwinError::ModelFile { path: PathBuf::from(relative), reason: "not an embedded model file".into() }),
+            ModelSource::Dir(dir) => {
+                let path = dir.join(relative);
+                std::fs::read_to_string(&path).map_err(|e| TwinError::ModelFile { path, reason: e.to_string() })
+            }
+        }
+    }
+}
+
+/// A compiled scene and what it was built from.
+pub struct LoadedScene {
+    pub model: Box<MjModel>,
+    pub kind: SceneKind,
+    pub object: ObjectParams,
+}
+
+/// Compiles a scene for one object.
+pub fn load_scene(source: &ModelSource, kind: SceneKind, object: ObjectKind) -> Result<LoadedScene, TwinError> {
+    let params = ObjectParams::load(source, object)?;
+    let mut vfs = MjVfs::new();
+    // Where MuJoCo reads from disk it wants real paths; in the VFS it resolves includes relative to the root file.
+    let root = Path::new("models");
+    for (relative, _) in MODEL_FILES {
+        if relative.ends_with(".json") {
+            continue;
+        }
+        let text = source.read(relative)?;
+        add_file(&mut vfs, &root.join(relative), text.as_bytes())?;
+    }
+    let object_xml = source.read(&format!("objects/{}.xml", object.file_stem()))?;
+    add_file(&mut vfs, &root.join("object.xml"), object_xml.as_bytes())?;
+    add_file(&mut vfs, &root.join("object_contacts.xml"), params.contacts_xml().as_bytes())?;
+    let root_file = root.join(kind.root_file());
+    let model = MjModel::from_xml_vfs(&root_file, &vfs)
+        .map_err(|e| TwinError::ModelCompile { scene: kind.root_file().to_string(), reason: format!("{e:?}") })?;
+    Ok(LoadedScene { model: Box::new(model), kind, object: params })
+}
+
+fn add_file(vfs: &mut MjVfs, path: &Path, bytes: &[u8]) -> Result<(), TwinError> {
+    vfs.add_from_buffer(path, bytes)
+        .map_err(|e| TwinError::ModelFile { path: path.to_path_buf(), reason: format!("{e:?}") })
+}

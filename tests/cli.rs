@@ -1,0 +1,45 @@
+//! The `vfm` binary as a user runs it: summaries, JSON fields, clear errors and exit codes.
+
+use std::process::Command;
+
+fn vfm() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_vfm"))
+}
+
+#[test]
+fn sim_writes_the_json_summary_users_script_against() {
+    let path = std::env::temp_dir().join(format!("vfm-sim-{}.json", std::process::id()));
+    let out = vfm()
+        .args(["sim", "--freq-hz", "200", "--spin", "ccw", "--steer-deg", "30", "--grip-n", "0.5", "--inclination-deg", "0"])
+        .args(["--object", "disk", "--duration-s", "0.3", "--json"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    for field in ["mean_velocity_mm_s", "speed_mm_s", "drift_direction_deg", "rotation_deg", "grip_n", "inclination_deg",
+        "sim_time_s", "wall_time_s", "trajectory"] {
+        assert!(json.get(field).is_some(), "missing `{field}` in {json}");
+    }
+    let direction = json["drift_direction_deg"].as_f64().unwrap();
+    assert!((direction - 30.0).abs() < 10.0, "drift towards {direction}° for θ = 30°");
+    assert!(json["trajectory"].as_array().unwrap().len() > 100);
+    std::fs::remove_file(path).ok();
+}
+
+#[test]
+fn bad_input_fails_with_a_clear_message_and_no_output_file() {
+    let path = std::env::temp_dir().join(format!("vfm-bad-{}.json", std::process::id()));
+    let cases: [(&[&str], &str); 3] = [
+        (&["sim", "--object", "spoon"], "unknown object `spoon`"),
+        (&["sim", "--freq-hz", "-5"], "--freq-hz must be >= 0"),
+        (&["sim", "--models", "/nonexistent/models"], "cannot read model file"),
+    ];
+    for (args, message) in cases {
+        let out = vfm().args(args).arg("--json").arg(&path).output().unwrap();
+        assert!(!out.status.success(), "{args:?} succeeded");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+        assert!(!path.exists(), "{args:?} left an output file");
+    }
+}

@@ -1,0 +1,208 @@
+//! The MJCF models: the arm matches its URDF, every name the code drives exists, every scene steps
+//! under random control without a warning, and bad model input fails clearly.
+
+use mujoco_rs::prelude::*;
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use rand::{Rng, SeedableRng};
+
+use vfm::twin::arm::ArmChain;
+use vfm::twin::names::*;
+use vfm::twin::scene::{load_scene, ModelSource, SceneKind};
+use vfm::twin::{ObjectKind, TwinError};
+
+fn id(model: &MjModel, kind: MjtObjBase, name: &str) -> usize {
+    model.name_to_id(kind, name).unwrap_or_else(|| panic!("model has no {kind:?} `{name}`"))
+}
+
+#[test]
+fn mjcf_arm_chain_matches_the_urdf() {
+    let chain = ArmChain::gen3();
+    let scene = load_scene(&ModelSource::Embedded, SceneKind::Full, ObjectKind::Disk).unwrap();
+    let model = &scene.model;
+    let bodies = ["shoulder_link", "half_arm_1_link", "half_arm_2_link", "forearm_link", "spherical_wrist_1_link",
+        "spherical_wrist_2_link", "bracelet_link"];
+    for (joint, body) in chain.joints.iter().zip(bodies) {
+        let b = id(model, MjtObjBase::mjOBJ_BODY, body);
+        let pos = Vector3::from(model.body_pos()[b]);
+        assert!((pos - joint.origin.translation.vector).norm() < 1e-6, "{body} offset {pos:?} vs URDF {:?}", joint.origin.translation);
+        let q = model.body_quat()[b];
+        let mj = UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]));
+        assert!(mj.angle_to(&joint.origin.rotation) < 1e-4, "{body} orientation differs from URDF {}", joint.name);
+        let j = id(model, MjtObjBase::mjOBJ_JOINT, &joint.name);
+        let axis = Vector3::from(model.jnt_axis()[j]);
+        assert!((axis - joint.axis).norm() < 1e-9, "{} axis", joint.name);
+        match joint.limit_rad {
+            Some((lo, hi)) => {
+                assert!(model.jnt_limited()[j], "{} must be limited", joint.name);
+                let r = model.jnt_range()[j];
+                assert!((r[0] - lo).abs() < 1e-4 && (r[1] - hi).abs() < 1e-4, "{} range {r:?} vs URDF ({lo}, {hi})", joint.name);
+            }
+            None => assert!(!model.jnt_limited()[j], "{} is continuous in the URDF", joint.name),
+        }
+        assert!((model.body_mass()[b] - joint.child_mass_kg).abs() < 1e-9, "{body} mass");
+    }
+    let flange = id(model, MjtObjBase::mjOBJ_BODY, "end_effector_link");
+    let pos = Vector3::from(model.body_pos()[flange]);
+    assert!((pos - chain.flange.translation.vector).norm() < 1e-6, "flange offset");
+}
+
+#[test]
+fn urdf_forward_kinematics_agrees_with_mujoco() {
+    let chain = ArmChain::gen3();
+    let scene = load_scene(&ModelSource::Embedded, SceneKind::Full, ObjectKind::Disk).unwrap();
+    let mut data = MjData::new(scene.model);
+    let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+    for _ in 0..5 {
+        let q: [f64; 7] = std::array::from_fn(|_| rng.gen_range(-1.2..1.2));
+        for (i, name) in ARM_JOINTS.iter().enumerate() {
+            let adr = data.model().jnt_qposadr()[id(data.model(), MjtObjBase::mjOBJ_JOINT, name)] as usize;
+            data.qpos_mut()[adr] = q[i];
+        }
+        data.forward();
+        let site = id(data.model(), MjtObjBase::mjOBJ_SITE, "flange");
+        let base = id(data.model(), MjtObjBase::mjOBJ_BODY, "base_link");
+        let mj = Vector3::from(data.site_xpos()[site]) - Vector3::from(data.xpos()[base]);
+        let urdf = chain.flange_pose(&q).translation.vector;
+        assert!((mj - urdf).norm() < 1e-6, "flange at {mj:?} (MuJoCo) vs {urdf:?} (URDF)");
+    }
+}
+
+#[test]
+fn level_pose_points_the_gripper_horizontally_with_the_vfm_below() {
+    let chain = ArmChain::gen3();
+    let pose = chain.flange_pose(&vfm::twin::arm::LEVEL_POSE_RAD);
+    let r = pose.rotation.to_rotation_matrix();
+    let approach = r.matrix().column(2);
+    let closing = r.matrix().column(0);
+    assert!(approach.z.abs() < 1e-6 && approach.x > 0.999, "approach axis {approach:?}");
+    assert!(closing.z < -0.999, "the VFM finger (+x of the gripper) points down: {closing:?}");
+}
+
+#[test]
+fn every_name_the_code_drives_exists_in_the_scenes() {
+    for scene in [SceneKind::Full, SceneKind::Finger] {
+        let model = load_scene(&ModelSource::Embedded, scene, ObjectKind::Disk).unwrap().model;
+        let mut joints = vec![STEER_MOTOR_JOINT, STEER_SHAFT_JOINT, ERM_JOINT];
+        joints.extend(PAD_JOINTS);
+        joints.extend(OBJECT_JOINTS);
+        let mut actuators = vec![STEER_ACTUATOR, ERM_ACTUATOR, SLEEVE_ACTUATOR];
+        if scene == SceneKind::Full {
+            joints.extend(ARM_JOINTS);
+            joints.extend(GRIPPER_JOINTS);
+            actuators.extend(ARM_JOINTS);
+            actuators.push(GRIPPER_ACTUATOR);
+            id(&model, MjtObjBase::mjOBJ_CAMERA, OVERHEAD_CAMERA);
+        } else {
+            joints.push(PASSIVE_OPENING);
+            actuators.push(PASSIVE_OPENING);
+        }
+        for j in joints {
+            id(&model, MjtObjBase::mjOBJ_JOINT, j);
+        }
+        for a in actuators {
+            id(&model, MjtObjBase::mjOBJ_ACTUATOR, a);
+        }
+        for s in [FRAME_O_SITE, OBJECT_MARKER_SITE] {
+            id(&model, MjtObjBase::mjOBJ_SITE, s);
+        }
+        for g in [PAD_GEOM, BALL_GEOM, OBJECT_COLLISION_GEOM] {
+            id(&model, MjtObjBase::mjOBJ_GEOM, g);
+        }
+        id(&model, MjtObjBase::mjOBJ_BODY, OBJECT_BODY);
+    }
+}
+
+#[test]
+fn objects_carry_the_thesis_mass_and_thickness() {
+    for object in ObjectKind::ALL {
+        let model = load_scene(&ModelSource::Embedded, SceneKind::Finger, object).unwrap().model;
+        let body = id(&model, MjtObjBase::mjOBJ_BODY, OBJECT_BODY);
+        let (thickness_mm, mass_g) = object.thesis_thickness_mm_and_mass_g();
+        assert!((model.body_mass()[body] * 1e3 - mass_g).abs() < 1e-6, "{object} mass");
+        let geom = id(&model, MjtObjBase::mjOBJ_GEOM, OBJECT_COLLISION_GEOM);
+        let half = model.geom_size()[geom][2];
+        assert!((2.0 * half * 1e3 - thickness_mm).abs() < 1e-6, "{object} thickness");
+    }
+}
+
+/// Every scene and object steps 1 s under random actuator commands with no MuJoCo warning and no NaN.
+#[test]
+fn every_scene_steps_one_second_under_random_control_without_warnings() {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(42);
+    for scene in [SceneKind::Finger, SceneKind::Full] {
+        let objects: &[ObjectKind] = if scene == SceneKind::Full { &[ObjectKind::Disk, ObjectKind::Ruler] } else { &ObjectKind::ALL };
+        for &object in objects {
+            let config = vfm::twin::TwinConfig { scene, object, ..Default::default() };
+            let mut twin = vfm::twin::Twin::new(config).unwrap_or_else(|e| panic!("{scene:?}/{object}: {e}"));
+            let home: Vec<f64> = twin.data().ctrl().to_vec();
+            let ranges: Vec<[f64; 2]> = twin.model().actuator_ctrlrange().to_vec();
+            let limited: Vec<bool> = twin.model().actuator_ctrllimited().to_vec();
+            for _ in 0..20 {
+                // new random commands every 50 ms: within ctrlrange where one is set, near home otherwise
+                for (i, ctrl) in twin.data_mut().ctrl_mut().iter_mut().enumerate() {
+                    *ctrl = if limited[i] { rng.gen_range(ranges[i][0]..=ranges[i][1]) } else { home[i] + rng.gen_range(-0.2..0.2) };
+                }
+                let steps = twin.steps_for(0.05);
+                twin.step_n(steps).unwrap_or_else(|e| panic!("{scene:?}/{object}: {e}"));
+            }
+        }
+    }
+}
+
+#[test]
+fn malformed_mjcf_is_reported_with_the_file_that_failed() {
+    let dir = tempdir();
+    copy_models(&dir);
+    std::fs::write(dir.join("vfm/vfm_finger.xml"), "<mujoco><body name=\"vfm_mount\"><geom type=\"sphere\"").unwrap();
+    match load_scene(&ModelSource::Dir(dir.clone()), SceneKind::Finger, ObjectKind::Disk) {
+        Err(TwinError::ModelCompile { scene, reason }) => {
+            assert_eq!(scene, "finger_scene.xml");
+            assert!(!reason.is_empty());
+        }
+        Err(other) => panic!("expected a compile error, got {other}"),
+        Ok(_) => panic!("a truncated MJCF file compiled"),
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn params_file_of_another_version_is_refused() {
+    let dir = tempdir();
+    copy_models(&dir);
+    let text = std::fs::read_to_string(dir.join("vfm/params.json")).unwrap().replace("\"version\": 1", "\"version\": 99");
+    std::fs::write(dir.join("vfm/params.json"), text).unwrap();
+    let error = load_scene(&ModelSource::Dir(dir.clone()), SceneKind::Finger, ObjectKind::Disk).err().expect("refused");
+    assert!(error.to_string().contains("version 99"), "{error}");
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn unknown_object_names_the_known_ones() {
+    let error = "spoon".parse::<ObjectKind>().unwrap_err().to_string();
+    assert!(error.contains("spoon") && error.contains("utility_knife"), "{error}");
+    assert_eq!("utility knife".parse::<ObjectKind>().unwrap(), ObjectKind::UtilityKnife);
+}
+
+fn tempdir() -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("vfm-test-{}-{}", std::process::id(), rand::random::<u64>()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn copy_models(dir: &std::path::Path) {
+    let source = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
+    copy_tree(&source, dir);
+}
+
+fn copy_tree(from: &std::path::Path, to: &std::path::Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_tree(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), target).unwrap();
+        }
+    }
+}

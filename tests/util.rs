@@ -1,0 +1,19 @@
+//! Shared helpers for the integration tests.
+
+use vfm::twin::drift::{run_drift, DriftRun, DriftSummary};
+use vfm::twin::{Grip, SceneKind, Spin, TwinConfig};
+
+/// A full-scene disk run at `grip_n`, `inclination_deg`, the ERM at `freq_hz`.
+pub fn full_scene(grip_n: f64, inclination_deg: f64) -> TwinConfig {
+    TwinConfig { scene: SceneKind::Full, grip: Grip::Force { newtons: grip_n }, inclination_deg, ..TwinConfig::default() }
+}
+
+pub fn drift(config: TwinConfig, freq_hz: f64, spin: Spin, steer_deg: f64, duration_s: f64) -> DriftSummary {
+    let run = DriftRun { freq_hz, spin, steer_rad: steer_deg.to_radians(), duration_s, sample_hz: 1000.0 };
+    run_drift(config, run, |_| {}).expect("twin run")
+}
+
+/// Smallest signed difference between two angles (deg).
+pub fn angle_diff_deg(a: f64, b: f64) -> f64 {
+    (a - b + 540.0).rem_euclid(360.0) - 180.0
+}
