@@ -25,3 +25,5 @@ pub use vfm_proto::{
     Faults, FirmwareVersion, HomingState, NakReason, Reply, Request, Spin, Telemetry,
     PROTOCOL_VERSION,
 };
+/// The crates this driver speaks, re-exported so users need only one dependency.
+pub use {vfm_logic, vfm_proto};

@@ -394,13 +394,13 @@ mod tests {
     #[test]
     fn lost_device_errors_are_disconnects_and_others_are_not() {
         for lost in [
-            io::Error::from_raw_os_error(5),  // EIO: pty master closed, USB gone mid-read
-            io::Error::from_raw_os_error(6),  // ENXIO
+            io::Error::from_raw_os_error(5), // EIO: pty master closed, USB gone mid-read
+            io::Error::from_raw_os_error(6), // ENXIO
             io::Error::from_raw_os_error(32), // EPIPE
             io::Error::new(io::ErrorKind::BrokenPipe, "Broken pipe"),
             // serialport keeps only the text of errno for most errors:
-            io::Error::new(io::ErrorKind::Other, "I/O error"),
-            io::Error::new(io::ErrorKind::Other, "No such device or address"),
+            io::Error::other("I/O error"),
+            io::Error::other("No such device or address"),
         ] {
             assert!(is_disconnect(&lost), "{lost}");
         }

@@ -10,7 +10,9 @@ use std::thread::{self, JoinHandle};
 use std::time::{Duration, Instant};
 
 use serialport::{SerialPort, TTYPort};
-use vfm_logic::{ActuatorOutputs, Finger, FingerConfig, FingerServer, PlantConfig, SimPlant};
+/// The parameter and output types of a virtual finger, re-exported for convenience.
+pub use vfm_logic::{ActuatorOutputs, FingerConfig, PlantConfig};
+use vfm_logic::{Finger, FingerServer, SimPlant};
 use vfm_proto::MAX_ENCODED_FRAME_LEN;
 
 use crate::error::LinkError;

@@ -258,5 +258,8 @@ fn only_home_is_not_idempotent() {
 #[test]
 fn wire_example_in_the_readme_is_what_we_send() {
     // firmware/README.md documents this exact frame; the header and CRC must never drift.
-    assert_eq!(encode(1, &Request::Ping), [0x00, 0x03, 0x01, 0x01, 0x01, 0x03, 0x44, 0xC5, 0x00]);
+    assert_eq!(
+        encode(1, &Request::Ping),
+        [0x00, 0x03, 0x01, 0x01, 0x01, 0x03, 0x44, 0xC5, 0x00]
+    );
 }
