@@ -1,3 +1,5 @@
 //! VFM Twin: the MuJoCo digital twin and the rig software of the Vibratory Finger Manipulator.
 
+pub mod control;
+pub mod rig;
 pub mod twin;

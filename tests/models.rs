@@ -82,7 +82,7 @@ fn level_pose_points_the_gripper_horizontally_with_the_vfm_below() {
 fn every_name_the_code_drives_exists_in_the_scenes() {
     for scene in [SceneKind::Full, SceneKind::Finger] {
         let model = load_scene(&ModelSource::Embedded, scene, ObjectKind::Disk).unwrap().model;
-        let mut joints = vec![STEER_MOTOR_JOINT, STEER_SHAFT_JOINT, ERM_JOINT];
+        let mut joints = vec![STEER_MOTOR_JOINT, STEER_SHAFT_JOINT, SLEEVE_TWIST_JOINT, ERM_JOINT];
         joints.extend(PAD_JOINTS);
         joints.extend(OBJECT_JOINTS);
         let mut actuators = vec![STEER_ACTUATOR, ERM_ACTUATOR, SLEEVE_ACTUATOR];

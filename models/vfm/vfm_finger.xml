@@ -25,8 +25,14 @@
         <joint name="vfm_pad_xi" type="slide" axis="1 0 0" class="vfm_plate"/>
         <joint name="vfm_pad_eta" type="slide" axis="0 1 0" class="vfm_sleeve_shear"/>
         <joint name="vfm_pad_zeta" type="slide" axis="0 0 1" class="vfm_sleeve_normal"/>
-        <!-- TPU sleeve tip: a 3 mm sphere, the only VFM geom that touches the object -->
-        <geom name="vfm_pad_contact" class="vfm_contact" type="sphere" size="0.003" pos="0 0 0" material="vfm_sleeve"/>
+        <!-- TPU sleeve tip: a 3 mm sphere, the only VFM geom that touches the object. The sleeve is
+             mounted on the base and the shaft turns inside it (thesis §4.1.1), so the tip does not turn
+             with θ: its twist joint is held at -θ by an equality (vfm_actuators.xml). -->
+        <body name="vfm_sleeve_tip">
+          <inertial pos="0 0 0" mass="0.0002" diaginertia="2e-10 2e-10 2e-10"/>
+          <joint name="vfm_sleeve_twist" type="hinge" axis="0 0 1"/>
+          <geom name="vfm_pad_contact" class="vfm_contact" type="sphere" size="0.003" pos="0 0 0" material="vfm_sleeve"/>
+        </body>
         <body name="vfm_erm_rotor" pos="0 0 -0.001">
           <inertial pos="0.00075 0 0" mass="0.0003" diaginertia="1e-11 1e-11 1e-11"/>
           <joint name="vfm_erm" type="hinge" axis="0 1 0" armature="5e-10" damping="1e-10"/>

@@ -1,6 +1,8 @@
 //! The `vfm` command line: one subcommand per user task; parsing here, work in the library.
 
 mod bench;
+mod control;
+mod rig_args;
 mod sim;
 
 use std::io::Write;
@@ -23,12 +25,18 @@ pub enum Command {
     Sim(sim::SimArgs),
     /// Measure stepping speed: our loop against raw mj_step, finger-only and full scene.
     Bench(bench::BenchArgs),
+    /// Drive the object to a goal with control law (4.20), directly or via the origin.
+    Goto(control::GotoArgs),
+    /// Track a path by follow-the-carrot.
+    Track(control::TrackArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Sim(args) => sim::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Goto(args) => control::goto(args),
+        Command::Track(args) => control::track(args),
     }
 }
 

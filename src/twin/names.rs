@@ -12,6 +12,8 @@ pub const PASSIVE_OPENING: &str = "passive_opening";
 pub const STEER_MOTOR_JOINT: &str = "vfm_steer_motor";
 pub const STEER_SHAFT_JOINT: &str = "vfm_steer";
 pub const STEER_ACTUATOR: &str = "vfm_steer_motor";
+/// The sleeve tip's twist joint, held at -θ: the sleeve sits on the base, the shaft turns inside it.
+pub const SLEEVE_TWIST_JOINT: &str = "vfm_sleeve_twist";
 pub const ERM_JOINT: &str = "vfm_erm";
 pub const ERM_ACTUATOR: &str = "vfm_erm";
 pub const SLEEVE_ACTUATOR: &str = "vfm_sleeve_preload";

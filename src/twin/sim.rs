@@ -93,6 +93,7 @@ struct Handles {
     passive_ctrl: Option<usize>,
     steer_motor_qpos: usize,
     steer_shaft_qpos: usize,
+    sleeve_twist_qpos: usize,
     steer_ctrl: usize,
     erm_dof: usize,
     erm_ctrl: usize,
@@ -157,6 +158,7 @@ impl Handles {
             passive_ctrl,
             steer_motor_qpos: joint_qpos(model, STEER_MOTOR_JOINT)?,
             steer_shaft_qpos: joint_qpos(model, STEER_SHAFT_JOINT)?,
+            sleeve_twist_qpos: joint_qpos(model, SLEEVE_TWIST_JOINT)?,
             steer_ctrl: actuator(model, STEER_ACTUATOR)?,
             erm_dof: joint_dof(model, ERM_JOINT)?,
             erm_ctrl: actuator(model, ERM_ACTUATOR)?,
@@ -234,6 +236,7 @@ impl Twin {
     pub fn set_steer_instantly(&mut self, theta_rad: f64) {
         let h = &self.handles;
         self.data.qpos_mut()[h.steer_shaft_qpos] = theta_rad;
+        self.data.qpos_mut()[h.sleeve_twist_qpos] = -theta_rad;
         self.data.qpos_mut()[h.steer_motor_qpos] = theta_rad * BEVEL_GEAR_RATIO;
         self.data.ctrl_mut()[h.steer_ctrl] = theta_rad * BEVEL_GEAR_RATIO;
     }

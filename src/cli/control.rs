@@ -1,0 +1,143 @@
+//! `vfm goto` and `vfm track`: the thesis' controllers on the chosen rig.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use serde::Serialize;
+
+use vfm::control::{CarrotController, GoalController, Path, GOAL_TOLERANCE_M};
+use vfm::rig::{run_controller, RunReport};
+
+use super::rig_args::{interrupt_flag, AnyRig, RigArgs};
+
+#[derive(Debug, Args)]
+pub struct GotoArgs {
+    /// Goal in frame O (mm).
+    #[arg(long, allow_negative_numbers = true)]
+    pub x_mm: f64,
+    #[arg(long, allow_negative_numbers = true)]
+    pub y_mm: f64,
+    /// Go through the origin first (the force stays through the COM: less rotation).
+    #[arg(long)]
+    pub via_origin: bool,
+    #[command(flatten)]
+    pub rig: RigArgs,
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct TrackArgs {
+    /// `rect` (15 x 15 mm), `circle` (9 mm radius) or a CSV file of x_mm,y_mm rows.
+    #[arg(long)]
+    pub path: String,
+    #[command(flatten)]
+    pub rig: RigArgs,
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+#[derive(Debug, Serialize)]
+struct GotoOutput<'a> {
+    goal_mm: [f64; 2],
+    via_origin: bool,
+    reached: bool,
+    final_error_mm: f64,
+    final_true_error_mm: Option<f64>,
+    path_length_mm: f64,
+    orientation_change_deg: f64,
+    time_s: f64,
+    safety_events: Vec<String>,
+    run: &'a RunReport,
+}
+
+pub fn goto(args: GotoArgs) -> anyhow::Result<()> {
+    let goal = [args.x_mm * 1e-3, args.y_mm * 1e-3];
+    let settings = args.rig.settings(Some(interrupt_flag()))?;
+    let mut rig = AnyRig::build(&args.rig)?;
+    let mut controller =
+        if args.via_origin { GoalController::via_origin(goal, GOAL_TOLERANCE_M) } else { GoalController::direct(goal, GOAL_TOLERANCE_M) };
+    let report = run_controller(rig.as_rig(), &mut controller, goal, &settings, |_| {})?;
+    let output = GotoOutput {
+        goal_mm: [args.x_mm, args.y_mm],
+        via_origin: args.via_origin,
+        reached: report.reached,
+        final_error_mm: report.final_error_mm,
+        final_true_error_mm: report.final_true_error_mm,
+        path_length_mm: report.path_length_mm,
+        orientation_change_deg: report.orientation_change_deg,
+        time_s: report.time_s,
+        safety_events: rig.safety_events(),
+        run: &report,
+    };
+    println!("rig               {}", report.rig);
+    println!("goal              ({:.1}, {:.1}) mm{}", args.x_mm, args.y_mm, if args.via_origin { " via the origin" } else { "" });
+    println!("reached           {}", report.reached);
+    println!("final error       {:.2} mm{}", report.final_error_mm, truth_note(report.final_true_error_mm));
+    println!("path length       {:.1} mm", report.path_length_mm);
+    println!("orientation       {:.2}° change", report.orientation_change_deg);
+    println!("time              {:.2} s", report.time_s);
+    if let Some(path) = &args.json {
+        super::write_json_atomically(path, &output)?;
+    }
+    Ok(())
+}
+
+#[derive(Debug, Serialize)]
+struct TrackOutput<'a> {
+    path: String,
+    reached: bool,
+    rmse_mm: f64,
+    final_error_mm: f64,
+    path_length_mm: f64,
+    orientation_change_deg: f64,
+    time_s: f64,
+    safety_events: Vec<String>,
+    run: &'a RunReport,
+}
+
+/// RMS distance (mm) of the measured trajectory from the path.
+pub fn tracking_rmse_mm(path: &Path, report: &RunReport) -> f64 {
+    let d: Vec<f64> = report
+        .frames
+        .iter()
+        .filter_map(|f| f.measured_mm)
+        .map(|p| path.distance_to_m([p[0] * 1e-3, p[1] * 1e-3]) * 1e3)
+        .collect();
+    if d.is_empty() { f64::NAN } else { (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt() }
+}
+
+pub fn track(args: TrackArgs) -> anyhow::Result<()> {
+    let path = Path::parse(&args.path)?;
+    let settings = args.rig.settings(Some(interrupt_flag()))?;
+    let mut rig = AnyRig::build(&args.rig)?;
+    let mut controller = CarrotController::new(&path, GOAL_TOLERANCE_M);
+    let end = *path.points_m.first().filter(|_| path.closed).unwrap_or(path.points_m.last().unwrap());
+    let report = run_controller(rig.as_rig(), &mut controller, end, &settings, |_| {})?;
+    let rmse_mm = tracking_rmse_mm(&path, &report);
+    println!("rig               {}", report.rig);
+    println!("path              {} ({} points)", path.name, path.points_m.len());
+    println!("completed         {}", report.reached);
+    println!("tracking RMSE     {rmse_mm:.2} mm");
+    println!("orientation       {:.2}° change", report.orientation_change_deg);
+    println!("time              {:.2} s", report.time_s);
+    if let Some(json) = &args.json {
+        let output = TrackOutput {
+            path: path.name.clone(),
+            reached: report.reached,
+            rmse_mm,
+            final_error_mm: report.final_error_mm,
+            path_length_mm: report.path_length_mm,
+            orientation_change_deg: report.orientation_change_deg,
+            time_s: report.time_s,
+            safety_events: rig.safety_events(),
+            run: &report,
+        };
+        super::write_json_atomically(json, &output)?;
+    }
+    Ok(())
+}
+
+fn truth_note(truth: Option<f64>) -> String {
+    truth.map(|t| format!(" (ground truth {t:.2} mm)")).unwrap_or_default()
+}

@@ -1,0 +1,151 @@
+//! Flags shared by every command that drives a rig, and building the rig they describe.
+
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+use clap::{Args, ValueEnum};
+
+use vfm::rig::{PoseMode, RigError, RunSettings, SafeRig, SerialFinger, TwinRig, VirtualFingerRig};
+use vfm::twin::{Grip, ObjectKind, SceneKind, Spin, Twin, TwinConfig};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RigKind {
+    /// The MuJoCo twin.
+    Twin,
+    /// The real finger on a serial port (with the webcam for poses).
+    Hardware,
+    /// The real serial path against the firmware logic on a pty, the twin as the world.
+    VirtualFinger,
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct RigArgs {
+    /// Which rig to drive.
+    #[arg(long, value_enum, default_value_t = RigKind::Twin)]
+    pub rig: RigKind,
+    /// Pose source of the twin: `truth` = MuJoCo's ground truth at the camera's frame times.
+    #[arg(long, value_enum, default_value_t = PoseMode::Truth)]
+    pub pose: PoseMode,
+    /// Serial port of the real finger (hardware rig).
+    #[arg(long)]
+    pub port: Option<String>,
+    /// Webcam index or video file (hardware rig).
+    #[arg(long)]
+    pub camera: Option<String>,
+    /// Object in the twin.
+    #[arg(long, default_value = "disk")]
+    pub object: String,
+    /// Twin scene.
+    #[arg(long, value_enum, default_value_t = SceneKind::Full)]
+    pub scene: SceneKind,
+    /// Grip preload f_b (N).
+    #[arg(long, default_value_t = 0.5)]
+    pub grip_n: f64,
+    /// Gripper inclination (deg): set through the arm on the twin; given by the user on hardware.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub inclination_deg: f64,
+    /// ERM frequency while driving (Hz).
+    #[arg(long, default_value_t = 200.0)]
+    pub freq_hz: f64,
+    #[arg(long, value_enum, default_value_t = Spin::Ccw)]
+    pub spin: Spin,
+    /// Initial COM position in frame O (mm), twin only.
+    #[arg(long, num_args = 2, value_names = ["X", "Y"], default_values_t = [0.0, 0.0], allow_negative_numbers = true)]
+    pub start_mm: Vec<f64>,
+    /// The controlled point, in the object's frame (mm): the thesis drives a marker, not the COM.
+    #[arg(long, num_args = 2, value_names = ["X", "Y"], default_values_t = [0.0, 0.0], allow_negative_numbers = true)]
+    pub point_mm: Vec<f64>,
+    /// Camera frame rate (Hz): the control loop runs at it.
+    #[arg(long, default_value_t = 30.0)]
+    pub frame_hz: f64,
+    /// Give up after this long (s).
+    #[arg(long, default_value_t = 30.0)]
+    pub timeout_s: f64,
+}
+
+impl RigArgs {
+    pub fn twin_config(&self) -> anyhow::Result<TwinConfig> {
+        let object: ObjectKind = self.object.parse()?;
+        Ok(TwinConfig {
+            scene: self.scene,
+            object,
+            inclination_deg: self.inclination_deg,
+            grip: Grip::Force { newtons: self.grip_n },
+            object_start_m: [self.start_mm[0] * 1e-3, self.start_mm[1] * 1e-3],
+            ..TwinConfig::default()
+        })
+    }
+
+    pub fn point_local_m(&self) -> [f64; 2] {
+        [self.point_mm[0] * 1e-3, self.point_mm[1] * 1e-3]
+    }
+
+    pub fn settings(&self, interrupt: Option<Arc<AtomicBool>>) -> anyhow::Result<RunSettings> {
+        if !(self.freq_hz > 0.0) {
+            anyhow::bail!("--freq-hz must be > 0 to drive the object (got {})", self.freq_hz);
+        }
+        if !(self.frame_hz > 0.0) {
+            anyhow::bail!("--frame-hz must be > 0");
+        }
+        Ok(RunSettings { freq_hz: self.freq_hz, spin: self.spin, timeout_s: self.timeout_s, interrupt, ..RunSettings::default() })
+    }
+
+    /// The twin rig these flags describe.
+    pub fn twin_rig(&self) -> anyhow::Result<TwinRig> {
+        let twin = Twin::new(self.twin_config()?)?;
+        Ok(TwinRig::new(twin, self.pose, self.frame_hz, self.point_local_m()))
+    }
+}
+
+/// A rig behind the safety wrapper, whichever backend was chosen.
+pub enum AnyRig {
+    Twin(SafeRig<TwinRig>),
+    VirtualFinger(SafeRig<VirtualFingerRig>),
+}
+
+impl AnyRig {
+    pub fn build(args: &RigArgs) -> anyhow::Result<Self> {
+        match args.rig {
+            RigKind::Twin => Ok(AnyRig::Twin(SafeRig::new(args.twin_rig()?))),
+            RigKind::VirtualFinger => {
+                let world = args.twin_rig()?;
+                Ok(AnyRig::VirtualFinger(SafeRig::new(VirtualFingerRig::spawn(world, Default::default())?)))
+            }
+            RigKind::Hardware => {
+                let port = args.port.as_deref().ok_or_else(|| anyhow::anyhow!("--rig hardware needs --port (e.g. /dev/ttyACM0)"))?;
+                // Connect first: a missing or busy port is the error a user needs to see.
+                let _finger = SerialFinger::connect(port, Default::default())?;
+                Err(RigError::Setup(
+                    "the hardware rig's webcam pose source is not in this build yet (camera pipeline issue); \
+                     the serial finger answered and homed"
+                        .into(),
+                )
+                .into())
+            }
+        }
+    }
+
+    pub fn as_rig(&mut self) -> &mut dyn vfm::rig::Rig {
+        match self {
+            AnyRig::Twin(rig) => rig,
+            AnyRig::VirtualFinger(rig) => rig,
+        }
+    }
+
+    pub fn safety_events(&self) -> Vec<String> {
+        let events = match self {
+            AnyRig::Twin(rig) => rig.events(),
+            AnyRig::VirtualFinger(rig) => rig.events(),
+        };
+        events.iter().map(|e| format!("{:.3} s: {}", e.time_s, e.text)).collect()
+    }
+}
+
+/// Ctrl-C stops the run through the loop (which stops the ERM) instead of killing the process.
+pub fn interrupt_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let handler_flag = flag.clone();
+    // A second handler cannot be installed (tests run several commands in one process): ignore that.
+    let _ = ctrlc::set_handler(move || handler_flag.store(true, std::sync::atomic::Ordering::SeqCst));
+    flag
+}

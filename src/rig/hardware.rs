@@ -1,0 +1,241 @@
+//! The real finger over serial (`firmware/proto` through `vfm-link`), the hardware rig (wall clock,
+//! any pose source: the webcam pipeline), and the virtual-finger rig used in tests: the firmware's
+//! logic behind a pty drives the twin's actuators, so the serial path is exercised end to end.
+
+use std::time::{Duration, Instant};
+
+use vfm_link::virtual_finger::{self, VirtualFinger, VirtualFingerConfig};
+use vfm_link::{HomingState, Link, LinkConfig, LinkError};
+
+use crate::twin::sim::PlanarPose;
+use crate::twin::Spin;
+
+use super::{Clock, Finger, FingerTelemetry, PoseReading, PoseSource, Rig, RigError, TwinRig};
+
+fn proto_spin(spin: Spin) -> vfm_link::Spin {
+    match spin {
+        Spin::Ccw => vfm_link::Spin::Forward,
+        Spin::Cw => vfm_link::Spin::Reverse,
+    }
+}
+
+/// The finger behind the serial link.
+pub struct SerialFinger {
+    link: Link,
+}
+
+impl SerialFinger {
+    /// Opens the port, checks the protocol version (ping) and homes the shaft on its optical switch.
+    pub fn connect(port: &str, config: LinkConfig) -> Result<Self, RigError> {
+        let link = Link::open(port, config)?;
+        Self::start(link)
+    }
+
+    /// Pings, homes and waits for the homing to finish.
+    pub fn start(mut link: Link) -> Result<Self, RigError> {
+        link.ping()?;
+        let telemetry = link.read_telemetry()?;
+        if telemetry.homing != HomingState::Homed {
+            link.home()?;
+            link.wait_homed(Duration::from_secs(10))?;
+        }
+        Ok(Self { link })
+    }
+
+    pub fn link_mut(&mut self) -> &mut Link {
+        &mut self.link
+    }
+}
+
+impl Finger for SerialFinger {
+    fn steer(&mut self, theta_rad: f64) -> Result<(), RigError> {
+        // The firmware accepts -180..180 deg: wrap into it.
+        let deg = (theta_rad.to_degrees() + 180.0).rem_euclid(360.0) - 180.0;
+        Ok(self.link.set_steering_angle_deg(deg as f32)?)
+    }
+
+    fn set_erm(&mut self, freq_hz: f64, spin: Spin) -> Result<(), RigError> {
+        let hz = freq_hz.round().clamp(0.0, f64::from(u16::MAX)) as u16;
+        Ok(self.link.set_erm(hz, proto_spin(spin))?)
+    }
+
+    fn stop_erm(&mut self) -> Result<(), RigError> {
+        Ok(self.link.stop()?)
+    }
+
+    fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
+        let t = self.link.read_telemetry()?;
+        let sign = if t.erm_spin == vfm_link::Spin::Forward { 1.0 } else { -1.0 };
+        Ok(FingerTelemetry {
+            steer_rad: f64::from(t.steering_angle_deg).to_radians(),
+            erm_hz: sign * f64::from(t.erm_frequency_hz),
+            homed: t.homing == HomingState::Homed,
+            faulted: t.faults.any(),
+        })
+    }
+}
+
+/// The real rig: serial finger, a pose source (the webcam pipeline), wall-clock time.
+pub struct HardwareRig<P: PoseSource> {
+    finger: SerialFinger,
+    poses: P,
+    start: Instant,
+}
+
+impl<P: PoseSource> HardwareRig<P> {
+    pub fn new(finger: SerialFinger, poses: P) -> Self {
+        Self { finger, poses, start: Instant::now() }
+    }
+}
+
+impl<P: PoseSource> Finger for HardwareRig<P> {
+    fn steer(&mut self, theta_rad: f64) -> Result<(), RigError> {
+        self.finger.steer(theta_rad)
+    }
+    fn set_erm(&mut self, freq_hz: f64, spin: Spin) -> Result<(), RigError> {
+        self.finger.set_erm(freq_hz, spin)
+    }
+    fn stop_erm(&mut self) -> Result<(), RigError> {
+        self.finger.stop_erm()
+    }
+    fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
+        self.finger.telemetry()
+    }
+}
+
+impl<P: PoseSource> PoseSource for HardwareRig<P> {
+    fn latest_pose(&mut self) -> Result<PoseReading, RigError> {
+        self.poses.latest_pose()
+    }
+    fn frame_hz(&self) -> f64 {
+        self.poses.frame_hz()
+    }
+}
+
+impl<P: PoseSource> Clock for HardwareRig<P> {
+    fn now_s(&self) -> f64 {
+        self.start.elapsed().as_secs_f64()
+    }
+    fn wait_until(&mut self, t_s: f64) -> Result<(), RigError> {
+        let now = self.now_s();
+        if t_s > now {
+            std::thread::sleep(Duration::from_secs_f64(t_s - now));
+        }
+        Ok(())
+    }
+}
+
+impl<P: PoseSource> Rig for HardwareRig<P> {
+    fn name(&self) -> &'static str {
+        "hardware"
+    }
+}
+
+/// The hardware rig's serial path against the virtual finger (firmware logic on a pty), with the twin
+/// as the physical world: the finger's simulated shaft angle and ERM drive set the twin's actuators.
+pub struct VirtualFingerRig {
+    finger: SerialFinger,
+    device: Option<VirtualFinger>,
+    world: TwinRig,
+    wall_start: Instant,
+    sim_start_s: f64,
+}
+
+impl VirtualFingerRig {
+    /// Spawns the virtual finger, connects through the real link (ping, home) and pairs it with `world`.
+    pub fn spawn(world: TwinRig, link_config: LinkConfig) -> Result<Self, RigError> {
+        let mut device = virtual_finger::spawn(VirtualFingerConfig::default())?;
+        let link = device.connect(link_config)?;
+        let finger = SerialFinger::start(link)?;
+        let sim_start_s = world.now_s();
+        Ok(Self { finger, device: Some(device), world, wall_start: Instant::now(), sim_start_s })
+    }
+
+    pub fn world(&self) -> &TwinRig {
+        &self.world
+    }
+
+    /// Pulls the virtual USB cable: the finger's side goes away.
+    pub fn unplug(&mut self) {
+        if let Some(device) = self.device.take() {
+            device.shutdown();
+        }
+    }
+
+    /// The physical state follows the firmware's plant; with the finger gone (unplugged, powered off)
+    /// nothing drives the ERM.
+    fn sync_actuators(&mut self) {
+        let twin = self.world.twin_mut();
+        match &self.device {
+            Some(device) => {
+                let plant = device.plant();
+                twin.command_steer(f64::from(plant.shaft_angle_deg).to_radians());
+                let hz = f64::from(plant.erm_hz);
+                twin.set_erm(hz.abs(), if hz >= 0.0 { Spin::Ccw } else { Spin::Cw });
+            }
+            None => twin.set_erm(0.0, Spin::Ccw),
+        }
+    }
+
+    fn lost_link(&mut self, error: RigError) -> RigError {
+        if matches!(error, RigError::Link(LinkError::Disconnected { .. })) {
+            self.unplug();
+            self.sync_actuators();
+        }
+        error
+    }
+}
+
+impl Finger for VirtualFingerRig {
+    fn steer(&mut self, theta_rad: f64) -> Result<(), RigError> {
+        self.finger.steer(theta_rad).map_err(|e| self.lost_link(e))
+    }
+    fn set_erm(&mut self, freq_hz: f64, spin: Spin) -> Result<(), RigError> {
+        self.finger.set_erm(freq_hz, spin).map_err(|e| self.lost_link(e))
+    }
+    fn stop_erm(&mut self) -> Result<(), RigError> {
+        self.finger.stop_erm().map_err(|e| self.lost_link(e))
+    }
+    fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
+        self.finger.telemetry().map_err(|e| self.lost_link(e))
+    }
+}
+
+impl PoseSource for VirtualFingerRig {
+    fn latest_pose(&mut self) -> Result<PoseReading, RigError> {
+        self.world.latest_pose()
+    }
+    fn frame_hz(&self) -> f64 {
+        self.world.frame_hz()
+    }
+}
+
+impl Clock for VirtualFingerRig {
+    fn now_s(&self) -> f64 {
+        self.world.now_s()
+    }
+
+    /// Steps the world in 1 ms slices, each following the finger's plant, and keeps simulated time
+    /// from running ahead of the finger's real-time clock.
+    fn wait_until(&mut self, t_s: f64) -> Result<(), RigError> {
+        while self.world.now_s() < t_s - 1e-9 {
+            self.sync_actuators();
+            let next = (self.world.now_s() + 1e-3).min(t_s);
+            self.world.wait_until(next)?;
+            let ahead = (self.world.now_s() - self.sim_start_s) - self.wall_start.elapsed().as_secs_f64();
+            if ahead > 0.0 {
+                std::thread::sleep(Duration::from_secs_f64(ahead));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Rig for VirtualFingerRig {
+    fn name(&self) -> &'static str {
+        "hardware"
+    }
+    fn true_pose(&self) -> Option<PlanarPose> {
+        self.world.true_pose()
+    }
+}
