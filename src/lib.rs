@@ -1,5 +1,6 @@
 //! VFM Twin: the MuJoCo digital twin and the rig software of the Vibratory Finger Manipulator.
 
 pub mod control;
+pub mod experiment;
 pub mod rig;
 pub mod twin;

@@ -43,3 +43,33 @@ fn bad_input_fails_with_a_clear_message_and_no_output_file() {
         assert!(!path.exists(), "{args:?} left an output file");
     }
 }
+
+#[test]
+fn goto_reports_the_fields_users_script_against() {
+    let path = std::env::temp_dir().join(format!("vfm-goto-{}.json", std::process::id()));
+    let out = vfm().args(["goto", "--x-mm", "6", "--y-mm", "-4", "--json"]).arg(&path).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    for field in ["reached", "final_error_mm", "path_length_mm", "orientation_change_deg", "time_s"] {
+        assert!(json.get(field).is_some(), "missing `{field}`");
+    }
+    assert_eq!(json["reached"], true);
+    assert!(json["final_error_mm"].as_f64().unwrap() < 2.0);
+    std::fs::remove_file(path).ok();
+}
+
+#[test]
+fn rig_commands_fail_clearly_on_bad_input() {
+    let cases: [(&[&str], &str); 4] = [
+        (&["track", "--path", "zigzag"], "unknown path `zigzag`"),
+        (&["track", "--path", "/nonexistent/path.csv"], "cannot read path file"),
+        (&["goto", "--x-mm", "1", "--y-mm", "1", "--rig", "hardware", "--port", "/dev/ttyVFM-missing"], "not found"),
+        (&["goto", "--x-mm", "1", "--y-mm", "1", "--object", "spoon"], "unknown object"),
+    ];
+    for (args, message) in cases {
+        let out = vfm().args(args).output().unwrap();
+        assert!(!out.status.success(), "{args:?} succeeded");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+    }
+}

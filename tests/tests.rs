@@ -3,5 +3,6 @@
 mod util;
 
 mod cli;
+mod control;
 mod models;
 mod twin_physics;

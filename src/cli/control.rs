@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use vfm::control::{CarrotController, GoalController, Path, GOAL_TOLERANCE_M};
+use vfm::control::{GoalController, Path, GOAL_TOLERANCE_M};
+use vfm::experiment::paths::track_path;
 use vfm::rig::{run_controller, RunReport};
 
 use super::rig_args::{interrupt_flag, AnyRig, RigArgs};
@@ -96,25 +97,12 @@ struct TrackOutput<'a> {
     run: &'a RunReport,
 }
 
-/// RMS distance (mm) of the measured trajectory from the path.
-pub fn tracking_rmse_mm(path: &Path, report: &RunReport) -> f64 {
-    let d: Vec<f64> = report
-        .frames
-        .iter()
-        .filter_map(|f| f.measured_mm)
-        .map(|p| path.distance_to_m([p[0] * 1e-3, p[1] * 1e-3]) * 1e3)
-        .collect();
-    if d.is_empty() { f64::NAN } else { (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt() }
-}
-
 pub fn track(args: TrackArgs) -> anyhow::Result<()> {
     let path = Path::parse(&args.path)?;
     let settings = args.rig.settings(Some(interrupt_flag()))?;
     let mut rig = AnyRig::build(&args.rig)?;
-    let mut controller = CarrotController::new(&path, GOAL_TOLERANCE_M);
-    let end = *path.points_m.first().filter(|_| path.closed).unwrap_or(path.points_m.last().unwrap());
-    let report = run_controller(rig.as_rig(), &mut controller, end, &settings, |_| {})?;
-    let rmse_mm = tracking_rmse_mm(&path, &report);
+    let result = track_path(rig.as_rig(), &path, &settings)?;
+    let (report, rmse_mm) = (&result.report, result.rmse_mm);
     println!("rig               {}", report.rig);
     println!("path              {} ({} points)", path.name, path.points_m.len());
     println!("completed         {}", report.reached);
@@ -131,7 +119,7 @@ pub fn track(args: TrackArgs) -> anyhow::Result<()> {
             orientation_change_deg: report.orientation_change_deg,
             time_s: report.time_s,
             safety_events: rig.safety_events(),
-            run: &report,
+            run: report,
         };
         super::write_json_atomically(json, &output)?;
     }

@@ -2,6 +2,7 @@
 
 mod bench;
 mod control;
+mod experiment;
 mod rig_args;
 mod sim;
 
@@ -29,6 +30,9 @@ pub enum Command {
     Goto(control::GotoArgs),
     /// Track a path by follow-the-carrot.
     Track(control::TrackArgs),
+    /// The thesis' experiments.
+    #[command(subcommand)]
+    Experiment(experiment::ExperimentCommand),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
@@ -37,6 +41,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Bench(args) => bench::run(args),
         Command::Goto(args) => control::goto(args),
         Command::Track(args) => control::track(args),
+        Command::Experiment(command) => experiment::run(command),
     }
 }
 

@@ -218,7 +218,9 @@ impl Clock for VirtualFingerRig {
     /// Steps the world in 1 ms slices, each following the finger's plant, and keeps simulated time
     /// from running ahead of the finger's real-time clock.
     fn wait_until(&mut self, t_s: f64) -> Result<(), RigError> {
-        while self.world.now_s() < t_s - 1e-9 {
+        // Same half-step tolerance as the twin's own stepping, or a sub-step remainder never finishes.
+        let half_step = 0.5 * self.world.twin().timestep_s();
+        while self.world.now_s() + half_step < t_s {
             self.sync_actuators();
             let next = (self.world.now_s() + 1e-3).min(t_s);
             self.world.wait_until(next)?;

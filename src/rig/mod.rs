@@ -74,7 +74,7 @@ pub trait Rig: Finger + PoseSource + Clock {
 pub enum RigError {
     #[error(transparent)]
     Twin(#[from] crate::twin::TwinError),
-    #[error("finger link: {0}")]
+    #[error(transparent)]
     Link(#[from] vfm_link::LinkError),
     #[error("finger fault: {0}")]
     Fault(String),
