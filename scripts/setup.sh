@@ -6,7 +6,7 @@ repo=$(cd "$(dirname "$0")/.." && pwd)
 cache="${XDG_CACHE_HOME:-$HOME/.cache}/vfm"
 mkdir -p "$cache"
 
-apt_packages=(libegl1 libegl-mesa0 libgl1-mesa-dri libopencv-dev clang libclang-dev qemu-system-arm python3-pip)
+apt_packages=(libegl1 libegl-mesa0 libgl1-mesa-dri libopencv-dev clang libclang-dev qemu-system-arm python3-pip fonts-dejavu-core)
 missing=()
 for p in "${apt_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

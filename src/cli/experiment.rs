@@ -22,6 +22,12 @@ pub enum ExperimentCommand {
     Goals(GoalsArgs),
     /// Table 5.2: tracking the rectangle and the circle.
     Paths(PathsArgs),
+    /// Fig. 5.4: velocity over random steps against ERM frequency.
+    Frequency(super::mechanism::FrequencyArgs),
+    /// Fig. 5.5: velocity against gripper inclination (low grip up to 25°, higher above).
+    Inclination(super::mechanism::InclinationArgs),
+    /// Table 5.3: velocity and goal accuracy per object.
+    Objects(super::mechanism::ObjectsArgs),
 }
 
 #[derive(Debug, Args)]
@@ -57,6 +63,9 @@ pub fn run(command: ExperimentCommand) -> anyhow::Result<()> {
     match command {
         ExperimentCommand::Goals(args) => goals(args),
         ExperimentCommand::Paths(args) => paths(args),
+        ExperimentCommand::Frequency(args) => super::mechanism::frequency(args),
+        ExperimentCommand::Inclination(args) => super::mechanism::inclination(args),
+        ExperimentCommand::Objects(args) => super::mechanism::objects(args),
     }
 }
 

@@ -3,6 +3,7 @@
 mod bench;
 mod control;
 mod experiment;
+mod mechanism;
 mod rig_args;
 mod sim;
 

@@ -5,7 +5,8 @@ use std::sync::Arc;
 
 use clap::{Args, ValueEnum};
 
-use vfm::rig::{PoseMode, RigError, RunSettings, SafeRig, SerialFinger, TwinRig, VirtualFingerRig};
+use vfm::rig::{PoseMode, ReducedRig, RigError, RunSettings, SafeRig, SerialFinger, TwinRig, VirtualFingerRig};
+use vfm::twin::reduced::{ReducedModel, ReducedParams};
 use vfm::twin::{Grip, ObjectKind, SceneKind, Spin, Twin, TwinConfig};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -18,8 +19,20 @@ pub enum RigKind {
     VirtualFinger,
 }
 
+/// Which physics the twin rig runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PhysicsModel {
+    /// The MuJoCo twin (the reference).
+    Mujoco,
+    /// The reduced-order model: same protocols, >100x faster, no object rotation.
+    Reduced,
+}
+
 #[derive(Debug, Clone, Args)]
 pub struct RigArgs {
+    /// Physics of the twin rig.
+    #[arg(long, value_enum, default_value_t = PhysicsModel::Mujoco)]
+    pub model: PhysicsModel,
     /// Which rig to drive.
     #[arg(long, value_enum, default_value_t = RigKind::Twin)]
     pub rig: RigKind,
@@ -95,17 +108,27 @@ impl RigArgs {
         let twin = Twin::new(self.twin_config()?)?;
         Ok(TwinRig::new(twin, self.pose, self.frame_hz, self.point_local_m()))
     }
+
+    pub fn reduced_rig(&self) -> anyhow::Result<ReducedRig> {
+        let config = self.twin_config()?;
+        let params = ReducedParams::from_model(&config.models, config.object)?;
+        let mut model = ReducedModel::new(params, self.grip_n, self.inclination_deg);
+        model.place(config.object_start_m, 0.0);
+        Ok(ReducedRig::new(model, self.frame_hz, self.point_local_m()))
+    }
 }
 
 /// A rig behind the safety wrapper, whichever backend was chosen.
 pub enum AnyRig {
     Twin(SafeRig<TwinRig>),
+    Reduced(SafeRig<ReducedRig>),
     VirtualFinger(SafeRig<VirtualFingerRig>),
 }
 
 impl AnyRig {
     pub fn build(args: &RigArgs) -> anyhow::Result<Self> {
         match args.rig {
+            RigKind::Twin if args.model == PhysicsModel::Reduced => Ok(AnyRig::Reduced(SafeRig::new(args.reduced_rig()?))),
             RigKind::Twin => Ok(AnyRig::Twin(SafeRig::new(args.twin_rig()?))),
             RigKind::VirtualFinger => {
                 let world = args.twin_rig()?;
@@ -128,13 +151,26 @@ impl AnyRig {
     pub fn as_rig(&mut self) -> &mut dyn vfm::rig::Rig {
         match self {
             AnyRig::Twin(rig) => rig,
+            AnyRig::Reduced(rig) => rig,
             AnyRig::VirtualFinger(rig) => rig,
         }
+    }
+
+    /// Direction of gravity's pull in the object plane (frame O), where the rig knows it.
+    pub fn downhill_dir(&self) -> Option<[f64; 2]> {
+        let g = match self {
+            AnyRig::Twin(rig) => rig.inner().twin().gravity_in_plane_o(),
+            AnyRig::Reduced(rig) => [rig.inner().model().gravity_o[0], rig.inner().model().gravity_o[1]],
+            AnyRig::VirtualFinger(rig) => rig.inner().world().twin().gravity_in_plane_o(),
+        };
+        let n = g[0].hypot(g[1]);
+        (n > 1e-6).then(|| [g[0] / n, g[1] / n])
     }
 
     pub fn safety_events(&self) -> Vec<String> {
         let events = match self {
             AnyRig::Twin(rig) => rig.events(),
+            AnyRig::Reduced(rig) => rig.events(),
             AnyRig::VirtualFinger(rig) => rig.events(),
         };
         events.iter().map(|e| format!("{:.3} s: {}", e.time_s, e.text)).collect()

@@ -3,9 +3,11 @@
 
 mod goal;
 mod path;
+mod random_steps;
 
 pub use goal::GoalController;
 pub use path::{CarrotController, Path, PathError};
+pub use random_steps::RandomStepController;
 
 /// What a controller sees each camera frame.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -2,11 +2,13 @@
 //! finger over serial), the safety wrapper around any of them, and the one run loop.
 
 mod hardware;
+mod reduced_rig;
 mod run;
 mod safety;
 mod twin_rig;
 
 pub use hardware::{HardwareRig, SerialFinger, VirtualFingerRig};
+pub use reduced_rig::ReducedRig;
 pub use run::{run_controller, FrameRecord, RunReport, RunSettings};
 pub use safety::{SafeRig, SafetyEvent};
 pub use twin_rig::{PoseMode, TwinRig};

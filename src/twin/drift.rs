@@ -139,3 +139,59 @@ pub fn run_drift(mut config: TwinConfig, run: DriftRun, mut on_progress: impl Fn
         trajectory,
     })
 }
+
+/// The same run on the reduced-order model (`--model reduced`): same fit, same summary fields.
+pub fn run_drift_reduced(config: TwinConfig, run: DriftRun) -> Result<DriftSummary, TwinError> {
+    use super::reduced::{ReducedModel, ReducedParams};
+    use super::sim::Grip;
+    if !(run.freq_hz.is_finite() && run.freq_hz >= 0.0) {
+        return Err(TwinError::InvalidSetting(format!("ERM frequency {} Hz must be >= 0", run.freq_hz)));
+    }
+    let Grip::Force { newtons } = config.grip else {
+        return Err(TwinError::InvalidSetting("the reduced model takes the grip force in newtons".into()));
+    };
+    let started = Instant::now();
+    let params = ReducedParams::from_model(&config.models, config.object)?;
+    let mut model = ReducedModel::new(params, newtons, config.inclination_deg);
+    model.place(config.object_start_m, run.steer_rad);
+    model.set_erm(run.freq_hz, run.spin);
+    let steps_per_sample = model.steps_for(1.0 / run.sample_hz).max(1);
+    let samples = (run.duration_s * run.sample_hz).round() as usize;
+    let mut trajectory = Vec::with_capacity(samples + 1);
+    let start = model.object_pose();
+    let record = |m: &ReducedModel, out: &mut Vec<TrajectorySample>| {
+        let p = m.object_pose();
+        out.push(TrajectorySample { t_s: m.time_s(), x_mm: p.x_m * 1e3, y_mm: p.y_m * 1e3, yaw_deg: 0.0 });
+    };
+    record(&model, &mut trajectory);
+    for _ in 0..samples {
+        model.step_n(steps_per_sample);
+        record(&model, &mut trajectory);
+    }
+    let fit_from_s = (0.12f64).min(run.duration_s / 3.0);
+    let window: Vec<&TrajectorySample> = trajectory.iter().filter(|s| s.t_s >= fit_from_s).collect();
+    let times: Vec<f64> = window.iter().map(|s| s.t_s).collect();
+    let vx = fitted_slope(&times, &window.iter().map(|s| s.x_mm).collect::<Vec<_>>());
+    let vy = fitted_slope(&times, &window.iter().map(|s| s.y_mm).collect::<Vec<_>>());
+    let _ = start;
+    Ok(DriftSummary {
+        object: config.object.to_string(),
+        scene: "reduced".into(),
+        freq_hz: run.freq_hz,
+        spin: run.spin,
+        steer_deg: run.steer_rad.to_degrees(),
+        mean_velocity_mm_s: [vx, vy],
+        speed_mm_s: vx.hypot(vy),
+        drift_direction_deg: vy.atan2(vx).to_degrees(),
+        rotation_deg: 0.0,
+        grip_n: newtons,
+        mean_sleeve_force_n: newtons,
+        inclination_deg: config.inclination_deg,
+        mean_pad_normal_n: f64::NAN,
+        fit_window_s: [fit_from_s, run.duration_s],
+        sim_time_s: model.time_s(),
+        wall_time_s: started.elapsed().as_secs_f64(),
+        steps: samples * steps_per_sample,
+        trajectory,
+    })
+}

@@ -4,6 +4,7 @@ pub mod arm;
 pub mod drift;
 pub mod names;
 pub mod objects;
+pub mod reduced;
 pub mod scene;
 pub mod sim;
 

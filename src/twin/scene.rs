@@ -114,3 +114,14 @@ fn add_file(vfs: &mut MjVfs, path: &Path, bytes: &[u8]) -> Result<(), TwinError>
     vfs.add_from_buffer(path, bytes)
         .map_err(|e| TwinError::ModelFile { path: path.to_path_buf(), reason: format!("{e:?}") })
 }
+
+/// Where the object's marker sits in the object's frame (m): the point the thesis drove (Table 5.3).
+pub fn marker_offset_m(source: &ModelSource, object: ObjectKind) -> Result<[f64; 2], TwinError> {
+    let scene = load_scene(source, SceneKind::Finger, object)?;
+    let site = scene
+        .model
+        .name_to_id(MjtObjBase::mjOBJ_SITE, super::names::OBJECT_MARKER_SITE)
+        .ok_or_else(|| TwinError::MissingName { kind: "site", name: super::names::OBJECT_MARKER_SITE.into() })?;
+    let p = scene.model.site_pos()[site];
+    Ok([p[0], p[1]])
+}

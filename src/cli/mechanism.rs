@@ -1,0 +1,359 @@
+//! `vfm experiment frequency|inclination|objects`: fig. 5.4, fig. 5.5 and Table 5.3 on the twin
+//! (`--model mujoco`, the reference) or the reduced-order model (`--model reduced`); CSV + JSON + PNG
+//! plot + a Markdown report beside the thesis' numbers.
+
+use std::fmt::Write as _;
+use std::path::{Path as FsPath, PathBuf};
+
+use clap::Args;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use vfm::experiment::goals::random_goals;
+use vfm::experiment::mechanism::{goal_accuracy, random_step_velocity, StepProtocol, VelocityResult};
+use vfm::experiment::plot::{plot_with_error_bars, Series};
+use vfm::experiment::MeanStd;
+use vfm::twin::ObjectKind;
+
+use super::rig_args::{AnyRig, RigArgs};
+
+#[derive(Debug, Clone, Args)]
+pub struct ProtocolArgs {
+    /// Random steering steps per measurement (the thesis: 200).
+    #[arg(long, default_value_t = 200)]
+    pub steps: usize,
+    /// Duration of each step (s).
+    #[arg(long, default_value_t = 0.2)]
+    pub step_s: f64,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+impl ProtocolArgs {
+    fn protocol(&self) -> anyhow::Result<StepProtocol> {
+        if self.steps == 0 || !(self.step_s > 0.0) {
+            anyhow::bail!("--steps must be >= 1 and --step-s > 0");
+        }
+        Ok(StepProtocol { steps: self.steps, step_s: self.step_s, seed: self.seed, ..StepProtocol::default() })
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct FrequencyArgs {
+    /// ERM frequencies to sweep (Hz).
+    #[arg(long, value_delimiter = ',', default_values_t = [150.0, 175.0, 200.0, 225.0, 250.0])]
+    pub freqs: Vec<f64>,
+    #[command(flatten)]
+    pub protocol: ProtocolArgs,
+    #[arg(long, default_value = "out/experiment-frequency")]
+    pub out: PathBuf,
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub rig: RigArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct InclinationArgs {
+    /// Inclinations to sweep (deg).
+    #[arg(long, value_delimiter = ',', default_values_t = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0])]
+    pub angles: Vec<f64>,
+    /// The thesis' low grip (0-25°) and the higher grip it used above that (N).
+    #[arg(long, default_value_t = 0.3)]
+    pub low_grip_n: f64,
+    #[arg(long, default_value_t = 1.0)]
+    pub high_grip_n: f64,
+    #[arg(long, default_value_t = 25.0)]
+    pub switch_deg: f64,
+    #[command(flatten)]
+    pub protocol: ProtocolArgs,
+    #[arg(long, default_value = "out/experiment-inclination")]
+    pub out: PathBuf,
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub rig: RigArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct ObjectsArgs {
+    /// Objects (default: the thesis' Table 5.3 set).
+    #[arg(long, value_delimiter = ',')]
+    pub objects: Vec<String>,
+    /// Goals per object for the accuracy column (the thesis: 10), driving the marker point.
+    #[arg(long, default_value_t = 10)]
+    pub goals: usize,
+    #[command(flatten)]
+    pub protocol: ProtocolArgs,
+    #[arg(long, default_value = "out/experiment-objects")]
+    pub out: PathBuf,
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub rig: RigArgs,
+}
+
+fn measure(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<VelocityResult> {
+    let settings = rig_args.settings(None)?;
+    let mut rig = AnyRig::build(rig_args)?;
+    let downhill = rig.downhill_dir();
+    Ok(random_step_velocity(rig.as_rig(), protocol, &settings, downhill)?)
+}
+
+fn write_outputs(out: &FsPath, json_copy: Option<&PathBuf>, csv: &str, json: &impl Serialize, report: &str) -> anyhow::Result<()> {
+    super::write_atomically(&out.join("points.csv"), csv.as_bytes())?;
+    super::write_json_atomically(&out.join("results.json"), json)?;
+    super::write_atomically(&out.join("report.md"), report.as_bytes())?;
+    if let Some(path) = json_copy {
+        super::write_json_atomically(path, json)?;
+    }
+    Ok(())
+}
+
+fn plot_or_warn(path: &FsPath, title: &str, x: &str, y: &str, series: &[Series]) {
+    if let Err(e) = plot_with_error_bars(path, title, x, y, series) {
+        eprintln!("warning: no plot {}: {e}", path.display());
+    }
+}
+
+#[derive(Debug, Serialize)]
+struct FrequencyPoint {
+    freq_hz: f64,
+    velocity_mm_s: MeanStd,
+    frames: usize,
+}
+
+#[derive(Debug, Serialize)]
+struct FrequencyResults {
+    points: Vec<FrequencyPoint>,
+    model: String,
+    object: String,
+    grip_n: f64,
+    protocol: StepProtocol,
+}
+
+pub fn frequency(args: FrequencyArgs) -> anyhow::Result<()> {
+    let protocol = args.protocol.protocol()?;
+    args.rig.twin_config()?;
+    let bar = super::progress_bar(args.freqs.len() as u64, "frequency");
+    let points: Vec<anyhow::Result<FrequencyPoint>> = args
+        .freqs
+        .par_iter()
+        .map(|&f| {
+            let rig = RigArgs { freq_hz: f, ..args.rig.clone() };
+            let v = measure(&rig, &protocol)?;
+            bar.inc(1);
+            Ok(FrequencyPoint { freq_hz: f, velocity_mm_s: v.velocity_mm_s, frames: v.frames })
+        })
+        .collect();
+    bar.finish_and_clear();
+    let points: Vec<FrequencyPoint> = points.into_iter().collect::<anyhow::Result<_>>()?;
+    let results = FrequencyResults {
+        points,
+        model: format!("{:?}", args.rig.model).to_lowercase(),
+        object: args.rig.object.clone(),
+        grip_n: args.rig.grip_n,
+        protocol,
+    };
+    let mut csv = String::from("freq_hz,velocity_mean_mm_s,velocity_std_mm_s,frames\n");
+    let mut table = String::new();
+    for p in &results.points {
+        let _ = writeln!(csv, "{},{:.4},{:.4},{}", p.freq_hz, p.velocity_mm_s.mean, p.velocity_mm_s.std, p.frames);
+        let _ = writeln!(table, "| {:.0} | {} |", p.freq_hz, p.velocity_mm_s);
+    }
+    let rising = results.points.windows(2).all(|w| w[1].velocity_mm_s.mean >= w[0].velocity_mm_s.mean);
+    let report = format!(
+        "# Fig. 5.4 in the twin: velocity against ERM frequency\n\nModel `{}`, object `{}`, f_b = {} N, {} random steps of {} s.\n\n\
+         | frequency (Hz) | velocity (mm/s) |\n|---|---|\n{table}\nThe thesis: velocity rises with frequency (values only in its figure). \
+         Here it {}.\n\n![plot](velocity_vs_frequency.png)\n",
+        results.model, results.object, results.grip_n, protocol.steps, protocol.step_s,
+        if rising { "rises at every step of the sweep" } else { "does not rise monotonically" }
+    );
+    let series = [Series { name: "twin", points: results.points.iter().map(|p| (p.freq_hz, p.velocity_mm_s.mean, p.velocity_mm_s.std)).collect() }];
+    plot_or_warn(&args.out.join("velocity_vs_frequency.png"), "Velocity vs ERM frequency", "frequency (Hz)", "velocity (mm/s)", &series);
+    write_outputs(&args.out, args.json.as_ref(), &csv, &results, &report)?;
+    print!("{report}");
+    Ok(())
+}
+
+#[derive(Debug, Serialize)]
+struct InclinationPoint {
+    inclination_deg: f64,
+    grip_n: f64,
+    velocity_mm_s: MeanStd,
+    /// Mean downhill velocity while vibrating at the low grip (mm/s).
+    downhill_at_low_grip_mm_s: f64,
+    slides_at_low_grip: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct InclinationResults {
+    points: Vec<InclinationPoint>,
+    model: String,
+    object: String,
+    low_grip_n: f64,
+    high_grip_n: f64,
+    switch_deg: f64,
+    protocol: StepProtocol,
+}
+
+/// Downhill drift above this (mm/s) counts as sliding under gravity.
+const SLIDE_THRESHOLD_MM_S: f64 = 1.0;
+
+pub fn inclination(args: InclinationArgs) -> anyhow::Result<()> {
+    let protocol = args.protocol.protocol()?;
+    args.rig.twin_config()?;
+    let bar = super::progress_bar(2 * args.angles.len() as u64, "inclination");
+    let points: Vec<anyhow::Result<InclinationPoint>> = args
+        .angles
+        .par_iter()
+        .map(|&a| {
+            let low = measure(&RigArgs { inclination_deg: a, grip_n: args.low_grip_n, ..args.rig.clone() }, &protocol)?;
+            bar.inc(1);
+            let grip_n = if a <= args.switch_deg { args.low_grip_n } else { args.high_grip_n };
+            let at_grip = if grip_n == args.low_grip_n {
+                low.clone()
+            } else {
+                measure(&RigArgs { inclination_deg: a, grip_n, ..args.rig.clone() }, &protocol)?
+            };
+            bar.inc(1);
+            let downhill = low.downhill_mm_s.unwrap_or(0.0);
+            Ok(InclinationPoint {
+                inclination_deg: a,
+                grip_n,
+                velocity_mm_s: at_grip.velocity_mm_s,
+                downhill_at_low_grip_mm_s: downhill,
+                slides_at_low_grip: downhill > SLIDE_THRESHOLD_MM_S,
+            })
+        })
+        .collect();
+    bar.finish_and_clear();
+    let points: Vec<InclinationPoint> = points.into_iter().collect::<anyhow::Result<_>>()?;
+    let results = InclinationResults {
+        points,
+        model: format!("{:?}", args.rig.model).to_lowercase(),
+        object: args.rig.object.clone(),
+        low_grip_n: args.low_grip_n,
+        high_grip_n: args.high_grip_n,
+        switch_deg: args.switch_deg,
+        protocol,
+    };
+    let mut csv = String::from("inclination_deg,grip_n,velocity_mean_mm_s,velocity_std_mm_s,downhill_at_low_grip_mm_s,slides_at_low_grip\n");
+    let mut table = String::new();
+    for p in &results.points {
+        let _ = writeln!(csv, "{},{},{:.4},{:.4},{:.4},{}", p.inclination_deg, p.grip_n, p.velocity_mm_s.mean, p.velocity_mm_s.std, p.downhill_at_low_grip_mm_s, p.slides_at_low_grip);
+        let _ = writeln!(table, "| {:.0} | {:.2} | {} | {:.2} | {} |", p.inclination_deg, p.grip_n, p.velocity_mm_s, p.downhill_at_low_grip_mm_s, if p.slides_at_low_grip { "slides" } else { "holds" });
+    }
+    let first_slide = results.points.iter().find(|p| p.slides_at_low_grip).map(|p| p.inclination_deg);
+    let report = format!(
+        "# Fig. 5.5 in the twin: velocity against gripper inclination\n\nModel `{}`, object `{}`, grip {} N up to {}°, {} N above; {} random steps of {} s.\n\n\
+         | inclination (deg) | grip (N) | velocity (mm/s) | downhill at low grip (mm/s) | low grip |\n|---|---|---|---|---|\n{table}\n\
+         The thesis: the low grip holds up to 25°, above it the object slides under gravity; above 60° no continuous motion. \
+         Here the low grip first slides at {}.\n\n![plot](velocity_vs_inclination.png)\n",
+        results.model, results.object, args.low_grip_n, args.switch_deg, args.high_grip_n, protocol.steps, protocol.step_s,
+        first_slide.map(|a| format!("{a:.0}°")).unwrap_or_else(|| "no angle of the sweep".into())
+    );
+    let series = [Series { name: "twin", points: results.points.iter().map(|p| (p.inclination_deg, p.velocity_mm_s.mean, p.velocity_mm_s.std)).collect() }];
+    plot_or_warn(&args.out.join("velocity_vs_inclination.png"), "Velocity vs gripper inclination", "inclination (deg)", "velocity (mm/s)", &series);
+    write_outputs(&args.out, args.json.as_ref(), &csv, &results, &report)?;
+    print!("{report}");
+    Ok(())
+}
+
+#[derive(Debug, Serialize)]
+struct ObjectResult {
+    name: String,
+    velocity_mm_s: MeanStd,
+    accuracy_mm: MeanStd,
+    reached: usize,
+    goals: usize,
+    thesis_velocity_mm_s: Option<MeanStd>,
+    thesis_accuracy_mm: Option<MeanStd>,
+}
+
+#[derive(Debug, Serialize)]
+struct ObjectsResults {
+    objects: Vec<ObjectResult>,
+    model: String,
+    grip_n: f64,
+    protocol: StepProtocol,
+}
+
+/// Table 5.3 (velocity, accuracy) as `../shared/data/thesis-results.json` has it; cardboard: none.
+fn thesis_table_5_3(object: ObjectKind) -> Option<([f64; 2], [f64; 2])> {
+    match object {
+        ObjectKind::UtilityKnife => Some(([9.7, 1.22], [2.01, 0.38])),
+        ObjectKind::Ruler => Some(([1.95, 0.1], [2.56, 0.21])),
+        ObjectKind::IdCard => Some(([12.95, 20.35], [1.82, 1.17])),
+        ObjectKind::PaperSheet => Some(([1.41, 1.55], [2.5, 0.2])),
+        ObjectKind::Paperboard => Some(([1.84, 1.39], [2.15, 0.59])),
+        ObjectKind::Cardboard | ObjectKind::Disk => None,
+    }
+}
+
+pub fn objects(args: ObjectsArgs) -> anyhow::Result<()> {
+    let protocol = args.protocol.protocol()?;
+    let objects: Vec<ObjectKind> = if args.objects.is_empty() {
+        ObjectKind::ALL.into_iter().filter(|o| *o != ObjectKind::Disk).collect()
+    } else {
+        args.objects.iter().map(|o| o.parse()).collect::<Result<_, _>>()?
+    };
+    let goals = random_goals(args.goals, protocol.seed).into_iter().map(|g| [g[0] * 0.75, g[1] * 0.75]).collect::<Vec<_>>();
+    let bar = super::progress_bar(objects.len() as u64, "objects");
+    let results: Vec<anyhow::Result<ObjectResult>> = objects
+        .par_iter()
+        .map(|&object| {
+            let marker = vfm::twin::scene::marker_offset_m(&vfm::twin::ModelSource::Embedded, object)?;
+            let rig_args = RigArgs { object: object.to_string(), ..args.rig.clone() };
+            let v = measure(&rig_args, &protocol)?;
+            // Accuracy: drive the marker point, as the thesis did, to the goals in a row.
+            let point_args = RigArgs { point_mm: vec![marker[0] * 1e3, marker[1] * 1e3], ..rig_args };
+            let settings = point_args.settings(None)?;
+            let mut rig = AnyRig::build(&point_args)?;
+            let (accuracy, reached) = goal_accuracy(rig.as_rig(), &goals, &settings)?;
+            bar.inc(1);
+            let thesis = thesis_table_5_3(object);
+            Ok(ObjectResult {
+                name: object.to_string(),
+                velocity_mm_s: v.velocity_mm_s,
+                accuracy_mm: accuracy,
+                reached,
+                goals: goals.len(),
+                thesis_velocity_mm_s: thesis.map(|t| MeanStd::thesis(t.0)),
+                thesis_accuracy_mm: thesis.map(|t| MeanStd::thesis(t.1)),
+            })
+        })
+        .collect();
+    bar.finish_and_clear();
+    let results = ObjectsResults {
+        objects: results.into_iter().collect::<anyhow::Result<_>>()?,
+        model: format!("{:?}", args.rig.model).to_lowercase(),
+        grip_n: args.rig.grip_n,
+        protocol,
+    };
+    let mut csv = String::from("object,velocity_mean_mm_s,velocity_std_mm_s,accuracy_mean_mm,accuracy_std_mm,reached,goals\n");
+    let mut table = String::new();
+    let show = |m: &Option<MeanStd>| m.map(|m| m.to_string()).unwrap_or_else(|| "—".into());
+    for o in &results.objects {
+        let _ = writeln!(csv, "{},{:.4},{:.4},{:.4},{:.4},{},{}", o.name, o.velocity_mm_s.mean, o.velocity_mm_s.std, o.accuracy_mm.mean, o.accuracy_mm.std, o.reached, o.goals);
+        let _ = writeln!(table, "| {} | {} | {} | {} | {} | {}/{} |", o.name, o.velocity_mm_s, show(&o.thesis_velocity_mm_s), o.accuracy_mm, show(&o.thesis_accuracy_mm), o.reached, o.goals);
+    }
+    let report = format!(
+        "# Table 5.3 in the twin: everyday objects\n\nModel `{}`, f_b = {} N, {} random steps of {} s; accuracy over {} goals driving the marker point.\n\n\
+         | object | velocity (mm/s) | thesis | accuracy (mm) | thesis | reached |\n|---|---|---|---|---|---|\n{table}\n\
+         Missing physics: the twin's objects are rigid plates. The cardboard's local deformation under the clamp (which in the \
+         thesis made it rotate about the contact instead of translating) and the paper sheet's flexibility are not modelled.\n\n![plot](velocity_by_object.png)\n",
+        results.model, results.grip_n, protocol.steps, protocol.step_s, goals.len()
+    );
+    let series = [
+        Series { name: "twin", points: results.objects.iter().enumerate().map(|(i, o)| (i as f64, o.velocity_mm_s.mean, o.velocity_mm_s.std)).collect() },
+        Series {
+            name: "thesis",
+            points: results.objects.iter().enumerate().filter_map(|(i, o)| o.thesis_velocity_mm_s.map(|t| (i as f64, t.mean, t.std))).collect(),
+        },
+    ];
+    plot_or_warn(&args.out.join("velocity_by_object.png"), "Velocity by object (x: order of the table)", "object", "velocity (mm/s)", &series);
+    write_outputs(&args.out, args.json.as_ref(), &csv, &results, &report)?;
+    print!("{report}");
+    Ok(())
+}

@@ -1,0 +1,87 @@
+//! The thesis' mechanism analysis (§5.3.1, §5.3.3): mean object velocity over random steering steps,
+//! estimated from the tracked position by second-order backward differences, against ERM frequency
+//! (fig. 5.4), gripper inclination (fig. 5.5) and object (Table 5.3); and goal accuracy per object.
+
+use serde::Serialize;
+
+use crate::control::{GoalController, RandomStepController, GOAL_TOLERANCE_M};
+use crate::rig::{run_controller, Rig, RigError, RunSettings};
+
+use super::velocity::backward_difference_velocities;
+use super::MeanStd;
+
+/// The random-step protocol. The thesis used 200 steps; it does not give their length.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct StepProtocol {
+    pub steps: usize,
+    /// How long each random θ is held (s).
+    pub step_s: f64,
+    pub seed: u64,
+    /// Beyond this distance from O the next θ is biased back towards O (m).
+    pub recentre_m: f64,
+}
+
+impl Default for StepProtocol {
+    fn default() -> Self {
+        Self { steps: 200, step_s: 0.2, seed: 1, recentre_m: 0.012 }
+    }
+}
+
+/// Velocity over a random-step run.
+#[derive(Debug, Clone, Serialize)]
+pub struct VelocityResult {
+    /// Speed of the object per camera frame while driven (mm/s), past each step's steering transient.
+    pub velocity_mm_s: MeanStd,
+    /// Mean velocity along the in-plane gravity (mm/s, + = downhill), when a direction is given.
+    pub downhill_mm_s: Option<f64>,
+    pub frames: usize,
+}
+
+/// Runs the random steps on `rig` and estimates the velocity as the thesis did.
+pub fn random_step_velocity(
+    rig: &mut dyn Rig,
+    protocol: &StepProtocol,
+    settings: &RunSettings,
+    downhill_dir: Option<[f64; 2]>,
+) -> Result<VelocityResult, RigError> {
+    let mut controller = RandomStepController::new(protocol.steps, protocol.step_s, protocol.recentre_m, protocol.seed);
+    let settings = RunSettings { timeout_s: protocol.steps as f64 * protocol.step_s * 2.0 + 1.0, ..settings.clone() };
+    let report = run_controller(rig, &mut controller, [0.0, 0.0], &settings, |_| {})?;
+    let samples: Vec<(f64, Option<[f64; 2]>)> = report.frames.iter().map(|f| (f.t_s, f.measured_mm)).collect();
+    let velocities = backward_difference_velocities(&samples);
+    // Keep frames whose θ and ERM state have been steady for the estimator's whole window.
+    let mut speeds = Vec::new();
+    let mut downhill = Vec::new();
+    for (t, v) in velocities {
+        let k = report.frames.iter().position(|f| (f.t_s - t).abs() < 1e-9).expect("velocity at a frame time");
+        if k < 3 {
+            continue;
+        }
+        let window = &report.frames[k - 3..=k];
+        let steady = window.iter().all(|f| f.erm_on && (f.steer_deg - window[0].steer_deg).abs() < 1e-9);
+        if steady {
+            speeds.push(v[0].hypot(v[1]));
+            if let Some(d) = downhill_dir {
+                downhill.push(v[0] * d[0] + v[1] * d[1]);
+            }
+        }
+    }
+    Ok(VelocityResult {
+        velocity_mm_s: MeanStd::of(&speeds),
+        downhill_mm_s: downhill_dir.map(|_| MeanStd::of(&downhill).mean),
+        frames: speeds.len(),
+    })
+}
+
+/// Accuracy of goal control of a point on the object (Table 5.3): `goals` in a row from where the
+/// last ended; the final distance of each.
+pub fn goal_accuracy(rig: &mut dyn Rig, goals: &[[f64; 2]], settings: &RunSettings) -> Result<(MeanStd, usize), RigError> {
+    let mut errors = Vec::new();
+    let mut reached = 0;
+    for &goal in goals {
+        let report = run_controller(rig, &mut GoalController::direct(goal, GOAL_TOLERANCE_M), goal, settings, |_| {})?;
+        reached += usize::from(report.reached);
+        errors.push(report.final_error_mm);
+    }
+    Ok((MeanStd::of(&errors), reached))
+}

@@ -1,0 +1,286 @@
+//! The reduced-order model of the mechanism (thesis §4.1.2 plus the pad's mass and suspension, which
+//! the drift needs): the pad on its bending-plate spring along ξ, the object in the plane, exact
+//! Coulomb stick-slip switching, gravity projected on the object plane, and the normal direction as
+//! the pad on its sleeve spring and the object between the pad and the ball, with unilateral contacts
+//! as stiff as the twin's (a rigid preloaded normal misses the pad's lift-off, which carries the drift). Its parameters are read from the compiled MuJoCo model, so the two
+//! backends cannot drift apart; it runs hundreds of times faster than MuJoCo for fits and sweeps.
+
+use mujoco_rs::prelude::*;
+use serde::Serialize;
+
+use super::names::*;
+use super::objects::ObjectKind;
+use super::scene::{load_scene, ModelSource, SceneKind};
+use super::sim::{PlanarPose, Spin};
+use super::TwinError;
+
+/// Physical parameters (SI units).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct ReducedParams {
+    /// Mass moving with the pad along ξ: pad, sleeve tip and ERM rotor (kg).
+    pub pad_mass_kg: f64,
+    /// Eccentric mass (kg) and its arm (m).
+    pub erm_mass_kg: f64,
+    pub erm_arm_m: f64,
+    /// Bending-plate stiffness (N/m) and damping (N s/m) along ξ.
+    pub plate_stiffness_n_m: f64,
+    pub plate_damping_n_s_m: f64,
+    /// ERM spin-up time constant (s).
+    pub spin_up_s: f64,
+    /// Steering response time constant (s).
+    pub steer_tau_s: f64,
+    pub object_mass_kg: f64,
+    /// Pad-object Coulomb friction coefficient.
+    pub friction: f64,
+    /// Sleeve normal stiffness (N/m) and damping (N s/m).
+    pub sleeve_stiffness_n_m: f64,
+    pub sleeve_damping_n_s_m: f64,
+    /// Contact time constant (s), as the twin's solref.
+    pub contact_time_s: f64,
+}
+
+impl ReducedParams {
+    /// Reads the parameters of `object`'s scene from the MJCF (and params.json through it).
+    pub fn from_model(source: &ModelSource, object: ObjectKind) -> Result<Self, TwinError> {
+        let scene = load_scene(source, SceneKind::Finger, object)?;
+        let m = &scene.model;
+        let body = |name: &str| {
+            m.name_to_id(MjtObjBase::mjOBJ_BODY, name).ok_or_else(|| TwinError::MissingName { kind: "body", name: name.into() })
+        };
+        let joint = |name: &str| {
+            m.name_to_id(MjtObjBase::mjOBJ_JOINT, name).ok_or_else(|| TwinError::MissingName { kind: "joint", name: name.into() })
+        };
+        let rotor = body("vfm_erm_rotor")?;
+        let xi = joint(PAD_JOINTS[0])?;
+        let sleeve = m.name_to_id(MjtObjBase::mjOBJ_ACTUATOR, SLEEVE_ACTUATOR)
+            .ok_or_else(|| TwinError::MissingName { kind: "actuator", name: SLEEVE_ACTUATOR.into() })?;
+        let erm_act = m.name_to_id(MjtObjBase::mjOBJ_ACTUATOR, ERM_ACTUATOR)
+            .ok_or_else(|| TwinError::MissingName { kind: "actuator", name: ERM_ACTUATOR.into() })?;
+        Ok(Self {
+            pad_mass_kg: m.body_mass()[body("vfm_pad")?] + m.body_mass()[body("vfm_sleeve_tip")?] + m.body_mass()[rotor],
+            erm_mass_kg: m.body_mass()[rotor],
+            erm_arm_m: m.body_ipos()[rotor][0].hypot(m.body_ipos()[rotor][2]),
+            plate_stiffness_n_m: m.jnt_stiffness()[xi],
+            plate_damping_n_s_m: m.dof_damping()[m.jnt_dofadr()[xi] as usize],
+            spin_up_s: m.actuator_dynprm()[erm_act][0],
+            steer_tau_s: 0.04,
+            object_mass_kg: m.body_mass()[body(OBJECT_BODY)?],
+            friction: scene.object.contact.tangential,
+            sleeve_stiffness_n_m: m.actuator_gainprm()[sleeve][0],
+            sleeve_damping_n_s_m: -m.actuator_biasprm()[sleeve][2],
+            contact_time_s: 1e-4,
+        })
+    }
+}
+
+/// The state and inputs of the reduced model.
+#[derive(Debug, Clone)]
+pub struct ReducedModel {
+    pub params: ReducedParams,
+    /// Grip preload f_b (N) and gravity (m/s²) in frame O: in-plane x, y and along the normal z.
+    pub grip_n: f64,
+    pub gravity_o: [f64; 3],
+    pub timestep_s: f64,
+    time_s: f64,
+    pad_xi_m: f64,
+    pad_v_m_s: f64,
+    object_m: [f64; 2],
+    object_v_m_s: [f64; 2],
+    sticking: bool,
+    erm_phase_rad: f64,
+    erm_omega_rad_s: f64,
+    erm_command_rad_s: f64,
+    steer_rad: f64,
+    steer_command_rad: f64,
+    /// Normal direction (towards the ball): pad and object displacements from rest (m), velocities.
+    pad_zeta_m: f64,
+    pad_zeta_v: f64,
+    object_zeta_m: f64,
+    object_zeta_v: f64,
+    pad_normal_n: f64,
+}
+
+impl ReducedModel {
+    /// Object plane tilted by `inclination_deg` about O's x axis, as the arm tilts it.
+    pub fn new(params: ReducedParams, grip_n: f64, inclination_deg: f64) -> Self {
+        let a = inclination_deg.to_radians();
+        Self {
+            params,
+            grip_n,
+            gravity_o: [0.0, 9.81 * a.sin(), -9.81 * a.cos()],
+            timestep_s: 1e-5,
+            time_s: 0.0,
+            pad_xi_m: 0.0,
+            pad_v_m_s: 0.0,
+            object_m: [0.0, 0.0],
+            object_v_m_s: [0.0, 0.0],
+            sticking: true,
+            erm_phase_rad: 0.0,
+            erm_omega_rad_s: 0.0,
+            erm_command_rad_s: 0.0,
+            steer_rad: 0.0,
+            steer_command_rad: 0.0,
+            pad_zeta_m: 0.0,
+            pad_zeta_v: 0.0,
+            object_zeta_m: 0.0,
+            object_zeta_v: 0.0,
+            pad_normal_n: 0.0,
+        }
+    }
+
+    fn weight_along_normal_n(&self, mass_kg: f64) -> f64 {
+        -mass_kg * self.gravity_o[2]
+    }
+
+    fn contact_stiffness(&self, mass_kg: f64) -> (f64, f64) {
+        let tau = self.params.contact_time_s;
+        (mass_kg / (tau * tau), 2.0 * mass_kg / tau)
+    }
+
+    /// Normal-direction step; returns the pad-object normal force (N).
+    fn step_normal(&mut self, f_zeta: f64, dt: f64) -> f64 {
+        let p = self.params;
+        let w_obj = self.weight_along_normal_n(p.object_mass_kg);
+        let w_pad = self.weight_along_normal_n(p.pad_mass_kg);
+        let m_pair = p.pad_mass_kg * p.object_mass_kg / (p.pad_mass_kg + p.object_mass_kg);
+        let (k_p, c_p) = self.contact_stiffness(m_pair);
+        let (k_w, c_w) = self.contact_stiffness(p.object_mass_kg);
+        // Rest: the pad-object contact carries f_b + the object's weight, the ball f_b.
+        let rest_pad_pen = (self.grip_n + w_obj) / k_p;
+        let rest_ball_pen = self.grip_n / k_w;
+        let pad_pen = rest_pad_pen + self.pad_zeta_m - self.object_zeta_m;
+        let ball_pen = rest_ball_pen + self.object_zeta_m;
+        let n_pad = if pad_pen > 0.0 { (k_p * pad_pen + c_p * (self.pad_zeta_v - self.object_zeta_v)).max(0.0) } else { 0.0 };
+        let n_ball = if ball_pen > 0.0 { (k_w * ball_pen + c_w * self.object_zeta_v).max(0.0) } else { 0.0 };
+        let sleeve = self.grip_n + w_obj + w_pad - p.sleeve_stiffness_n_m * self.pad_zeta_m - p.sleeve_damping_n_s_m * self.pad_zeta_v;
+        self.pad_zeta_v += (sleeve + f_zeta - n_pad - w_pad) / p.pad_mass_kg * dt;
+        self.object_zeta_v += (n_pad - n_ball - w_obj) / p.object_mass_kg * dt;
+        self.pad_zeta_m += self.pad_zeta_v * dt;
+        self.object_zeta_m += self.object_zeta_v * dt;
+        self.pad_normal_n = n_pad;
+        n_pad
+    }
+
+    /// The pad-object normal force at the last step (N).
+    pub fn pad_normal_n(&self) -> f64 {
+        self.pad_normal_n
+    }
+
+    pub fn set_erm(&mut self, freq_hz: f64, spin: Spin) {
+        self.erm_command_rad_s = spin.sign() * freq_hz * std::f64::consts::TAU;
+    }
+
+    pub fn command_steer(&mut self, theta_rad: f64) {
+        self.steer_command_rad = theta_rad;
+    }
+
+    /// Starts the run at a steering angle and object position without transients.
+    pub fn place(&mut self, object_m: [f64; 2], theta_rad: f64) {
+        self.object_m = object_m;
+        self.steer_rad = theta_rad;
+        self.steer_command_rad = theta_rad;
+    }
+
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    pub fn steer_rad(&self) -> f64 {
+        self.steer_rad
+    }
+
+    pub fn erm_speed_hz(&self) -> f64 {
+        self.erm_omega_rad_s / std::f64::consts::TAU
+    }
+
+    pub fn object_pose(&self) -> PlanarPose {
+        PlanarPose { x_m: self.object_m[0], y_m: self.object_m[1], yaw_rad: 0.0 }
+    }
+
+    /// One step of semi-implicit Euler with Coulomb switching at the step.
+    pub fn step(&mut self) {
+        let p = self.params;
+        let dt = self.timestep_s;
+        // ERM: first-order spin-up; its reaction on the pad (the eccentric mass at arm l, angle φ about η).
+        let alpha = (self.erm_command_rad_s - self.erm_omega_rad_s) / p.spin_up_s;
+        self.erm_omega_rad_s += alpha * dt;
+        self.erm_phase_rad = (self.erm_phase_rad + self.erm_omega_rad_s * dt) % std::f64::consts::TAU;
+        let (s, c) = self.erm_phase_rad.sin_cos();
+        let w2 = self.erm_omega_rad_s * self.erm_omega_rad_s;
+        let f_xi = p.erm_mass_kg * p.erm_arm_m * (w2 * c + alpha * s);
+        let f_zeta = -p.erm_mass_kg * p.erm_arm_m * (w2 * s - alpha * c);
+        self.steer_rad += (self.steer_command_rad - self.steer_rad) * (dt / p.steer_tau_s).min(1.0);
+        let xi_hat = [self.steer_rad.cos(), self.steer_rad.sin()];
+        let g_plane = [self.gravity_o[0], self.gravity_o[1]];
+        let g_xi = g_plane[0] * xi_hat[0] + g_plane[1] * xi_hat[1];
+        let normal_n = self.step_normal(f_zeta, dt);
+        let limit_n = p.friction * normal_n;
+        let spring_n = -p.plate_stiffness_n_m * self.pad_xi_m - p.plate_damping_n_s_m * self.pad_v_m_s;
+        let pad_drive_n = spring_n + f_xi + p.pad_mass_kg * g_xi;
+
+        if self.sticking {
+            // Pad and object move together along ξ; the friction must hold the object to the pad.
+            let total = p.pad_mass_kg + p.object_mass_kg;
+            let a = (pad_drive_n + p.object_mass_kg * g_xi) / total;
+            let needed = [p.object_mass_kg * (a * xi_hat[0] - g_plane[0]), p.object_mass_kg * (a * xi_hat[1] - g_plane[1])];
+            if needed[0].hypot(needed[1]) <= limit_n {
+                self.pad_v_m_s += a * dt;
+                self.pad_xi_m += self.pad_v_m_s * dt;
+                self.object_v_m_s = [self.pad_v_m_s * xi_hat[0], self.pad_v_m_s * xi_hat[1]];
+                self.integrate_object(dt);
+                self.time_s += dt;
+                return;
+            }
+            self.sticking = false;
+        }
+        // Slip: kinetic friction opposes the relative velocity (pad w.r.t. object).
+        let rel = [self.pad_v_m_s * xi_hat[0] - self.object_v_m_s[0], self.pad_v_m_s * xi_hat[1] - self.object_v_m_s[1]];
+        let speed = rel[0].hypot(rel[1]);
+        let dir = if speed > 1e-12 {
+            [rel[0] / speed, rel[1] / speed]
+        } else {
+            // at zero relative speed the friction takes the side the pad is pulled to
+            let a_rel = pad_drive_n / p.pad_mass_kg;
+            let sgn = if a_rel >= 0.0 { 1.0 } else { -1.0 };
+            [sgn * xi_hat[0], sgn * xi_hat[1]]
+        };
+        let friction_on_object = [limit_n * dir[0], limit_n * dir[1]];
+        let friction_on_pad_xi = -(friction_on_object[0] * xi_hat[0] + friction_on_object[1] * xi_hat[1]);
+        self.pad_v_m_s += (pad_drive_n + friction_on_pad_xi) / p.pad_mass_kg * dt;
+        self.pad_xi_m += self.pad_v_m_s * dt;
+        for i in 0..2 {
+            self.object_v_m_s[i] += (friction_on_object[i] / p.object_mass_kg + g_plane[i]) * dt;
+        }
+        // Exact switching at the step: when the relative velocity reverses, the surfaces stick if the
+        // friction can hold them (checked on the next step).
+        let rel_new = [self.pad_v_m_s * xi_hat[0] - self.object_v_m_s[0], self.pad_v_m_s * xi_hat[1] - self.object_v_m_s[1]];
+        // The pad drives only along ξ: the surfaces stick when the ξ part of the relative velocity
+        // reverses (a step that starts at zero relative speed is the first of a slip, not a reversal).
+        let along = |r: [f64; 2]| r[0] * xi_hat[0] + r[1] * xi_hat[1];
+        if normal_n > 0.0 && speed > 1e-12 && along(rel_new) * along(rel) <= 0.0 {
+            self.sticking = true;
+            let v_common = (p.pad_mass_kg * self.pad_v_m_s
+                + p.object_mass_kg * (self.object_v_m_s[0] * xi_hat[0] + self.object_v_m_s[1] * xi_hat[1]))
+                / (p.pad_mass_kg + p.object_mass_kg);
+            self.pad_v_m_s = v_common;
+            self.object_v_m_s = [v_common * xi_hat[0], v_common * xi_hat[1]];
+        }
+        self.integrate_object(dt);
+        self.time_s += dt;
+    }
+
+    fn integrate_object(&mut self, dt: f64) {
+        self.object_m[0] += self.object_v_m_s[0] * dt;
+        self.object_m[1] += self.object_v_m_s[1] * dt;
+    }
+
+    pub fn step_n(&mut self, n: usize) {
+        for _ in 0..n {
+            self.step();
+        }
+    }
+
+    pub fn steps_for(&self, duration_s: f64) -> usize {
+        (duration_s / self.timestep_s).round().max(0.0) as usize
+    }
+}
