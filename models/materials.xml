@@ -15,5 +15,26 @@
     <material name="paperboard" rgba="0.85 0.8 0.7 1"/>
     <material name="cardboard" rgba="0.7 0.55 0.35 1"/>
     <material name="marker_plain" rgba="1 1 1 1"/>
+    <!-- ArUco DICT_4X4_50 labels (marker + one white module of quiet zone), written by `vfm make-markers`.
+         Matte: a specular highlight on a printed label would wash out the code. -->
+    <texture name="aruco_id0" type="2d" file="assets/aruco_4x4_50_id0.png"/>
+    <material name="aruco_id0" texture="aruco_id0" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id1" type="2d" file="assets/aruco_4x4_50_id1.png"/>
+    <material name="aruco_id1" texture="aruco_id1" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id2" type="2d" file="assets/aruco_4x4_50_id2.png"/>
+    <material name="aruco_id2" texture="aruco_id2" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id3" type="2d" file="assets/aruco_4x4_50_id3.png"/>
+    <material name="aruco_id3" texture="aruco_id3" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id4" type="2d" file="assets/aruco_4x4_50_id4.png"/>
+    <material name="aruco_id4" texture="aruco_id4" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id5" type="2d" file="assets/aruco_4x4_50_id5.png"/>
+    <material name="aruco_id5" texture="aruco_id5" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id6" type="2d" file="assets/aruco_4x4_50_id6.png"/>
+    <material name="aruco_id6" texture="aruco_id6" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id7" type="2d" file="assets/aruco_4x4_50_id7.png"/>
+    <material name="aruco_id7" texture="aruco_id7" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id9" type="2d" file="assets/aruco_4x4_50_id9.png"/>
+    <material name="aruco_id9" texture="aruco_id9" specular="0" shininess="0" reflectance="0"/>
+    <material name="marker_plate" rgba="0.9 0.9 0.9 1" specular="0"/>
   </asset>
 </mujoco>

@@ -9,21 +9,23 @@
   <visual>
     <global offwidth="640" offheight="480"/>
     <quality shadowsize="1024" offsamples="4"/>
-    <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>
+    <headlight ambient="0.3 0.3 0.3" diffuse="0.3 0.3 0.3" specular="0.1 0.1 0.1"/>
   </visual>
   <include file="defaults.xml"/>
   <include file="materials.xml"/>
   <worldbody>
     <geom name="floor" type="plane" size="2 2 0.05" material="floor"/>
-    <light name="key" pos="0.6 -0.4 1.8" dir="-0.3 0.2 -1" directional="false" diffuse="0.6 0.6 0.6"/>
+    <light name="key" pos="0.6 -0.4 1.8" dir="-0.3 0.2 -1" directional="false" diffuse="0.3 0.3 0.3" castshadow="false"/>
     <geom name="pedestal" class="scene_visual" type="cylinder" size="0.08 0.2" pos="0 0 0.2" material="pedestal"/>
     <body name="arm_mount" pos="0 0 0.4">
       <include file="kinova_gen3/gen3.xml"/>
     </body>
-    <!-- Overhead webcam (thesis §5.1): 640x480, looking straight down on the grasp; fovy of a typical
-         USB webcam (~43 deg vertical). Its pose is fixed in the world, so inclining the arm tilts the
-         object away from the image plane as on the real rig. -->
-    <camera name="overhead" pos="0.58 0 1.3" xyaxes="0 -1 0 1 0 0" fovy="43"/>
+    <!-- Overhead webcam (thesis §5.1): 640x480, looking straight down on the grasp from 0.3 m above
+         frame O in the level pose (O is at about 0.552 -0.025 0.620), so a 20 mm marker spans ~40 px;
+         fovy of a typical USB webcam (~43 deg vertical). Its pose is fixed in the world, so inclining
+         the arm tilts the object away from the image plane as on the real rig. The camera pipeline
+         never uses this pose: frame O comes from the reference marker. -->
+    <camera name="overhead" pos="0.552 -0.025 0.92" xyaxes="0 -1 0 1 0 0" fovy="43"/>
   </worldbody>
   <include file="kinova_gen3/gen3_actuators.xml"/>
   <include file="robotiq_2f85/2f85_actuators.xml"/>

@@ -1,6 +1,9 @@
 //! The `vfm` command line: one subcommand per user task; parsing here, work in the library.
 
 mod bench;
+mod calibrate_camera;
+mod camera_check;
+mod make_markers;
 mod sim;
 
 use std::io::Write;
@@ -23,12 +26,21 @@ pub enum Command {
     Sim(sim::SimArgs),
     /// Measure stepping speed: our loop against raw mj_step, finger-only and full scene.
     Bench(bench::BenchArgs),
+    /// Render the twin's overhead camera at random object poses, track the markers, compare with MuJoCo.
+    CameraCheck(camera_check::CameraCheckArgs),
+    /// Compute a real camera's intrinsics from views of a printed chessboard and write the intrinsics file.
+    CalibrateCamera(calibrate_camera::CalibrateCameraArgs),
+    /// Write the ArUco marker labels (PNG) the models and the printed rig use.
+    MakeMarkers(make_markers::MakeMarkersArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Sim(args) => sim::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::CameraCheck(args) => camera_check::run(args),
+        Command::CalibrateCamera(args) => calibrate_camera::run(args),
+        Command::MakeMarkers(args) => make_markers::run(args),
     }
 }
 

@@ -1,6 +1,8 @@
 //! The MuJoCo twin: the scene, the ERM and steering actuators, the arm's pose, and stepping.
 
 pub mod arm;
+pub mod camera;
+pub mod camera_check;
 pub mod drift;
 pub mod names;
 pub mod objects;

@@ -27,6 +27,13 @@ pub const PAD_GEOM: &str = "vfm_pad_contact";
 pub const BALL_GEOM: &str = "passive_ball";
 pub const OBJECT_COLLISION_GEOM: &str = "object_collision";
 pub const OVERHEAD_CAMERA: &str = "overhead";
+/// The reference marker's site on the passive fingertip (frame O for the camera); its `user` data is
+/// "ArUco id, printed size mm", like the object marker's.
+pub const REFERENCE_MARKER_SITE: &str = "reference_marker";
+/// The object marker's textured label geom (for occlusion checks by ray casting).
+pub const OBJECT_MARKER_GEOM: &str = "object_marker";
+/// The reference marker's textured label geom.
+pub const REFERENCE_MARKER_GEOM: &str = "reference_marker";
 
 /// Bevel gear between the steering motor and the shaft: shaft = motor / ratio.
 pub const BEVEL_GEAR_RATIO: f64 = 2.0;

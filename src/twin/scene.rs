@@ -32,6 +32,19 @@ const MODEL_FILES: &[(&str, &str)] = &[
     ("objects/cardboard.xml", include_str!("../../models/objects/cardboard.xml")),
 ];
 
+/// Binary assets (textures), relative to `models/`: the ArUco labels written by `vfm make-markers`.
+pub const MODEL_ASSETS: &[(&str, &[u8])] = &[
+    ("assets/aruco_4x4_50_id0.png", include_bytes!("../../models/assets/aruco_4x4_50_id0.png")),
+    ("assets/aruco_4x4_50_id1.png", include_bytes!("../../models/assets/aruco_4x4_50_id1.png")),
+    ("assets/aruco_4x4_50_id2.png", include_bytes!("../../models/assets/aruco_4x4_50_id2.png")),
+    ("assets/aruco_4x4_50_id3.png", include_bytes!("../../models/assets/aruco_4x4_50_id3.png")),
+    ("assets/aruco_4x4_50_id4.png", include_bytes!("../../models/assets/aruco_4x4_50_id4.png")),
+    ("assets/aruco_4x4_50_id5.png", include_bytes!("../../models/assets/aruco_4x4_50_id5.png")),
+    ("assets/aruco_4x4_50_id6.png", include_bytes!("../../models/assets/aruco_4x4_50_id6.png")),
+    ("assets/aruco_4x4_50_id7.png", include_bytes!("../../models/assets/aruco_4x4_50_id7.png")),
+    ("assets/aruco_4x4_50_id9.png", include_bytes!("../../models/assets/aruco_4x4_50_id9.png")),
+];
+
 /// The Gen3 description, shipped as URDF too: the one source of truth for the arm's chain.
 pub const GEN3_URDF: &str = include_str!("../../models/kinova_gen3/gen3.urdf");
 
@@ -62,6 +75,23 @@ pub enum ModelSource {
     Embedded,
     /// A directory laid out like the repository's `models/`.
     Dir(PathBuf),
+}
+
+impl ModelSource {
+    /// Reads one binary asset (a texture) by its path relative to `models/`.
+    pub fn read_bytes(&self, relative: &str) -> Result<Vec<u8>, TwinError> {
+        match self {
+            ModelSource::Embedded => MODEL_ASSETS
+                .iter()
+                .find(|(name, _)| *name == relative)
+                .map(|(_, bytes)| bytes.to_vec())
+                .ok_or_else(|| TwinError::ModelFile { path: PathBuf::from(relative), reason: "not an embedded asset".into() }),
+            ModelSource::Dir(dir) => {
+                let path = dir.join(relative);
+                std::fs::read(&path).map_err(|e| TwinError::ModelFile { path, reason: e.to_string() })
+            }
+        }
+    }
 }
 
 impl ModelSource {
@@ -100,6 +130,10 @@ pub fn load_scene(source: &ModelSource, kind: SceneKind, object: ObjectKind) -> 
         }
         let text = source.read(relative)?;
         add_file(&mut vfs, &root.join(relative), text.as_bytes())?;
+    }
+    for (relative, _) in MODEL_ASSETS {
+        let bytes = source.read_bytes(relative)?;
+        add_file(&mut vfs, &root.join(relative), &bytes)?;
     }
     let object_xml = source.read(&format!("objects/{}.xml", object.file_stem()))?;
     add_file(&mut vfs, &root.join("object.xml"), object_xml.as_bytes())?;

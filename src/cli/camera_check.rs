@@ -1,0 +1,137 @@
+//! `vfm camera-check`: the camera pipeline against MuJoCo's ground truth on rendered frames.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::{Args, ValueEnum};
+
+use vfm::twin::camera_check::{run_camera_check, CameraCheckConfig};
+use vfm::twin::{ModelSource, ObjectKind, TwinConfig};
+use vfm::vision::Degradation;
+
+/// Starting point of the realism knobs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Realism {
+    /// Frames exactly as rendered.
+    Clean,
+    /// A 640×480 USB webcam: exposure 0.8, blur σ 1 px, noise σ 4 levels, JPEG 75.
+    Webcam,
+}
+
+#[derive(Debug, Args)]
+pub struct CameraCheckArgs {
+    /// Number of random poses to render and track.
+    #[arg(long, default_value_t = 200)]
+    pub frames: usize,
+    /// Realism preset; --noise, --blur, --exposure and --jpeg-quality override its values.
+    #[arg(long, value_enum, default_value_t = Realism::Clean)]
+    pub realism: Realism,
+    /// Sensor noise σ (8-bit levels).
+    #[arg(long)]
+    pub noise: Option<f64>,
+    /// Defocus blur σ (px).
+    #[arg(long)]
+    pub blur: Option<f64>,
+    /// Exposure gain (1 = as rendered).
+    #[arg(long)]
+    pub exposure: Option<f64>,
+    /// JPEG quality of a compression round trip (0 = none).
+    #[arg(long)]
+    pub jpeg_quality: Option<u8>,
+    /// Object: disk, utility_knife, ruler, id_card, paper_sheet, paperboard, cardboard.
+    #[arg(long, default_value = "disk")]
+    pub object: String,
+    /// The object's centre is drawn within this distance of frame O (mm).
+    #[arg(long, default_value_t = 20.0)]
+    pub max_offset_mm: f64,
+    /// Inclinations are drawn in 0..this (deg).
+    #[arg(long, default_value_t = 30.0)]
+    pub max_inclination_deg: f64,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Read the models from this directory instead of the embedded copy.
+    #[arg(long)]
+    pub models: Option<PathBuf>,
+    /// Write every frame, with the detections drawn, into this directory.
+    #[arg(long)]
+    pub save_frames: Option<PathBuf>,
+    /// Write the report here.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+pub fn run(args: CameraCheckArgs) -> anyhow::Result<()> {
+    let object: ObjectKind = args.object.parse()?;
+    if args.frames == 0 {
+        anyhow::bail!("--frames must be at least 1");
+    }
+    if !(args.max_offset_mm >= 0.0 && args.max_offset_mm <= 40.0) {
+        anyhow::bail!("--max-offset-mm must be within 0..40 (the object must stay between the pad and the ball)");
+    }
+    if !(0.0..=80.0).contains(&args.max_inclination_deg) {
+        anyhow::bail!("--max-inclination-deg must be within 0..80");
+    }
+    let mut degradation = match args.realism {
+        Realism::Clean => Degradation::CLEAN,
+        Realism::Webcam => Degradation::WEBCAM,
+    };
+    if let Some(v) = args.noise {
+        degradation.noise_sigma = v;
+    }
+    if let Some(v) = args.blur {
+        degradation.blur_sigma_px = v;
+    }
+    if let Some(v) = args.exposure {
+        degradation.exposure_gain = v;
+    }
+    if let Some(v) = args.jpeg_quality {
+        degradation.jpeg_quality = v;
+    }
+    degradation.validate()?;
+    let models = args.models.clone().map(ModelSource::Dir).unwrap_or_default();
+    let config = CameraCheckConfig {
+        twin: TwinConfig { object, models, ..TwinConfig::default() },
+        frames: args.frames,
+        max_offset_m: args.max_offset_mm * 1e-3,
+        max_inclination_deg: args.max_inclination_deg,
+        degradation,
+        seed: args.seed,
+    };
+    if let Some(dir) = &args.save_frames {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    let bar = super::progress_bar(args.frames as u64, "camera-check");
+    let mut save_error = None;
+    let report = run_camera_check(&config, |index, _frame, draw| {
+        bar.inc(1);
+        if let (Some(dir), None) = (&args.save_frames, &save_error) {
+            let path = dir.join(format!("frame_{index:04}.png"));
+            let result = draw().map_err(anyhow::Error::from).and_then(|png| super::write_atomically(&path, &png));
+            if let Err(e) = result {
+                save_error = Some(e);
+            }
+        }
+    })?;
+    bar.finish_and_clear();
+    if let Some(e) = save_error {
+        return Err(e.context("saving frames"));
+    }
+    let p = &report.position_error_mm;
+    let o = &report.orientation_error_deg;
+    println!(
+        "camera-check {} frames ({}), object {}: detection {:.1} %, position error mean {:.3} / p95 {:.3} / max {:.3} mm, orientation error mean {:.3} / p95 {:.3} / max {:.3} deg",
+        report.frames,
+        if degradation.is_clean() { "clean".to_string() } else { format!("{degradation:?}") },
+        report.object,
+        report.detection_rate * 100.0,
+        p.mean, p.p95, p.max, o.mean, o.p95, o.max
+    );
+    println!(
+        "time per frame: render {:.1} ms ({:.0} fps), degrade {:.1} ms, detect {:.1} ms ({:.0} fps) vs OpenCV detectMarkers {:.1} ms: ratio {:.2}; {} draws re-drawn (marker hidden)",
+        report.render_ms, report.render_fps, report.degrade_ms, report.detect_ms, report.detect_fps, report.opencv_detect_ms, report.detect_overhead_ratio, report.occluded_draws
+    );
+    if let Some(path) = &args.json {
+        super::write_json_atomically(path, &report)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,240 @@
+//! The twin's overhead webcam: off-screen frames of the MuJoCo scene (mujoco-rs `renderer`, an EGL
+//! pbuffer; Mesa's llvmpipe where there is no GPU and no display), its intrinsics from the MuJoCo
+//! camera, the marker layout read from the model, a 30 Hz frame clock in simulated time, and the
+//! kinematic posing and ground-truth visibility that `vfm camera-check` needs. The tracking itself is
+//! `crate::vision`, the same code that reads the real webcam.
+
+use mujoco_rs::prelude::*;
+use mujoco_rs::renderer::MjRenderer;
+use nalgebra::{Matrix3, Vector3};
+
+use super::arm;
+use super::names::*;
+use super::sim::Twin;
+use super::TwinError;
+use crate::vision::layout::LAYOUT_VERSION;
+use crate::vision::markers::DICTIONARY_NAME;
+use crate::vision::{CameraIntrinsics, Frame, MarkerLayout, ObjectMarker, ReferenceMarker, VisionError};
+
+/// Frame rate of the thesis' webcam (Hz); the twin renders at this rate of simulated time.
+pub const CAMERA_RATE_HZ: f64 = 30.0;
+/// Image size of the overhead camera (px).
+pub const IMAGE_WIDTH: u32 = 640;
+pub const IMAGE_HEIGHT: u32 = 480;
+/// MuJoCo maps a 2-D texture onto a box's +z face with the image's right along the geom's x and
+/// its top along the geom's +y, so a label's marker frame is its geom frame (measured: the detected
+/// marker yaw matches the site yaw within 0.1 deg).
+pub const TEXTURE_YAW_RAD: f64 = 0.0;
+
+/// What can go wrong rendering the twin's camera.
+#[derive(Debug, thiserror::Error)]
+pub enum CameraError {
+    #[error("off-screen renderer: {0} (needs libegl1, libegl-mesa0 and libgl1-mesa-dri)")]
+    Renderer(String),
+    #[error("model is missing the {kind} `{name}` the camera needs")]
+    MissingName { kind: &'static str, name: String },
+    #[error("the {site} site needs user data \"ArUco id, printed size mm\" (got {got:?})")]
+    MarkerUserData { site: &'static str, got: Vec<f64> },
+    #[error(transparent)]
+    Twin(#[from] TwinError),
+    #[error(transparent)]
+    Vision(#[from] VisionError),
+}
+
+fn find(model: &MjModel, kind: MjtObjBase, kind_name: &'static str, name: &str) -> Result<usize, CameraError> {
+    model.name_to_id(kind, name).ok_or_else(|| CameraError::MissingName { kind: kind_name, name: name.to_string() })
+}
+
+/// Ideal pinhole intrinsics of a MuJoCo camera rendered at `width`×`height`: f = 0.5·H/tan(fovy/2),
+/// principal point at the image centre, no distortion.
+pub fn intrinsics_of(model: &MjModel, camera: &str, width: u32, height: u32) -> Result<CameraIntrinsics, CameraError> {
+    let id = find(model, MjtObjBase::mjOBJ_CAMERA, "camera", camera)?;
+    let fovy = model.cam_fovy()[id];
+    Ok(CameraIntrinsics::from_fovy(width, height, fovy, &format!("MuJoCo camera `{camera}` (fovy {fovy} deg)")))
+}
+
+/// The twin's overhead camera.
+pub struct TwinCamera {
+    renderer: MjRenderer,
+    intrinsics: CameraIntrinsics,
+    camera_id: usize,
+    period_s: f64,
+    next_frame_s: Option<f64>,
+}
+
+impl TwinCamera {
+    /// A 640×480 renderer of the `overhead` camera for this twin's model.
+    pub fn new(twin: &Twin) -> Result<Self, CameraError> {
+        let model = twin.model();
+        let camera_id = find(model, MjtObjBase::mjOBJ_CAMERA, "camera", OVERHEAD_CAMERA)?;
+        let renderer = MjRenderer::builder()
+            .width(IMAGE_WIDTH)
+            .height(IMAGE_HEIGHT)
+            .rgb(true)
+            .depth(false)
+            .camera(MjvCamera::new_fixed(camera_id))
+            .build(model)
+            .map_err(|e| CameraError::Renderer(format!("{e:?}")))?;
+        Ok(Self {
+            renderer,
+            intrinsics: intrinsics_of(model, OVERHEAD_CAMERA, IMAGE_WIDTH, IMAGE_HEIGHT)?,
+            camera_id,
+            period_s: 1.0 / CAMERA_RATE_HZ,
+            next_frame_s: None,
+        })
+    }
+
+    pub fn intrinsics(&self) -> &CameraIntrinsics {
+        &self.intrinsics
+    }
+
+    /// Renders the twin's current state (its kinematics must be up to date: after a step or `forward`).
+    pub fn render(&mut self, twin: &mut Twin) -> Result<Frame, CameraError> {
+        self.renderer.sync_data(twin.data_mut()).map_err(|e| CameraError::Renderer(format!("{e:?}")))?;
+        self.renderer.render().map_err(|e| CameraError::Renderer(format!("{e:?}")))?;
+        let rgb = self.renderer.rgb_flat().ok_or_else(|| CameraError::Renderer("RGB rendering is off".into()))?;
+        Ok(Frame::new(IMAGE_WIDTH, IMAGE_HEIGHT, rgb.to_vec())?)
+    }
+
+    /// The 30 Hz clock in simulated time: a frame (and its time stamp, the tick it belongs to) when
+    /// the twin's time has reached the next tick, `None` between ticks. The first call renders.
+    pub fn render_if_due(&mut self, twin: &mut Twin) -> Result<Option<(Frame, f64)>, CameraError> {
+        let now = twin.sim_time_s();
+        let due = self.next_frame_s.unwrap_or(now);
+        if now + 1e-12 < due {
+            return Ok(None);
+        }
+        let frame = self.render(twin)?;
+        // Ticks stay on the grid even when the caller steps past several of them.
+        let ticks = ((now - due) / self.period_s).floor() + 1.0;
+        self.next_frame_s = Some(due + ticks * self.period_s);
+        Ok(Some((frame, due + (ticks - 1.0) * self.period_s)))
+    }
+
+    /// World pose of the camera: position and rotation with OpenCV's axes (x right, y down, z forward).
+    pub fn pose_world(&self, twin: &Twin) -> (Vector3<f64>, Matrix3<f64>) {
+        let p = twin.data().cam_xpos()[self.camera_id];
+        let m = Matrix3::from_row_slice(&twin.data().cam_xmat()[self.camera_id]);
+        // MuJoCo cameras look along -z with y up: flip y and z.
+        let cv = Matrix3::from_columns(&[m.column(0).into_owned(), -m.column(1), -m.column(2)]);
+        (Vector3::new(p[0], p[1], p[2]), cv)
+    }
+}
+
+fn marker_user(model: &MjModel, site: usize, name: &'static str) -> Result<(i32, f64), CameraError> {
+    let n = model.ffi().nuser_site.max(0) as usize;
+    let user = model.site_user().get(site * n..(site + 1) * n).map(|u| u.to_vec()).unwrap_or_default();
+    match user.as_slice() {
+        [id, size, ..] if *id >= 0.0 && id.fract() == 0.0 && *size > 0.0 => Ok((*id as i32, *size)),
+        _ => Err(CameraError::MarkerUserData { site: name, got: user }),
+    }
+}
+
+fn site_world(twin: &Twin, site: usize) -> (Vector3<f64>, Matrix3<f64>) {
+    let p = twin.data().site_xpos()[site];
+    (Vector3::new(p[0], p[1], p[2]), Matrix3::from_row_slice(&twin.data().site_xmat()[site]))
+}
+
+/// The marker layout of the twin's model: the reference marker's pose in frame O and the object
+/// marker's place on the object, with the ids and printed sizes from the sites' user data.
+pub fn marker_layout(twin: &Twin) -> Result<MarkerLayout, CameraError> {
+    let model = twin.model();
+    let ref_site = find(model, MjtObjBase::mjOBJ_SITE, "site", REFERENCE_MARKER_SITE)?;
+    let obj_site = find(model, MjtObjBase::mjOBJ_SITE, "site", OBJECT_MARKER_SITE)?;
+    let body = find(model, MjtObjBase::mjOBJ_BODY, "body", OBJECT_BODY)?;
+    let (ref_id, ref_mm) = marker_user(model, ref_site, REFERENCE_MARKER_SITE)?;
+    let (obj_id, obj_mm) = marker_user(model, obj_site, OBJECT_MARKER_SITE)?;
+    let (o, ro) = twin.frame_o_world();
+    let (p, r) = site_world(twin, ref_site);
+    let p_o = ro.transpose() * (p - o);
+    let r_o = ro.transpose() * r;
+    let (pb, rb) = {
+        let x = twin.data().xpos()[body];
+        (Vector3::new(x[0], x[1], x[2]), Matrix3::from_row_slice(&twin.data().xmat()[body]))
+    };
+    let (ps, rs) = site_world(twin, obj_site);
+    let offset = rb.transpose() * (ps - pb);
+    let r_local = rb.transpose() * rs;
+    Ok(MarkerLayout {
+        version: LAYOUT_VERSION,
+        dictionary: DICTIONARY_NAME.to_string(),
+        reference: ReferenceMarker {
+            id: ref_id,
+            size_mm: ref_mm,
+            position_o_m: [p_o.x, p_o.y],
+            yaw_o_rad: r_o[(1, 0)].atan2(r_o[(0, 0)]) + TEXTURE_YAW_RAD,
+        },
+        objects: vec![ObjectMarker {
+            object: twin.config().object.file_stem().to_string(),
+            id: obj_id,
+            size_mm: obj_mm,
+            offset_m: [offset.x, offset.y],
+            yaw_rad: r_local[(1, 0)].atan2(r_local[(0, 0)]) + TEXTURE_YAW_RAD,
+        }],
+    })
+}
+
+/// Puts the arm at `inclination_deg` and the object at (x, y, yaw) in frame O without dynamics (the
+/// grip as made by `Twin::new` is kept), for rendering known poses.
+pub fn pose_kinematically(twin: &mut Twin, inclination_deg: f64, x_m: f64, y_m: f64, yaw_rad: f64) -> Result<(), CameraError> {
+    let q = arm::inclined_pose_rad(inclination_deg);
+    let mut adr = Vec::new();
+    {
+        let model = twin.model();
+        if model.name_to_id(MjtObjBase::mjOBJ_JOINT, ARM_JOINTS[0]).is_some() {
+            for name in ARM_JOINTS {
+                adr.push(model.jnt_qposadr()[find(model, MjtObjBase::mjOBJ_JOINT, "joint", name)?] as usize);
+            }
+        }
+        for name in [OBJECT_JOINTS[0], OBJECT_JOINTS[1], OBJECT_JOINTS[3]] {
+            adr.push(model.jnt_qposadr()[find(model, MjtObjBase::mjOBJ_JOINT, "joint", name)?] as usize);
+        }
+    }
+    let data = twin.data_mut();
+    let n_arm = adr.len() - 3;
+    for (i, &a) in adr[..n_arm].iter().enumerate() {
+        data.qpos_mut()[a] = q[i];
+    }
+    for (v, &a) in [x_m, y_m, yaw_rad].iter().zip(&adr[n_arm..]) {
+        data.qpos_mut()[a] = *v;
+    }
+    data.forward();
+    Ok(())
+}
+
+/// Ground-truth visibility of both markers (object and reference) from the camera.
+pub fn markers_visible(twin: &mut Twin, camera: &TwinCamera) -> Result<bool, CameraError> {
+    Ok(marker_visible(twin, camera, OBJECT_MARKER_GEOM)? && marker_visible(twin, camera, REFERENCE_MARKER_GEOM)?)
+}
+
+/// Ground-truth visibility of a marker label geom from the camera: rays from the camera to the
+/// label's centre, corners and edge midpoints (quiet zone included) must first hit the label
+/// (visible geom groups 0-2), and those points must fall inside the image.
+pub fn marker_visible(twin: &mut Twin, camera: &TwinCamera, label_geom: &str) -> Result<bool, CameraError> {
+    let (geom, size, centre, rot) = {
+        let model = twin.model();
+        let g = find(model, MjtObjBase::mjOBJ_GEOM, "geom", label_geom)?;
+        let s = model.geom_size()[g];
+        let p = twin.data().geom_xpos()[g];
+        (g, s, Vector3::new(p[0], p[1], p[2]), Matrix3::from_row_slice(&twin.data().geom_xmat()[g]))
+    };
+    let (cam, cam_rot) = camera.pose_world(twin);
+    // The whole label, quiet zone included (the detector needs the white border around the marker).
+    let inset = 0.99;
+    let groups: [u8; 6] = [1, 1, 1, 0, 0, 0];
+    for (a, b) in [(0.0, 0.0), (1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)] {
+        // the label faces the camera with its +z face (both labels are built that way)
+        let target = centre + rot * Vector3::new(a * size[0] * inset, b * size[1] * inset, size[2]);
+        let dir = target - cam;
+        let c = cam_rot.transpose() * dir;
+        let [u, v] = camera.intrinsics().project_ideal([c.x, c.y, c.z]);
+        if c.z <= 0.0 || u < 0.0 || v < 0.0 || u > f64::from(IMAGE_WIDTH - 1) || v > f64::from(IMAGE_HEIGHT - 1) {
+            return Ok(false);
+        }
+        let (hit, _) = twin.data_mut().ray(&[cam.x, cam.y, cam.z], &[dir.x, dir.y, dir.z], Some(&groups), true, None, None);
+        if hit != Some(geom) {
+            return Ok(false);
+        }
+    }
+    Ok(true)
+}

@@ -1,0 +1,208 @@
+//! The camera pipeline checked against MuJoCo's ground truth: the object at random poses within the
+//! gripper's reach and random inclinations, rendered, optionally degraded, tracked by
+//! `crate::vision`, and compared with the twin's exact pose (`vfm camera-check`).
+
+use std::time::Instant;
+
+use rand::{Rng, SeedableRng};
+use serde::Serialize;
+
+use super::camera::{marker_layout, markers_visible, pose_kinematically, CameraError, TwinCamera};
+use super::sim::{Twin, TwinConfig};
+use crate::vision::detector::draw_detections;
+use crate::vision::tracker::{wrap_pi, TrackerSettings};
+use crate::vision::{Degradation, Frame, NotTracked, ObjectTracker, Observation};
+
+/// What to check.
+#[derive(Debug, Clone)]
+pub struct CameraCheckConfig {
+    pub twin: TwinConfig,
+    pub frames: usize,
+    /// The object's centre is drawn uniformly in a disc of this radius around O (m).
+    pub max_offset_m: f64,
+    /// Inclinations are drawn uniformly in 0..this (deg).
+    pub max_inclination_deg: f64,
+    pub degradation: Degradation,
+    pub seed: u64,
+}
+
+impl Default for CameraCheckConfig {
+    fn default() -> Self {
+        Self { twin: TwinConfig::default(), frames: 200, max_offset_m: 0.02, max_inclination_deg: 30.0, degradation: Degradation::CLEAN, seed: 1 }
+    }
+}
+
+/// One frame's ground truth and result.
+#[derive(Debug, Clone, Serialize)]
+pub struct CheckedFrame {
+    pub index: usize,
+    pub inclination_deg: f64,
+    pub truth_mm_deg: [f64; 3],
+    /// `None` when not tracked.
+    pub measured_mm_deg: Option<[f64; 3]>,
+    pub position_error_mm: Option<f64>,
+    pub orientation_error_deg: Option<f64>,
+    pub not_tracked: Option<NotTracked>,
+}
+
+/// mean, 95th percentile and maximum.
+#[derive(Debug, Clone, Copy, Serialize, Default)]
+pub struct Stats {
+    pub mean: f64,
+    pub p95: f64,
+    pub max: f64,
+}
+
+impl Stats {
+    pub fn of(values: &[f64]) -> Self {
+        if values.is_empty() {
+            return Self { mean: f64::NAN, p95: f64::NAN, max: f64::NAN };
+        }
+        let mut v = values.to_vec();
+        v.sort_by(f64::total_cmp);
+        let p95 = v[((v.len() as f64 * 0.95).ceil() as usize).clamp(1, v.len()) - 1];
+        Self { mean: v.iter().sum::<f64>() / v.len() as f64, p95, max: *v.last().unwrap() }
+    }
+}
+
+/// The summary `vfm camera-check --json` writes.
+#[derive(Debug, Clone, Serialize)]
+pub struct CameraCheckReport {
+    pub frames: usize,
+    pub object: String,
+    /// Fraction of frames (with the object marker in view by ground truth) that gave a pose.
+    pub detection_rate: f64,
+    /// Object centre (x, y) error in frame O.
+    pub position_error_mm: Stats,
+    /// Object yaw φ error.
+    pub orientation_error_deg: Stats,
+    /// Mean per frame: rendering (sync + draw + read-back).
+    pub render_ms: f64,
+    /// Mean per frame: the tracker (grey conversion, detection, both poses, frame O).
+    pub detect_ms: f64,
+    /// Mean per frame: OpenCV's bare `detectMarkers` on the same grey frames (the baseline).
+    pub opencv_detect_ms: f64,
+    /// detect_ms / opencv_detect_ms: what our wrapper costs on top of OpenCV (≈ 1).
+    pub detect_overhead_ratio: f64,
+    pub render_fps: f64,
+    pub detect_fps: f64,
+    /// Mean per frame: the realism knobs (0 on clean frames).
+    pub degrade_ms: f64,
+    pub degradation: Degradation,
+    pub max_offset_mm: f64,
+    pub max_inclination_deg: f64,
+    pub seed: u64,
+    /// Drawn poses re-drawn because the gripper hid the marker or it left the image.
+    pub occluded_draws: usize,
+    /// Frames not tracked, with the reason.
+    pub not_tracked: Vec<CheckedFrame>,
+    /// Every frame: ground truth and measurement.
+    pub per_frame: Vec<CheckedFrame>,
+}
+
+/// Runs the check; `on_frame` sees every frame with its detections drawn (for `--save-frames` and a
+/// progress bar).
+pub fn run_camera_check(config: &CameraCheckConfig, mut on_frame: impl FnMut(usize, &Frame, &dyn Fn() -> Result<Vec<u8>, CameraError>)) -> Result<CameraCheckReport, CameraError> {
+    config.degradation.validate()?;
+    let mut twin = Twin::new(config.twin.clone())?;
+    let mut camera = TwinCamera::new(&twin)?;
+    let layout = marker_layout(&twin)?;
+    let object = config.twin.object.file_stem().to_string();
+    let mut tracker = ObjectTracker::new(camera.intrinsics().clone(), &layout, &object, TrackerSettings::default())?;
+    let mut rng = rand::rngs::StdRng::seed_from_u64(config.seed);
+    let (mut render_s, mut detect_s, mut raw_s, mut degrade_s) = (0.0, 0.0, 0.0, 0.0);
+    let mut occluded_draws = 0;
+    let mut results = Vec::with_capacity(config.frames);
+    for index in 0..config.frames {
+        // Draw until the gripper hides neither marker (ground truth by ray casting).
+        let inclination_deg = loop {
+            let r = config.max_offset_m * rng.gen::<f64>().sqrt();
+            let a = rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
+            let yaw = rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
+            let inc = rng.gen_range(0.0..=config.max_inclination_deg);
+            pose_kinematically(&mut twin, inc, r * a.cos(), r * a.sin(), yaw)?;
+            if markers_visible(&mut twin, &camera)? {
+                break inc;
+            }
+            occluded_draws += 1;
+            if occluded_draws > 100 * config.frames.max(1) {
+                return Err(CameraError::Renderer("no visible marker pose found: the gripper hides the object marker".into()));
+            }
+        };
+        let t0 = Instant::now();
+        let rendered = camera.render(&mut twin)?;
+        render_s += t0.elapsed().as_secs_f64();
+        let t1 = Instant::now();
+        let frame = config.degradation.apply(&rendered, config.seed.wrapping_mul(1_000_003).wrapping_add(index as u64))?;
+        degrade_s += t1.elapsed().as_secs_f64();
+        let t2 = Instant::now();
+        let observation = tracker.observe(&frame, index as f64 / super::camera::CAMERA_RATE_HZ)?;
+        detect_s += t2.elapsed().as_secs_f64();
+        let gray = frame.to_gray()?;
+        let t3 = Instant::now();
+        tracker.detector().detect_raw_count(&gray)?;
+        raw_s += t3.elapsed().as_secs_f64();
+
+        let truth = twin.object_pose_o();
+        let truth_mm_deg = [truth.x_m * 1e3, truth.y_m * 1e3, truth.yaw_rad.to_degrees()];
+        let checked = match &observation {
+            Observation::Tracked(t) => {
+                let dx = t.pose_o.x_m - truth.x_m;
+                let dy = t.pose_o.y_m - truth.y_m;
+                CheckedFrame {
+                    index,
+                    inclination_deg,
+                    truth_mm_deg,
+                    measured_mm_deg: Some([t.pose_o.x_m * 1e3, t.pose_o.y_m * 1e3, t.pose_o.yaw_rad.to_degrees()]),
+                    position_error_mm: Some(dx.hypot(dy) * 1e3),
+                    orientation_error_deg: Some(wrap_pi(t.pose_o.yaw_rad - truth.yaw_rad).abs().to_degrees()),
+                    not_tracked: None,
+                }
+            }
+            Observation::NotTracked { reason, .. } => CheckedFrame {
+                index,
+                inclination_deg,
+                truth_mm_deg,
+                measured_mm_deg: None,
+                position_error_mm: None,
+                orientation_error_deg: None,
+                not_tracked: Some(reason.clone()),
+            },
+        };
+        let caption = match (&checked.position_error_mm, &checked.not_tracked) {
+            (Some(e), _) => format!("#{index} incl {inclination_deg:.1} deg: err {e:.2} mm {:.2} deg", checked.orientation_error_deg.unwrap_or(0.0)),
+            (None, r) => format!("#{index} incl {inclination_deg:.1} deg: NOT TRACKED {r:?}"),
+        };
+        let detections = tracker.last_detections().to_vec();
+        let draw = || -> Result<Vec<u8>, CameraError> { Ok(crate::vision::frame::encode_png(&draw_detections(&frame, &detections, &caption)?)?) };
+        on_frame(index, &frame, &draw);
+        results.push(checked);
+    }
+    let n = config.frames.max(1) as f64;
+    let tracked: Vec<&CheckedFrame> = results.iter().filter(|r| r.position_error_mm.is_some()).collect();
+    let pos: Vec<f64> = tracked.iter().filter_map(|r| r.position_error_mm).collect();
+    let ori: Vec<f64> = tracked.iter().filter_map(|r| r.orientation_error_deg).collect();
+    let detect_ms = detect_s / n * 1e3;
+    let opencv_detect_ms = raw_s / n * 1e3;
+    Ok(CameraCheckReport {
+        frames: config.frames,
+        object,
+        detection_rate: tracked.len() as f64 / n,
+        position_error_mm: Stats::of(&pos),
+        orientation_error_deg: Stats::of(&ori),
+        render_ms: render_s / n * 1e3,
+        detect_ms,
+        opencv_detect_ms,
+        detect_overhead_ratio: detect_ms / opencv_detect_ms,
+        render_fps: n / render_s,
+        detect_fps: n / detect_s,
+        degrade_ms: degrade_s / n * 1e3,
+        degradation: config.degradation,
+        max_offset_mm: config.max_offset_m * 1e3,
+        max_inclination_deg: config.max_inclination_deg,
+        seed: config.seed,
+        occluded_draws,
+        not_tracked: results.iter().filter(|r| r.not_tracked.is_some()).cloned().collect(),
+        per_frame: results,
+    })
+}
