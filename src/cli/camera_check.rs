@@ -14,7 +14,7 @@ use vfm::vision::Degradation;
 pub enum Realism {
     /// Frames exactly as rendered.
     Clean,
-    /// A 640×480 USB webcam: exposure 0.8, blur σ 1 px, noise σ 4 levels, JPEG 75.
+    /// A 640×480 USB webcam: exposure 0.6, blur σ 1.5 px, noise σ 8 levels, JPEG 50.
     Webcam,
 }
 
@@ -127,8 +127,8 @@ pub fn run(args: CameraCheckArgs) -> anyhow::Result<()> {
         p.mean, p.p95, p.max, o.mean, o.p95, o.max
     );
     println!(
-        "time per frame: render {:.1} ms ({:.0} fps), degrade {:.1} ms, detect {:.1} ms ({:.0} fps) vs OpenCV detectMarkers {:.1} ms: ratio {:.2}; {} draws re-drawn (marker hidden)",
-        report.render_ms, report.render_fps, report.degrade_ms, report.detect_ms, report.detect_fps, report.opencv_detect_ms, report.detect_overhead_ratio, report.occluded_draws
+        "time per frame: render {:.1} ms ({:.0} fps), degrade {:.1} ms, track {:.1} ms ({:.0} fps); detector {:.2} ms vs OpenCV detectMarkers {:.2} ms: ratio {:.2}; {} draws re-drawn (a marker hidden)",
+        report.render_ms, report.render_fps, report.degrade_ms, report.detect_ms, report.detect_fps, report.wrapper_detect_ms, report.opencv_detect_ms, report.detect_overhead_ratio, report.occluded_draws
     );
     if let Some(path) = &args.json {
         super::write_json_atomically(path, &report)?;

@@ -163,6 +163,7 @@ pub fn marker_layout(twin: &Twin) -> Result<MarkerLayout, CameraError> {
             size_mm: ref_mm,
             position_o_m: [p_o.x, p_o.y],
             yaw_o_rad: r_o[(1, 0)].atan2(r_o[(0, 0)]) + TEXTURE_YAW_RAD,
+            height_above_object_m: p_o.z - (ro.transpose() * (ps - o)).z,
         },
         objects: vec![ObjectMarker {
             object: twin.config().object.file_stem().to_string(),
@@ -208,32 +209,39 @@ pub fn markers_visible(twin: &mut Twin, camera: &TwinCamera) -> Result<bool, Cam
 }
 
 /// Ground-truth visibility of a marker label geom from the camera: rays from the camera to the
-/// label's centre, corners and edge midpoints (quiet zone included) must first hit the label
-/// (visible geom groups 0-2), and those points must fall inside the image.
+/// label's centre, corners and edge midpoints (quiet zone included) must first hit the label, rays to
+/// a ring 12 % outside it must hit the body carrying the label (no occluder's edge next to the
+/// marker), and all must fall inside the image. Visible geom groups 0-2 only.
 pub fn marker_visible(twin: &mut Twin, camera: &TwinCamera, label_geom: &str) -> Result<bool, CameraError> {
-    let (geom, size, centre, rot) = {
+    let (geom, body, size, centre, rot) = {
         let model = twin.model();
         let g = find(model, MjtObjBase::mjOBJ_GEOM, "geom", label_geom)?;
         let s = model.geom_size()[g];
         let p = twin.data().geom_xpos()[g];
-        (g, s, Vector3::new(p[0], p[1], p[2]), Matrix3::from_row_slice(&twin.data().geom_xmat()[g]))
+        (g, model.geom_bodyid()[g] as usize, s, Vector3::new(p[0], p[1], p[2]), Matrix3::from_row_slice(&twin.data().geom_xmat()[g]))
     };
     let (cam, cam_rot) = camera.pose_world(twin);
-    // The whole label, quiet zone included (the detector needs the white border around the marker).
-    let inset = 0.99;
     let groups: [u8; 6] = [1, 1, 1, 0, 0, 0];
-    for (a, b) in [(0.0, 0.0), (1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)] {
-        // the label faces the camera with its +z face (both labels are built that way)
-        let target = centre + rot * Vector3::new(a * size[0] * inset, b * size[1] * inset, size[2]);
-        let dir = target - cam;
-        let c = cam_rot.transpose() * dir;
-        let [u, v] = camera.intrinsics().project_ideal([c.x, c.y, c.z]);
-        if c.z <= 0.0 || u < 0.0 || v < 0.0 || u > f64::from(IMAGE_WIDTH - 1) || v > f64::from(IMAGE_HEIGHT - 1) {
-            return Ok(false);
-        }
-        let (hit, _) = twin.data_mut().ray(&[cam.x, cam.y, cam.z], &[dir.x, dir.y, dir.z], Some(&groups), true, None, None);
-        if hit != Some(geom) {
-            return Ok(false);
+    let points = [(0.0, 0.0), (1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)];
+    for (scale, ring) in [(0.99, false), (1.12, true)] {
+        for (a, b) in points.iter().skip(usize::from(ring)) {
+            // the label faces the camera with its +z face (both labels are built that way)
+            let target = centre + rot * Vector3::new(a * size[0] * scale, b * size[1] * scale, size[2]);
+            let dir = target - cam;
+            let c = cam_rot.transpose() * dir;
+            let [u, v] = camera.intrinsics().project_ideal([c.x, c.y, c.z]);
+            if c.z <= 0.0 || u < 0.0 || v < 0.0 || u > f64::from(IMAGE_WIDTH - 1) || v > f64::from(IMAGE_HEIGHT - 1) {
+                return Ok(false);
+            }
+            let (hit, _) = twin.data_mut().ray(&[cam.x, cam.y, cam.z], &[dir.x, dir.y, dir.z], Some(&groups), true, None, None);
+            let ok = match hit {
+                Some(h) if ring => twin.model().geom_bodyid()[h] as usize == body,
+                Some(h) => h == geom,
+                None => false,
+            };
+            if !ok {
+                return Ok(false);
+            }
         }
     }
     Ok(true)

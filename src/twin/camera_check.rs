@@ -78,11 +78,14 @@ pub struct CameraCheckReport {
     pub orientation_error_deg: Stats,
     /// Mean per frame: rendering (sync + draw + read-back).
     pub render_ms: f64,
-    /// Mean per frame: the tracker (grey conversion, detection, both poses, frame O).
+    /// Mean per frame: the whole tracker (grey conversion, detection, both markers' poses, the
+    /// plane fit, frame O).
     pub detect_ms: f64,
+    /// Mean per frame: our detector wrapper alone (`MarkerDetector::detect_gray`) on the grey frame.
+    pub wrapper_detect_ms: f64,
     /// Mean per frame: OpenCV's bare `detectMarkers` on the same grey frames (the baseline).
     pub opencv_detect_ms: f64,
-    /// detect_ms / opencv_detect_ms: what our wrapper costs on top of OpenCV (≈ 1).
+    /// wrapper_detect_ms / opencv_detect_ms: what our wrapper costs on top of OpenCV (≈ 1).
     pub detect_overhead_ratio: f64,
     pub render_fps: f64,
     pub detect_fps: f64,
@@ -110,7 +113,7 @@ pub fn run_camera_check(config: &CameraCheckConfig, mut on_frame: impl FnMut(usi
     let object = config.twin.object.file_stem().to_string();
     let mut tracker = ObjectTracker::new(camera.intrinsics().clone(), &layout, &object, TrackerSettings::default())?;
     let mut rng = rand::rngs::StdRng::seed_from_u64(config.seed);
-    let (mut render_s, mut detect_s, mut raw_s, mut degrade_s) = (0.0, 0.0, 0.0, 0.0);
+    let (mut render_s, mut detect_s, mut raw_s, mut wrapper_s, mut degrade_s) = (0.0, 0.0, 0.0, 0.0, 0.0);
     let mut occluded_draws = 0;
     let mut results = Vec::with_capacity(config.frames);
     for index in 0..config.frames {
@@ -138,10 +141,20 @@ pub fn run_camera_check(config: &CameraCheckConfig, mut on_frame: impl FnMut(usi
         let t2 = Instant::now();
         let observation = tracker.observe(&frame, index as f64 / super::camera::CAMERA_RATE_HZ)?;
         detect_s += t2.elapsed().as_secs_f64();
+        // Our detector wrapper against OpenCV's bare detectMarkers on the same grey frame, in
+        // alternating order so that cache warmth favours neither.
         let gray = frame.to_gray()?;
-        let t3 = Instant::now();
-        tracker.detector().detect_raw_count(&gray)?;
-        raw_s += t3.elapsed().as_secs_f64();
+        for k in 0..2 {
+            if (k + index) % 2 == 0 {
+                let t = Instant::now();
+                tracker.detector().detect_raw_count(&gray)?;
+                raw_s += t.elapsed().as_secs_f64();
+            } else {
+                let t = Instant::now();
+                tracker.detector().detect_gray(&gray)?;
+                wrapper_s += t.elapsed().as_secs_f64();
+            }
+        }
 
         let truth = twin.object_pose_o();
         let truth_mm_deg = [truth.x_m * 1e3, truth.y_m * 1e3, truth.yaw_rad.to_degrees()];
@@ -192,8 +205,9 @@ pub fn run_camera_check(config: &CameraCheckConfig, mut on_frame: impl FnMut(usi
         orientation_error_deg: Stats::of(&ori),
         render_ms: render_s / n * 1e3,
         detect_ms,
+        wrapper_detect_ms: wrapper_s / n * 1e3,
         opencv_detect_ms,
-        detect_overhead_ratio: detect_ms / opencv_detect_ms,
+        detect_overhead_ratio: wrapper_s / raw_s,
         render_fps: n / render_s,
         detect_fps: n / detect_s,
         degrade_ms: degrade_s / n * 1e3,

@@ -28,10 +28,12 @@ impl Degradation {
     /// Frames exactly as rendered.
     pub const CLEAN: Degradation = Degradation { exposure_gain: 1.0, blur_sigma_px: 0.0, noise_sigma: 0.0, jpeg_quality: 0 };
 
-    /// A typical 640×480 USB webcam under lab light: a slightly dark exposure (0.8), a little
-    /// defocus (σ 1.0 px: webcams are fixed-focus, sharp near 0.5-1 m, soft at 0.3 m), sensor
-    /// noise σ 4 levels (small sensor, auto gain), MJPEG at quality 75.
-    pub const WEBCAM: Degradation = Degradation { exposure_gain: 0.8, blur_sigma_px: 1.0, noise_sigma: 4.0, jpeg_quality: 75 };
+    /// A cheap 640×480 USB webcam under lab light, chosen so that the twin's tracking error sits near
+    /// the thesis' ≈ 1.5 mm / 1° (measured: mean 0.9-1.0 mm, p95 ≈ 1.7 mm, 0.8° mean, 1.6° p95):
+    /// under-exposed (gain 0.6: indoor light, auto exposure capped for 30 fps), defocused (σ 1.5 px:
+    /// fixed-focus lenses are sharp from ~0.5 m, the camera sits 0.3 m above the grasp), sensor noise
+    /// σ 8 levels (small sensor at high gain), MJPEG at quality 50 (what USB 2 cameras stream at 30 fps).
+    pub const WEBCAM: Degradation = Degradation { exposure_gain: 0.6, blur_sigma_px: 1.5, noise_sigma: 8.0, jpeg_quality: 50 };
 
     pub fn is_clean(&self) -> bool {
         *self == Self::CLEAN

@@ -108,6 +108,38 @@ impl CameraIntrinsics {
         Ok(m)
     }
 
+    /// Projects a camera-frame point (m) to pixels with OpenCV's distortion model.
+    pub fn project(&self, p: [f64; 3]) -> [f64; 2] {
+        let (x, y) = (p[0] / p[2], p[1] / p[2]);
+        let [k1, k2, p1, p2, k3] = self.distortion;
+        let r2 = x * x + y * y;
+        let radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+        let xd = x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
+        let yd = y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
+        [self.fx * xd + self.cx, self.fy * yd + self.cy]
+    }
+
+    /// The normalised image coordinates (x/z, y/z) of a pixel, undistorted (fixed-point iteration,
+    /// as OpenCV's `undistortPoints`).
+    pub fn unproject(&self, uv: [f64; 2]) -> [f64; 2] {
+        let xd = (uv[0] - self.cx) / self.fx;
+        let yd = (uv[1] - self.cy) / self.fy;
+        let [k1, k2, p1, p2, k3] = self.distortion;
+        if self.distortion == [0.0; 5] {
+            return [xd, yd];
+        }
+        let (mut x, mut y) = (xd, yd);
+        for _ in 0..20 {
+            let r2 = x * x + y * y;
+            let radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+            let dx = 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
+            let dy = p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
+            x = (xd - dx) / radial;
+            y = (yd - dy) / radial;
+        }
+        [x, y]
+    }
+
     /// Projects a camera-frame point (m) to pixels, ignoring distortion (tests, drawing).
     pub fn project_ideal(&self, p: [f64; 3]) -> [f64; 2] {
         [self.fx * p[0] / p[2] + self.cx, self.fy * p[1] / p[2] + self.cy]

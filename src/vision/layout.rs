@@ -24,6 +24,9 @@ pub struct ReferenceMarker {
     pub position_o_m: [f64; 2],
     /// Angle from O's x to the marker's x (rad); its normal is O's z.
     pub yaw_o_rad: f64,
+    /// Height of the marker's face over the object markers' plane (m): fixed by the design (the
+    /// flag is flush with the roller-ball housing, whose ball rides on the object's top face).
+    pub height_above_object_m: f64,
 }
 
 /// A marker printed on an object.

@@ -36,9 +36,10 @@ pub struct Tracked {
     pub marker_o: PoseO,
     /// Time stamp of the frame this came from (s).
     pub timestamp_s: f64,
-    /// Worst RMS corner reprojection error of the two markers (px).
-    pub reprojection_px: f64,
-    /// Angle between the two markers' normals (deg): both lie parallel to O's plane.
+    /// How well one plane explains both markers (mm): the object marker's corners back-projected onto
+    /// the plane against its printed square, and the reference's corners reprojected.
+    pub residual_mm: f64,
+    /// Angle between the reference marker's own normal and the plane's fitted normal (deg).
     pub normal_disagreement_deg: f64,
 }
 
@@ -57,6 +58,8 @@ pub enum NotTracked {
     DuplicateMarker { id: i32 },
     /// No pair of the two markers' pose solutions agrees on the plane: a pose flip.
     PoseFlip { normal_disagreement_deg: f64 },
+    /// No plane explains both markers well: a misdetected corner, a bent or partly hidden marker.
+    BadFit { residual_mm: f64 },
 }
 
 /// What one frame gave.
@@ -85,14 +88,17 @@ pub struct TrackerSettings {
     /// A pose solution is considered only if its reprojection error is within this factor of the
     /// marker's best solution (plus 0.5 px).
     pub solution_error_factor: f64,
+    /// Frames whose best plane leaves a larger residual (mm) are not tracked.
+    pub max_residual_mm: f64,
 }
 
 impl Default for TrackerSettings {
     fn default() -> Self {
+        // Residual 1 mm: clean frames give < 0.1 mm, webcam-like ones 0.1-0.4 mm.
         // 20 deg: the true normals are parallel, but a 20 mm marker seen square-on from 0.3 m has
         // its tilt only to ±5-7 deg (the perspective cue is tiny); a flipped solution of a marker
         // tilted by t from the line of sight lies 2t away.
-        Self { detector: DetectorSettings::default(), max_normal_disagreement_deg: 20.0, solution_error_factor: 3.0 }
+        Self { detector: DetectorSettings::default(), max_normal_disagreement_deg: 20.0, solution_error_factor: 3.0, max_residual_mm: 1.0 }
     }
 }
 
@@ -178,33 +184,107 @@ impl ObjectTracker {
         };
         let ref_poses = self.candidates(reference, self.reference.size_mm)?;
         let obj_poses = self.candidates(object, self.object.size_mm)?;
-        // Both markers are parallel to O's plane: of the solution pairs whose normals agree, the one
-        // that fits the corners best. No agreeing pair = a pose flip.
-        let mut best: Option<(f64, f64, &MarkerPose, &MarkerPose)> = None;
+        // Candidate normals of O's plane: each marker's IPPE solutions and the means of the pairs that
+        // agree (both markers lie parallel to the plane). A marker's normal is the poorly measured part
+        // of its pose, and one solution may be the flipped one.
+        let mut normals: Vec<Vector3<f64>> = ref_poses.iter().chain(&obj_poses).map(|p| p.normal()).collect();
         let mut closest = f64::INFINITY;
         for r in &ref_poses {
             for o in &obj_poses {
                 let angle = r.normal().angle(&o.normal()).to_degrees();
                 closest = closest.min(angle);
-                let fit = r.reprojection_px + o.reprojection_px;
-                if angle <= self.settings.max_normal_disagreement_deg && best.is_none_or(|(f, _, _, _)| fit < f) {
-                    best = Some((fit, angle, r, o));
+                if angle <= self.settings.max_normal_disagreement_deg {
+                    normals.push((r.normal() + o.normal()).normalize());
                 }
             }
         }
-        let Some((_, angle, r, o)) = best else {
+        if closest > self.settings.max_normal_disagreement_deg {
             return not(NotTracked::PoseFlip { normal_disagreement_deg: closest });
-        };
-        let marker_o = self.marker_in_o(r, o);
+        }
+        let Some(r) = ref_poses.first() else { return not(NotTracked::NoMarker) };
+        // Pick the normal that makes everything consistent, then refine it locally.
+        let mut best = normals
+            .iter()
+            .map(|n| (self.plane_fit(r, reference, object, n), *n))
+            .min_by(|a, b| a.0.residual_mm.total_cmp(&b.0.residual_mm))
+            .expect("at least one candidate");
+        let mut step = 4f64.to_radians();
+        while step > 0.2f64.to_radians() {
+            let (u, v) = perpendiculars(&best.1);
+            let centre = best.1;
+            for i in -2..=2 {
+                for j in -2..=2 {
+                    if i == 0 && j == 0 {
+                        continue;
+                    }
+                    let n = (centre + u * (f64::from(i) * step).tan() + v * (f64::from(j) * step).tan()).normalize();
+                    let fit = self.plane_fit(r, reference, object, &n);
+                    if fit.residual_mm < best.0.residual_mm {
+                        best = (fit, n);
+                    }
+                }
+            }
+            step /= 2.0;
+        }
+        let (fit, n) = best;
+        if fit.residual_mm > self.settings.max_residual_mm {
+            return not(NotTracked::BadFit { residual_mm: fit.residual_mm });
+        }
+        let marker_o = fit.marker_o;
+        let angle = r.normal().angle(&n).to_degrees();
         let yaw = marker_o.yaw_rad - self.object.yaw_rad;
         let origin = Vector2::new(marker_o.x_m, marker_o.y_m) - Rotation2::new(yaw) * Vector2::from(self.object.offset_m);
         Ok(Observation::Tracked(Tracked {
             pose_o: PoseO { x_m: origin.x, y_m: origin.y, yaw_rad: wrap_pi(yaw) },
             marker_o,
             timestamp_s,
-            reprojection_px: r.reprojection_px.max(o.reprojection_px),
+            residual_mm: fit.residual_mm,
             normal_disagreement_deg: angle,
         }))
+    }
+
+    /// The object marker in O's plane given the plane's normal `n` (camera frame, towards the camera):
+    /// the plane passes `height_above_object` below the reference marker; the object marker's corners
+    /// are back-projected onto it (so neither marker's depth estimate is used beyond the reference's),
+    /// and the residual says how well that explains what was seen: the back-projected corners against
+    /// a square of the printed size, and the reference's corners reprojected with normal `n`.
+    fn plane_fit(&self, reference: &MarkerPose, ref_marker: &DetectedMarker, obj_marker: &DetectedMarker, n: &Vector3<f64>) -> PlaneFit {
+        let x_ref = reference.rotation.column(0).into_owned();
+        let x = (x_ref - n * n.dot(&x_ref)).normalize();
+        let y = n.cross(&x);
+        let plane = Matrix3::from_columns(&[x, y, *n]);
+        let origin = reference.translation_m - n * self.reference.height_above_object_m;
+        let mut q = [Vector2::zeros(); 4];
+        for (k, c) in obj_marker.corners_px.iter().enumerate() {
+            let ray = self.intrinsics.unproject([f64::from(c[0]), f64::from(c[1])]);
+            let ray = Vector3::new(ray[0], ray[1], 1.0);
+            let denom = n.dot(&ray);
+            if denom.abs() < 1e-9 {
+                return PlaneFit { residual_mm: f64::INFINITY, marker_o: PoseO { x_m: 0.0, y_m: 0.0, yaw_rad: 0.0 } };
+            }
+            let p = ray * (n.dot(&origin) / denom);
+            let local = plane.transpose() * (p - origin);
+            q[k] = Vector2::new(local.x, local.y);
+        }
+        let side = self.object.size_mm * 1e-3;
+        let mut sq = 0.0;
+        for k in 0..4 {
+            sq += ((q[(k + 1) % 4] - q[k]).norm() - side).powi(2);
+        }
+        for k in 0..2 {
+            sq += ((q[k + 2] - q[k]).norm() - side * std::f64::consts::SQRT_2).powi(2);
+        }
+        let square_rms_m = (sq / 6.0).sqrt();
+        let ref_rms_m = self.rms_with_normal(reference, ref_marker, self.reference.size_mm, n) * reference.translation_m.z / self.intrinsics.fx;
+        let centre = (q[0] + q[1] + q[2] + q[3]) / 4.0;
+        let x_dir = (q[1] - q[0]) + (q[2] - q[3]);
+        let yaw_in_ref = x_dir.y.atan2(x_dir.x);
+        let rot = Rotation2::new(self.reference.yaw_o_rad);
+        let p = Vector2::from(self.reference.position_o_m) + rot * centre;
+        PlaneFit {
+            residual_mm: square_rms_m.hypot(ref_rms_m) * 1e3,
+            marker_o: PoseO { x_m: p.x, y_m: p.y, yaw_rad: wrap_pi(self.reference.yaw_o_rad + yaw_in_ref) },
+        }
     }
 
     /// The IPPE solutions of one marker that fit its corners nearly as well as its best one.
@@ -215,22 +295,35 @@ impl ObjectTracker {
         Ok(poses.into_iter().filter(|p| p.reprojection_px <= limit).collect())
     }
 
-    /// The object marker's centre and yaw in frame O. The plane's normal is the mean of the two
-    /// markers' normals (halves the tilt noise of a marker seen square-on); positions are projected
-    /// onto that plane, so the reference marker's height over O does not matter.
-    fn marker_in_o(&self, reference: &MarkerPose, object: &MarkerPose) -> PoseO {
-        let n = (reference.normal() + object.normal()).normalize();
-        let x_ref = reference.rotation.column(0).into_owned();
-        let x = (x_ref - n * n.dot(&x_ref)).normalize();
+    /// RMS distance (px) between a marker's detected corners and its corners projected with its pose
+    /// turned to have normal `n` (same translation, same in-plane direction).
+    fn rms_with_normal(&self, pose: &MarkerPose, marker: &DetectedMarker, size_mm: f64, n: &Vector3<f64>) -> f64 {
+        let x0 = pose.rotation.column(0).into_owned();
+        let x = (x0 - n * n.dot(&x0)).normalize();
         let y = n.cross(&x);
-        let plane = Matrix3::from_columns(&[x, y, n]);
-        let d: Vector3<f64> = plane.transpose() * (object.translation_m - reference.translation_m);
-        let x_obj = plane.transpose() * object.rotation.column(0).into_owned();
-        let yaw_in_ref = x_obj.y.atan2(x_obj.x);
-        let rot = Rotation2::new(self.reference.yaw_o_rad);
-        let p = Vector2::from(self.reference.position_o_m) + rot * Vector2::new(d.x, d.y);
-        PoseO { x_m: p.x, y_m: p.y, yaw_rad: wrap_pi(self.reference.yaw_o_rad + yaw_in_ref) }
+        let h = size_mm * 1e-3 / 2.0;
+        let mut sum = 0.0;
+        for (k, (a, b)) in [(-h, h), (h, h), (h, -h), (-h, -h)].into_iter().enumerate() {
+            let p = pose.translation_m + x * a + y * b;
+            let [u, v] = self.intrinsics.project([p.x, p.y, p.z]);
+            let c = marker.corners_px[k];
+            sum += (u - f64::from(c[0])).powi(2) + (v - f64::from(c[1])).powi(2);
+        }
+        (sum / 4.0).sqrt()
     }
+
+}
+
+struct PlaneFit {
+    residual_mm: f64,
+    marker_o: PoseO,
+}
+
+/// Two unit vectors perpendicular to `n` and to each other.
+fn perpendiculars(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let helper = if n.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+    let u = n.cross(&helper).normalize();
+    (u, n.cross(&u))
 }
 
 /// An angle in (-π, π].
