@@ -5,3 +5,4 @@ mod util;
 mod cli;
 mod models;
 mod twin_physics;
+mod vision;

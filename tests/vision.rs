@@ -1,0 +1,298 @@
+//! The camera pipeline: rendered frames of the twin through the ArUco tracker against MuJoCo's ground
+//! truth, explicit not-tracked results, the intrinsics file, bad input, calibration, the 30 Hz clock,
+//! the realism knobs and the video-file input.
+
+use rand::{Rng, SeedableRng};
+
+use vfm::twin::camera::{intrinsics_of, marker_layout, markers_visible, pose_kinematically, TwinCamera, CAMERA_RATE_HZ};
+use vfm::twin::names::OVERHEAD_CAMERA;
+use vfm::twin::{Twin, TwinConfig};
+use vfm::vision::calibrate::{synthetic_view, Calibrator, Chessboard};
+use vfm::vision::detector::DetectedMarker;
+use vfm::vision::markers::{label_file_name, label_image, GENERATED_IDS, OBJECT_MARKER_IDS, REFERENCE_MARKER_ID};
+use vfm::vision::tracker::{wrap_pi, TrackerSettings};
+use vfm::vision::{CameraIntrinsics, Degradation, Frame, NotTracked, ObjectTracker, Observation, VideoInput, VideoSource, VisionError};
+
+struct Rig {
+    twin: Twin,
+    camera: TwinCamera,
+    tracker: ObjectTracker,
+}
+
+fn rig() -> Rig {
+    let twin = Twin::new(TwinConfig::default()).expect("twin");
+    let camera = TwinCamera::new(&twin).expect("renderer (EGL)");
+    let layout = marker_layout(&twin).unwrap();
+    let tracker = ObjectTracker::new(camera.intrinsics().clone(), &layout, "disk", TrackerSettings::default()).unwrap();
+    Rig { twin, camera, tracker }
+}
+
+fn temp_path(name: &str) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("vfm-vision-{}-{name}", std::process::id()))
+}
+
+/// Poses (x, y, yaw) with both markers in clear view at `inclination_deg`, drawn from a fixed seed.
+fn visible_poses(rig: &mut Rig, inclination_deg: f64, n: usize, seed: u64) -> Vec<(f64, f64, f64)> {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+    let mut poses = Vec::new();
+    while poses.len() < n {
+        let pose = (rng.gen_range(-0.02..0.02), rng.gen_range(-0.02..0.02), rng.gen_range(-3.1..3.1));
+        pose_kinematically(&mut rig.twin, inclination_deg, pose.0, pose.1, pose.2).unwrap();
+        if markers_visible(&mut rig.twin, &rig.camera).unwrap() {
+            poses.push(pose);
+        }
+    }
+    poses
+}
+
+#[test]
+fn detected_pose_matches_ground_truth_level_and_inclined() {
+    let mut rig = rig();
+    for inclination_deg in [0.0, 30.0] {
+        let mut position_mm = Vec::new();
+        for (i, (x, y, yaw)) in visible_poses(&mut rig, inclination_deg, 4, 7).into_iter().enumerate() {
+            pose_kinematically(&mut rig.twin, inclination_deg, x, y, yaw).unwrap();
+            let frame = rig.camera.render(&mut rig.twin).unwrap();
+            let observation = rig.tracker.observe(&frame, i as f64).unwrap();
+            let Observation::Tracked(t) = observation else { panic!("pose {i} at {inclination_deg}°: {observation:?}") };
+            let truth = rig.twin.object_pose_o();
+            let error_mm = (t.pose_o.x_m - truth.x_m).hypot(t.pose_o.y_m - truth.y_m) * 1e3;
+            let error_deg = wrap_pi(t.pose_o.yaw_rad - truth.yaw_rad).abs().to_degrees();
+            assert!(error_mm < 1.0 && error_deg < 1.0, "{inclination_deg}° pose {i}: {error_mm:.3} mm, {error_deg:.3}°");
+            // the marker point the thesis drives is tracked as well
+            let marker = rig.twin.marker_pose_o();
+            let marker_mm = (t.marker_o.x_m - marker.x_m).hypot(t.marker_o.y_m - marker.y_m) * 1e3;
+            assert!(marker_mm < 1.0, "{inclination_deg}° pose {i}: marker point off by {marker_mm:.3} mm");
+            assert_eq!(t.timestamp_s, i as f64);
+            position_mm.push(error_mm);
+        }
+        let mean = position_mm.iter().sum::<f64>() / position_mm.len() as f64;
+        assert!(mean < 0.5, "{inclination_deg}°: mean position error {mean:.3} mm");
+    }
+}
+
+#[test]
+fn hidden_or_absent_markers_report_not_tracked() {
+    let mut rig = rig();
+    // The object marker (24 mm from the disk's centre) right under the passive fingertip.
+    pose_kinematically(&mut rig.twin, 0.0, 0.0, -0.024, 0.0).unwrap();
+    assert!(!markers_visible(&mut rig.twin, &rig.camera).unwrap());
+    let frame = rig.camera.render(&mut rig.twin).unwrap();
+    match rig.tracker.observe(&frame, 1.5).unwrap() {
+        Observation::NotTracked { timestamp_s, reason: NotTracked::ObjectMarkerMissing { seen_ids } } => {
+            assert_eq!(timestamp_s, 1.5);
+            assert_eq!(seen_ids, vec![REFERENCE_MARKER_ID]);
+        }
+        other => panic!("hidden marker gave {other:?}"),
+    }
+    // Nothing in view at all (a grey frame, as from a covered lens).
+    let grey = Frame::new(640, 480, vec![128; 640 * 480 * 3]).unwrap();
+    assert_eq!(rig.tracker.observe(&grey, 2.0).unwrap(), Observation::NotTracked { timestamp_s: 2.0, reason: NotTracked::NoMarker });
+    // A frame of the wrong size is an error, not an observation.
+    let small = Frame::new(320, 240, vec![0; 320 * 240 * 3]).unwrap();
+    assert!(matches!(rig.tracker.observe(&small, 0.0), Err(VisionError::ImageSize { .. })));
+}
+
+#[test]
+fn a_marker_with_another_id_is_ignored() {
+    let mut rig = rig();
+    let (x, y, yaw) = visible_poses(&mut rig, 0.0, 1, 3)[0];
+    pose_kinematically(&mut rig.twin, 0.0, x, y, yaw).unwrap();
+    let frame = rig.camera.render(&mut rig.twin).unwrap();
+    // A tracker told the object carries id 9: the disk's id-1 marker must not be taken for it.
+    let mut layout = marker_layout(&rig.twin).unwrap();
+    layout.objects[0].id = 9;
+    let mut tracker = ObjectTracker::new(rig.camera.intrinsics().clone(), &layout, "disk", TrackerSettings::default()).unwrap();
+    match tracker.observe(&frame, 0.0).unwrap() {
+        Observation::NotTracked { reason: NotTracked::ObjectMarkerMissing { seen_ids }, .. } => assert_eq!(seen_ids, vec![0, 1]),
+        other => panic!("{other:?}"),
+    }
+    // Two markers with the object's id: ambiguous, not a pose.
+    let detections = tracker.detector().detect(&frame).unwrap();
+    let mut doubled: Vec<DetectedMarker> = detections.iter().filter(|d| d.id == 1).cloned().collect();
+    doubled.extend(detections.iter().cloned());
+    let observation = rig.tracker.observe_detections(&doubled, 0.0).unwrap();
+    assert_eq!(observation, Observation::NotTracked { timestamp_s: 0.0, reason: NotTracked::DuplicateMarker { id: 1 } });
+}
+
+#[test]
+fn marker_ids_and_sizes_come_from_the_model() {
+    let rig = rig();
+    let layout = marker_layout(&rig.twin).unwrap();
+    assert_eq!(layout.dictionary, "DICT_4X4_50");
+    assert_eq!(layout.reference.id, REFERENCE_MARKER_ID);
+    assert_eq!(layout.reference.size_mm, 20.0);
+    assert_eq!(layout.objects[0].id, OBJECT_MARKER_IDS.iter().find(|(o, _)| *o == "disk").unwrap().1);
+    // the flag sits beside the fingertip, flush with the roller-ball housing, 3.6 mm over the disk's top
+    assert!((layout.reference.position_o_m[1] + 0.030).abs() < 1e-3, "{:?}", layout.reference);
+    assert!((layout.reference.height_above_object_m - 0.0036).abs() < 3e-4, "{:?}", layout.reference);
+    let intrinsics = intrinsics_of(rig.twin.model(), OVERHEAD_CAMERA, 640, 480).unwrap();
+    let f = 0.5 * 480.0 / (21.5f64.to_radians()).tan();
+    assert!((intrinsics.fx - f).abs() < 1e-9 && (intrinsics.cx - 319.5).abs() < 1e-12);
+}
+
+#[test]
+fn the_textures_in_the_model_are_what_the_generator_draws() {
+    for id in GENERATED_IDS {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/assets").join(label_file_name(id));
+        let stored = Frame::load(&path).unwrap();
+        let drawn = label_image(id, vfm::vision::markers::MODULE_PX).unwrap();
+        let drawn = Frame::from_bgr_mat(&drawn).unwrap();
+        assert_eq!(stored, drawn, "{} differs from `vfm make-markers`", path.display());
+    }
+}
+
+#[test]
+fn the_camera_renders_at_30_hz_of_simulated_time() {
+    let mut rig = rig();
+    let mut stamps = Vec::new();
+    let start = rig.twin.sim_time_s();
+    let steps = rig.twin.steps_for(0.002);
+    while rig.twin.sim_time_s() < start + 0.1 - 1e-9 {
+        if let Some((frame, t)) = rig.camera.render_if_due(&mut rig.twin).unwrap() {
+            assert_eq!((frame.width, frame.height), (640, 480));
+            stamps.push(t);
+        }
+        rig.twin.step_n(steps).unwrap();
+    }
+    assert_eq!(stamps.len(), 3, "{stamps:?}");
+    for w in stamps.windows(2) {
+        assert!((w[1] - w[0] - 1.0 / CAMERA_RATE_HZ).abs() < 1e-9, "{stamps:?}");
+    }
+}
+
+#[test]
+fn intrinsics_file_round_trips_and_bad_files_fail_clearly() {
+    let path = temp_path("intrinsics.json");
+    let mut intrinsics = CameraIntrinsics::from_fovy(640, 480, 43.0, "test");
+    intrinsics.distortion = [-0.12, 0.05, 0.001, -0.002, 0.0];
+    intrinsics.rms_reprojection_px = Some(0.2);
+    intrinsics.save(&path).unwrap();
+    assert_eq!(CameraIntrinsics::load(&path).unwrap(), intrinsics);
+    // undistortion inverts the distortion model
+    let p = [0.05, -0.03, 0.3];
+    let uv = intrinsics.project(p);
+    let xy = intrinsics.unproject(uv);
+    assert!((xy[0] - p[0] / p[2]).abs() < 1e-9 && (xy[1] - p[1] / p[2]).abs() < 1e-9);
+
+    std::fs::write(&path, "{ \"version\": 1, \"width\": 640 }").unwrap();
+    let message = CameraIntrinsics::load(&path).unwrap_err().to_string();
+    assert!(message.contains(&path.display().to_string()) && message.contains("missing field"), "{message}");
+    let mut text = serde_json::to_value(&intrinsics).unwrap();
+    text["fx"] = serde_json::json!(-1.0);
+    std::fs::write(&path, text.to_string()).unwrap();
+    assert!(CameraIntrinsics::load(&path).unwrap_err().to_string().contains("focal lengths must be positive"));
+    std::fs::remove_file(&path).ok();
+    let missing = CameraIntrinsics::load(&path).unwrap_err().to_string();
+    assert!(missing.contains("cannot read") && missing.contains(&path.display().to_string()), "{missing}");
+}
+
+#[test]
+fn corrupt_images_and_missing_files_give_clear_errors() {
+    let path = temp_path("corrupt.png");
+    std::fs::write(&path, b"\x89PNG\r\n\x1a\nthis is not an image").unwrap();
+    let err = Frame::load(&path).unwrap_err();
+    assert!(matches!(err, VisionError::CorruptImage { .. }), "{err}");
+    assert!(err.to_string().contains(&path.display().to_string()));
+    std::fs::remove_file(&path).ok();
+    let err = Frame::load(&path).unwrap_err();
+    assert!(matches!(err, VisionError::Read { .. }) && err.to_string().contains("No such file"), "{err}");
+    let err = VideoSource::open(VideoInput::File(temp_path("missing.avi")), None, None).err().expect("missing video opened");
+    assert!(err.to_string().contains("missing.avi") && err.to_string().contains("no such file"), "{err}");
+    assert!(Frame::new(640, 480, vec![0; 10]).is_err());
+}
+
+#[test]
+fn a_recorded_image_sequence_is_tracked_through_the_same_module() {
+    let mut rig = rig();
+    let dir = temp_path("sequence");
+    std::fs::create_dir_all(&dir).unwrap();
+    let poses = visible_poses(&mut rig, 10.0, 3, 11);
+    for (i, (x, y, yaw)) in poses.iter().enumerate() {
+        pose_kinematically(&mut rig.twin, 10.0, *x, *y, *yaw).unwrap();
+        let frame = rig.camera.render(&mut rig.twin).unwrap();
+        std::fs::write(dir.join(format!("frame_{i:03}.png")), frame.to_png().unwrap()).unwrap();
+    }
+    let pattern = dir.join("frame_%03d.png");
+    let mut source = VideoSource::open(VideoInput::parse(pattern.to_str().unwrap()), None, None).unwrap();
+    let mut tracked = 0;
+    while let Some((frame, t)) = source.next_frame().unwrap() {
+        if let Observation::Tracked(_) = rig.tracker.observe(&frame, t).unwrap() {
+            tracked += 1;
+        }
+    }
+    assert_eq!((source.frames_read(), tracked), (3, 3));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn realism_knobs_are_reproducible_and_validated() {
+    let frame = Frame::new(64, 48, (0..64 * 48 * 3).map(|i| (i % 251) as u8).collect()).unwrap();
+    let webcam = Degradation::WEBCAM;
+    let a = webcam.apply(&frame, 5).unwrap();
+    assert_eq!(a, webcam.apply(&frame, 5).unwrap());
+    assert_ne!(a, webcam.apply(&frame, 6).unwrap());
+    assert_ne!(a, frame);
+    assert_eq!(Degradation::CLEAN.apply(&frame, 5).unwrap(), frame);
+    let dark = Degradation { exposure_gain: 0.5, ..Degradation::CLEAN }.apply(&frame, 0).unwrap();
+    assert!(dark.rgb.iter().zip(&frame.rgb).all(|(d, f)| (f64::from(*d) - f64::from(*f) * 0.5).abs() <= 1.0));
+    for bad in [
+        Degradation { exposure_gain: 0.0, ..Degradation::CLEAN },
+        Degradation { noise_sigma: -1.0, ..Degradation::CLEAN },
+        Degradation { blur_sigma_px: f64::NAN, ..Degradation::CLEAN },
+        Degradation { jpeg_quality: 101, ..Degradation::CLEAN },
+    ] {
+        assert!(bad.apply(&frame, 0).is_err(), "{bad:?} accepted");
+    }
+}
+
+#[test]
+fn chessboard_calibration_recovers_the_intrinsics() {
+    let truth = CameraIntrinsics::from_fovy(640, 480, 43.0, "truth");
+    let board = Chessboard { inner_cols: 9, inner_rows: 6, square_mm: 25.0 };
+    let mut calibrator = Calibrator::new(board).unwrap();
+    for i in 0..8 {
+        let a = f64::from(i) * 0.8;
+        let r = nalgebra::Rotation3::from_euler_angles(0.3 * a.cos(), 0.3 * a.sin(), 0.1 * a).into_inner();
+        let t = nalgebra::Vector3::new(-0.1, -0.0625, 0.4) + nalgebra::Vector3::new(0.02 * a.sin(), 0.02 * a.cos(), 0.02 * f64::from(i % 3));
+        let view = synthetic_view(&board, &truth, &r, &t).unwrap();
+        assert!(calibrator.add_frame(&view).unwrap(), "board not found in view {i}");
+    }
+    let found = calibrator.calibrate("synthetic").unwrap();
+    assert!((found.fx / truth.fx - 1.0).abs() < 0.005 && (found.fy / truth.fy - 1.0).abs() < 0.005, "{found:?}");
+    assert!((found.cx - truth.cx).abs() < 3.0 && (found.cy - truth.cy).abs() < 3.0, "{found:?}");
+    assert!(found.rms_reprojection_px.unwrap() < 0.5);
+    let blank = Frame::new(640, 480, vec![200; 640 * 480 * 3]).unwrap();
+    let mut empty = Calibrator::new(board).unwrap();
+    assert!(!empty.add_frame(&blank).unwrap());
+    assert!(empty.calibrate("x").unwrap_err().to_string().contains("not found in any frame"));
+}
+
+#[test]
+fn camera_check_writes_the_report_fields() {
+    let path = temp_path("camera-check.json");
+    let frames_dir = temp_path("frames");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args(["camera-check", "--frames", "4", "--realism", "webcam", "--json"])
+        .arg(&path)
+        .arg("--save-frames")
+        .arg(&frames_dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    for field in ["detection_rate", "render_ms", "detect_ms", "opencv_detect_ms", "detect_overhead_ratio", "frames"] {
+        assert!(json.get(field).is_some_and(|v| v.is_number()), "missing `{field}` in {json}");
+    }
+    for field in ["position_error_mm", "orientation_error_deg"] {
+        for stat in ["mean", "p95", "max"] {
+            assert!(json[field][stat].is_number(), "missing {field}.{stat}");
+        }
+    }
+    assert_eq!(json["frames"], 4);
+    assert_eq!(std::fs::read_dir(&frames_dir).unwrap().count(), 4);
+    std::fs::remove_file(&path).ok();
+    std::fs::remove_dir_all(&frames_dir).ok();
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_vfm")).args(["camera-check", "--frames", "0"]).output().unwrap();
+    assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("--frames must be at least 1"));
+}
