@@ -35,6 +35,8 @@ pub enum CameraError {
     MissingName { kind: &'static str, name: String },
     #[error("the {site} site needs user data \"ArUco id, printed size mm\" (got {got:?})")]
     MarkerUserData { site: &'static str, got: Vec<f64> },
+    #[error("no pose with both markers in view found in {draws} draws: the gripper hides the object marker")]
+    NoVisiblePose { draws: usize },
     #[error(transparent)]
     Twin(#[from] TwinError),
     #[error(transparent)]
@@ -210,8 +212,8 @@ pub fn markers_visible(twin: &mut Twin, camera: &TwinCamera) -> Result<bool, Cam
 
 /// Ground-truth visibility of a marker label geom from the camera: rays from the camera to the
 /// label's centre, corners and edge midpoints (quiet zone included) must first hit the label, rays to
-/// a ring 12 % outside it must hit the body carrying the label (no occluder's edge next to the
-/// marker), and all must fall inside the image. Visible geom groups 0-2 only.
+/// a ring 12 % outside it must hit nothing in front of the label's plane but the body carrying it (no
+/// occluder's edge next to the marker), and all must fall inside the image. Visible geom groups 0-2 only.
 pub fn marker_visible(twin: &mut Twin, camera: &TwinCamera, label_geom: &str) -> Result<bool, CameraError> {
     let (geom, body, size, centre, rot) = {
         let model = twin.model();
@@ -233,11 +235,12 @@ pub fn marker_visible(twin: &mut Twin, camera: &TwinCamera, label_geom: &str) ->
             if c.z <= 0.0 || u < 0.0 || v < 0.0 || u > f64::from(IMAGE_WIDTH - 1) || v > f64::from(IMAGE_HEIGHT - 1) {
                 return Ok(false);
             }
-            let (hit, _) = twin.data_mut().ray(&[cam.x, cam.y, cam.z], &[dir.x, dir.y, dir.z], Some(&groups), true, None, None);
+            // mj_ray's distance is in units of `dir`: below 1 means hit before the label's plane.
+            let (hit, distance) = twin.data_mut().ray(&[cam.x, cam.y, cam.z], &[dir.x, dir.y, dir.z], Some(&groups), true, None, None);
             let ok = match hit {
-                Some(h) if ring => twin.model().geom_bodyid()[h] as usize == body,
+                Some(h) if ring => twin.model().geom_bodyid()[h] as usize == body || distance > 0.995,
                 Some(h) => h == geom,
-                None => false,
+                None => ring,
             };
             if !ok {
                 return Ok(false);

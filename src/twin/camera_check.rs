@@ -129,7 +129,7 @@ pub fn run_camera_check(config: &CameraCheckConfig, mut on_frame: impl FnMut(usi
             }
             occluded_draws += 1;
             if occluded_draws > 100 * config.frames.max(1) {
-                return Err(CameraError::Renderer("no visible marker pose found: the gripper hides the object marker".into()));
+                return Err(CameraError::NoVisiblePose { draws: occluded_draws });
             }
         };
         let t0 = Instant::now();
