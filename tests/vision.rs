@@ -63,6 +63,9 @@ fn detected_pose_matches_ground_truth_level_and_inclined() {
             let marker = rig.twin.marker_pose_o();
             let marker_mm = (t.marker_o.x_m - marker.x_m).hypot(t.marker_o.y_m - marker.y_m) * 1e3;
             assert!(marker_mm < 1.0, "{inclination_deg}° pose {i}: marker point off by {marker_mm:.3} mm");
+            // any point of the object follows from its pose: the marker's centre, from the object's origin
+            let via_pose = t.pose_o.point(rig.tracker.object_marker().offset_m);
+            assert!((via_pose.x_m - t.marker_o.x_m).hypot(via_pose.y_m - t.marker_o.y_m) < 1e-9);
             assert_eq!(t.timestamp_s, i as f64);
             position_mm.push(error_mm);
         }
@@ -157,7 +160,8 @@ fn the_camera_renders_at_30_hz_of_simulated_time() {
     }
     assert_eq!(stamps.len(), 3, "{stamps:?}");
     for w in stamps.windows(2) {
-        assert!((w[1] - w[0] - 1.0 / CAMERA_RATE_HZ).abs() < 1e-9, "{stamps:?}");
+        // frames come at the first step on or after each tick: within one 2 ms step chunk
+        assert!((w[1] - w[0] - 1.0 / CAMERA_RATE_HZ).abs() < 0.0021, "{stamps:?}");
     }
 }
 
@@ -295,4 +299,26 @@ fn camera_check_writes_the_report_fields() {
     std::fs::remove_dir_all(&frames_dir).ok();
     let bad = std::process::Command::new(env!("CARGO_BIN_EXE_vfm")).args(["camera-check", "--frames", "0"]).output().unwrap();
     assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("--frames must be at least 1"));
+}
+
+/// On the rig: `VFM_CAMERA=0 VFM_INTRINSICS=intrinsics.json VFM_MARKERS=markers.json [VFM_OBJECT=disk]
+/// cargo test --release -- --ignored real_camera` tracks 30 frames of the real webcam.
+#[test]
+#[ignore = "needs a webcam: set VFM_CAMERA, VFM_INTRINSICS and VFM_MARKERS"]
+fn real_camera_frames_are_tracked() {
+    let var = |name: &str| std::env::var(name).unwrap_or_else(|_| panic!("set {name}"));
+    let intrinsics = CameraIntrinsics::load(std::path::Path::new(&var("VFM_INTRINSICS"))).unwrap();
+    let layout = vfm::vision::MarkerLayout::load(std::path::Path::new(&var("VFM_MARKERS"))).unwrap();
+    let object = std::env::var("VFM_OBJECT").unwrap_or_else(|_| "disk".into());
+    let size = (intrinsics.width, intrinsics.height);
+    let mut tracker = ObjectTracker::new(intrinsics, &layout, &object, TrackerSettings::default()).unwrap();
+    let mut source = VideoSource::open(VideoInput::parse(&var("VFM_CAMERA")), Some(size), Some(30.0)).unwrap();
+    let mut tracked = 0;
+    for _ in 0..30 {
+        let (frame, t) = source.next_frame().unwrap().expect("a frame");
+        let observation = tracker.observe(&frame, t).unwrap();
+        println!("{observation:?}");
+        tracked += usize::from(observation.tracked().is_some());
+    }
+    assert!(tracked >= 27, "tracked {tracked} of 30 frames");
 }

@@ -66,7 +66,7 @@ pub fn run(args: CalibrateCameraArgs) -> anyhow::Result<()> {
         while calibrator.views() < args.views {
             let Some((frame, _)) = source.next_frame()? else { break };
             index += 1;
-            if (index - 1) % every != 0 {
+            if !(index - 1).is_multiple_of(every) {
                 continue;
             }
             if calibrator.add_frame(&frame)? {

@@ -98,8 +98,9 @@ impl TwinCamera {
         Ok(Frame::new(IMAGE_WIDTH, IMAGE_HEIGHT, rgb.to_vec())?)
     }
 
-    /// The 30 Hz clock in simulated time: a frame (and its time stamp, the tick it belongs to) when
-    /// the twin's time has reached the next tick, `None` between ticks. The first call renders.
+    /// The 30 Hz clock in simulated time: a frame and its time stamp (the simulated time it shows)
+    /// when the twin's time has reached the next tick of the 30 Hz grid, `None` between ticks. The
+    /// first call renders and starts the grid.
     pub fn render_if_due(&mut self, twin: &mut Twin) -> Result<Option<(Frame, f64)>, CameraError> {
         let now = twin.sim_time_s();
         let due = self.next_frame_s.unwrap_or(now);
@@ -110,7 +111,7 @@ impl TwinCamera {
         // Ticks stay on the grid even when the caller steps past several of them.
         let ticks = ((now - due) / self.period_s).floor() + 1.0;
         self.next_frame_s = Some(due + ticks * self.period_s);
-        Ok(Some((frame, due + (ticks - 1.0) * self.period_s)))
+        Ok(Some((frame, now)))
     }
 
     /// World pose of the camera: position and rotation with OpenCV's axes (x right, y down, z forward).

@@ -49,7 +49,7 @@ pub const MIN_VIEWS: usize = 5;
 
 impl Calibrator {
     pub fn new(board: Chessboard) -> Result<Self, VisionError> {
-        if board.inner_cols < 3 || board.inner_rows < 3 || !(board.square_mm > 0.0) {
+        if board.inner_cols < 3 || board.inner_rows < 3 || !board.square_mm.is_finite() || board.square_mm <= 0.0 {
             return Err(VisionError::InvalidSetting("a chessboard needs at least 3x3 inner corners and a positive square size".into()));
         }
         Ok(Self { board, views: Vector::new(), size: None })

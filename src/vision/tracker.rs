@@ -150,7 +150,7 @@ impl ObjectTracker {
         }
         self.last_detections = self.detector.detect(frame)?;
         let detections = self.last_detections.clone();
-        Ok(self.observe_detections(&detections, timestamp_s)?)
+        self.observe_detections(&detections, timestamp_s)
     }
 
     /// The observation from already detected markers.
