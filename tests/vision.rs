@@ -322,3 +322,39 @@ fn real_camera_frames_are_tracked() {
     }
     assert!(tracked >= 27, "tracked {tracked} of 30 frames");
 }
+
+#[test]
+fn a_pose_flip_and_a_misdetected_corner_are_reported() {
+    let mut rig = rig();
+    let (x, y, yaw) = visible_poses(&mut rig, 0.0, 1, 5)[0];
+    pose_kinematically(&mut rig.twin, 0.0, x, y, yaw).unwrap();
+    let frame = rig.camera.render(&mut rig.twin).unwrap();
+    let detections = rig.tracker.detector().detect(&frame).unwrap();
+    assert!(rig.tracker.observe_detections(&detections, 0.0).unwrap().tracked().is_some());
+    let object = detections.iter().position(|d| d.id == 1).unwrap();
+    let intrinsics = rig.camera.intrinsics().clone();
+    // The object marker's corners as a 20 mm square tilted 50° from the camera (the reference is
+    // seen square-on): no solution of the one agrees with the other's plane.
+    let c = detections[object].centre_px();
+    let centre = [(f64::from(c[0]) - intrinsics.cx) / intrinsics.fx * 0.27, (f64::from(c[1]) - intrinsics.cy) / intrinsics.fy * 0.27, 0.27];
+    let (s, t) = (0.01 * 50f64.to_radians().cos(), 0.01 * 50f64.to_radians().sin());
+    let mut tilted = detections.clone();
+    for (k, (a, b)) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)].into_iter().enumerate() {
+        let p = [centre[0] + a * 0.01, centre[1] + b * s, centre[2] + b * t];
+        let uv = intrinsics.project(p);
+        tilted[object].corners_px[k] = [uv[0] as f32, uv[1] as f32];
+    }
+    match rig.tracker.observe_detections(&tilted, 0.5).unwrap() {
+        Observation::NotTracked { timestamp_s: 0.5, reason: NotTracked::PoseFlip { normal_disagreement_deg } } => {
+            assert!(normal_disagreement_deg > 20.0, "{normal_disagreement_deg}")
+        }
+        other => panic!("tilted object marker gave {other:?}"),
+    }
+    // One corner 6 px off (~2.5 mm): no plane explains both markers.
+    let mut bent = detections.clone();
+    bent[object].corners_px[2][0] += 6.0;
+    match rig.tracker.observe_detections(&bent, 0.0).unwrap() {
+        Observation::NotTracked { reason: NotTracked::BadFit { residual_mm }, .. } => assert!(residual_mm > 1.0),
+        other => panic!("misdetected corner gave {other:?}"),
+    }
+}
