@@ -358,3 +358,26 @@ fn a_pose_flip_and_a_misdetected_corner_are_reported() {
         other => panic!("misdetected corner gave {other:?}"),
     }
 }
+
+#[test]
+fn calibrate_camera_writes_an_intrinsics_file_the_tracker_reads() {
+    let path = temp_path("calibrated.json");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args(["calibrate-camera", "--synthetic", "--views", "12", "--out"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let found = CameraIntrinsics::load(&path).unwrap();
+    let truth = CameraIntrinsics::from_fovy(640, 480, 43.0, "truth");
+    assert!((found.fx / truth.fx - 1.0).abs() < 0.005, "{found:?}");
+    std::fs::remove_file(&path).ok();
+    let missing = std::process::Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args(["calibrate-camera", "--input", "/nonexistent/board.avi", "--out"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&missing.stderr);
+    assert!(!missing.status.success() && stderr.contains("/nonexistent/board.avi") && stderr.contains("no such file"), "{stderr}");
+    assert!(!path.exists());
+}
