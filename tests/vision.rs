@@ -381,3 +381,35 @@ fn calibrate_camera_writes_an_intrinsics_file_the_tracker_reads() {
     assert!(!missing.status.success() && stderr.contains("/nonexistent/board.avi") && stderr.contains("no such file"), "{stderr}");
     assert!(!path.exists());
 }
+
+#[test]
+fn the_twin_tracks_its_object_while_the_erm_drives_it() {
+    // A start pose with both markers in view, found on a kinematic copy.
+    let mut probe = rig();
+    let (x, y, yaw) = visible_poses(&mut probe, 0.0, 1, 21)[0];
+    let config = TwinConfig { object_start_m: [x, y], object_start_yaw_rad: yaw, ..TwinConfig::default() };
+    let mut twin = Twin::new(config).unwrap();
+    let mut tracking = vfm::twin::camera::TwinTracking::new(&twin, Degradation::CLEAN, 1).unwrap();
+    twin.set_erm(200.0, vfm::twin::Spin::Ccw);
+    let chunk = twin.steps_for(0.001);
+    let (mut frames, mut tracked) = (0, 0);
+    let start = twin.object_pose_o();
+    for _ in 0..250 {
+        twin.step_n(chunk).unwrap();
+        if let Some(observation) = tracking.poll(&mut twin).unwrap() {
+            frames += 1;
+            if let Observation::Tracked(t) = observation {
+                tracked += 1;
+                let truth = twin.object_pose_o();
+                let error_mm = (t.pose_o.x_m - truth.x_m).hypot(t.pose_o.y_m - truth.y_m) * 1e3;
+                assert!(error_mm < 1.0, "at {:.3} s: {error_mm:.3} mm", t.timestamp_s);
+                assert!((t.timestamp_s - twin.sim_time_s()).abs() < 1e-9);
+            }
+        }
+    }
+    let end = twin.object_pose_o();
+    let moved_mm = (end.x_m - start.x_m).hypot(end.y_m - start.y_m) * 1e3;
+    assert!(moved_mm > 1.0, "the disk moved only {moved_mm:.2} mm");
+    assert_eq!(frames, 8, "0.25 s at 30 Hz");
+    assert!(tracked >= 6, "tracked {tracked} of {frames}");
+}

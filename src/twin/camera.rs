@@ -14,7 +14,8 @@ use super::sim::Twin;
 use super::TwinError;
 use crate::vision::layout::LAYOUT_VERSION;
 use crate::vision::markers::DICTIONARY_NAME;
-use crate::vision::{CameraIntrinsics, Frame, MarkerLayout, ObjectMarker, ReferenceMarker, VisionError};
+use crate::vision::tracker::TrackerSettings;
+use crate::vision::{CameraIntrinsics, Degradation, Frame, MarkerLayout, ObjectMarker, ObjectTracker, Observation, ReferenceMarker, VisionError};
 
 /// Frame rate of the thesis' webcam (Hz); the twin renders at this rate of simulated time.
 pub const CAMERA_RATE_HZ: f64 = 30.0;
@@ -109,7 +110,8 @@ impl TwinCamera {
         }
         let frame = self.render(twin)?;
         // Ticks stay on the grid even when the caller steps past several of them.
-        let ticks = ((now - due) / self.period_s).floor() + 1.0;
+        // (`now` may sit a rounding error before `due`: never count a negative tick)
+        let ticks = ((now - due) / self.period_s + 1e-9).floor().max(0.0) + 1.0;
         self.next_frame_s = Some(due + ticks * self.period_s);
         Ok(Some((frame, now)))
     }
@@ -249,4 +251,42 @@ pub fn marker_visible(twin: &mut Twin, camera: &TwinCamera, label_geom: &str) ->
         }
     }
     Ok(true)
+}
+
+/// The twin's pose source for closed loops: the overhead camera at 30 Hz of simulated time, the
+/// realism knobs, and the same tracker a real webcam feeds.
+pub struct TwinTracking {
+    camera: TwinCamera,
+    tracker: ObjectTracker,
+    degradation: Degradation,
+    seed: u64,
+    frames: u64,
+}
+
+impl TwinTracking {
+    /// Tracks the twin's object with its own marker layout and camera intrinsics.
+    pub fn new(twin: &Twin, degradation: Degradation, seed: u64) -> Result<Self, CameraError> {
+        degradation.validate()?;
+        let camera = TwinCamera::new(twin)?;
+        let layout = marker_layout(twin)?;
+        let object = twin.config().object.file_stem();
+        let tracker = ObjectTracker::new(camera.intrinsics().clone(), &layout, object, TrackerSettings::default())?;
+        Ok(Self { camera, tracker, degradation, seed, frames: 0 })
+    }
+
+    /// Call after every stepping chunk: an observation when a 30 Hz frame was due, `None` otherwise.
+    pub fn poll(&mut self, twin: &mut Twin) -> Result<Option<Observation>, CameraError> {
+        let Some((frame, t)) = self.camera.render_if_due(twin)? else { return Ok(None) };
+        self.frames += 1;
+        let frame = self.degradation.apply(&frame, self.seed.wrapping_mul(1_000_003).wrapping_add(self.frames))?;
+        Ok(Some(self.tracker.observe(&frame, t)?))
+    }
+
+    pub fn camera(&self) -> &TwinCamera {
+        &self.camera
+    }
+
+    pub fn tracker(&self) -> &ObjectTracker {
+        &self.tracker
+    }
 }
