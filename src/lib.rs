@@ -4,3 +4,4 @@ pub mod control;
 pub mod experiment;
 pub mod rig;
 pub mod twin;
+pub mod vision;

@@ -6,3 +6,4 @@ mod cli;
 mod control;
 mod models;
 mod twin_physics;
+mod vision;

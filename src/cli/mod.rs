@@ -5,6 +5,9 @@ mod control;
 mod experiment;
 mod mechanism;
 mod rig_args;
+mod calibrate_camera;
+mod camera_check;
+mod make_markers;
 mod sim;
 
 use std::io::Write;
@@ -34,6 +37,12 @@ pub enum Command {
     /// The thesis' experiments.
     #[command(subcommand)]
     Experiment(experiment::ExperimentCommand),
+    /// Render the twin's overhead camera at random object poses, track the markers, compare with MuJoCo.
+    CameraCheck(camera_check::CameraCheckArgs),
+    /// Compute a real camera's intrinsics from views of a printed chessboard and write the intrinsics file.
+    CalibrateCamera(calibrate_camera::CalibrateCameraArgs),
+    /// Write the ArUco marker labels (PNG) the models and the printed rig use.
+    MakeMarkers(make_markers::MakeMarkersArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
@@ -43,6 +52,9 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Goto(args) => control::goto(args),
         Command::Track(args) => control::track(args),
         Command::Experiment(command) => experiment::run(command),
+        Command::CameraCheck(args) => camera_check::run(args),
+        Command::CalibrateCamera(args) => calibrate_camera::run(args),
+        Command::MakeMarkers(args) => make_markers::run(args),
     }
 }
 
