@@ -36,9 +36,13 @@ pub struct RigArgs {
     /// Which rig to drive.
     #[arg(long, value_enum, default_value_t = RigKind::Twin)]
     pub rig: RigKind,
-    /// Pose source of the twin: `truth` = MuJoCo's ground truth at the camera's frame times.
-    #[arg(long, value_enum, default_value_t = PoseMode::Truth)]
+    /// Pose source of the twin: `camera` = rendered frames through the ArUco tracker (as on the rig),
+    /// `truth` = MuJoCo's ground truth at the frame times (separates control from vision error).
+    #[arg(long, value_enum, default_value_t = PoseMode::Camera)]
     pub pose: PoseMode,
+    /// Realism of the twin's camera frames (`webcam`: noise, blur, exposure and JPEG like a webcam's).
+    #[arg(long, value_enum, default_value_t = super::camera_check::Realism::Webcam)]
+    pub realism: super::camera_check::Realism,
     /// Serial port of the real finger (hardware rig).
     #[arg(long)]
     pub port: Option<String>,
@@ -106,7 +110,11 @@ impl RigArgs {
     /// The twin rig these flags describe.
     pub fn twin_rig(&self) -> anyhow::Result<TwinRig> {
         let twin = Twin::new(self.twin_config()?)?;
-        Ok(TwinRig::new(twin, self.pose, self.frame_hz, self.point_local_m()))
+        let degradation = match self.realism {
+            super::camera_check::Realism::Clean => vfm::vision::Degradation::CLEAN,
+            super::camera_check::Realism::Webcam => vfm::vision::Degradation::WEBCAM,
+        };
+        Ok(TwinRig::with_camera(twin, self.pose, self.frame_hz, self.point_local_m(), degradation, 1)?)
     }
 
     pub fn reduced_rig(&self) -> anyhow::Result<ReducedRig> {

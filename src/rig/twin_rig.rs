@@ -1,15 +1,20 @@
 //! The twin as a rig: the finger's commands drive the MuJoCo actuators, poses come at the camera's
-//! frame rate (ground truth for now; the rendered-camera pipeline plugs in as another `PoseMode`),
-//! and the clock is simulated time.
+//! frame rate (from frames rendered off-screen through the same ArUco tracker as the webcam's, or
+//! MuJoCo's ground truth), and the clock is simulated time.
 
+use crate::twin::camera::TwinTracking;
 use crate::twin::sim::PlanarPose;
 use crate::twin::{Spin, Twin};
+use crate::vision::tracker::Observation;
+use crate::vision::Degradation;
 
 use super::{Clock, Finger, FingerTelemetry, PoseReading, PoseSource, Rig, RigError};
 
 /// How the twin's pose source sees the object.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum PoseMode {
+    /// The overhead camera rendered at 30 Hz, through the ArUco tracker (as on the real rig).
+    Camera,
     /// MuJoCo's ground truth, sampled at the camera's frame times (separates control from vision error).
     Truth,
 }
@@ -23,11 +28,30 @@ pub struct TwinRig {
     latest: PoseReading,
     /// Controlled point on the object, in the object's frame (m): what the pose readings report.
     point_local_m: [f64; 2],
+    tracking: Option<TwinTracking>,
 }
 
 impl TwinRig {
+    /// A rig whose poses are MuJoCo's ground truth (`PoseMode::Truth`) or the camera's with the
+    /// given realism (`PoseMode::Camera`, at the camera's 30 Hz whatever `frame_hz` says).
     pub fn new(twin: Twin, mode: PoseMode, frame_hz: f64, point_local_m: [f64; 2]) -> Self {
+        Self::with_camera(twin, mode, frame_hz, point_local_m, Degradation::WEBCAM, 1).expect("the twin's camera builds")
+    }
+
+    pub fn with_camera(
+        twin: Twin,
+        mode: PoseMode,
+        frame_hz: f64,
+        point_local_m: [f64; 2],
+        degradation: Degradation,
+        seed: u64,
+    ) -> Result<Self, RigError> {
         let now = twin.sim_time_s();
+        let tracking = match mode {
+            PoseMode::Camera => Some(TwinTracking::new(&twin, degradation, seed).map_err(|e| RigError::Setup(format!("twin camera: {e}")))?),
+            PoseMode::Truth => None,
+        };
+        let frame_hz = if mode == PoseMode::Camera { crate::twin::camera::CAMERA_RATE_HZ } else { frame_hz };
         let mut rig = Self {
             twin,
             mode,
@@ -35,9 +59,10 @@ impl TwinRig {
             next_frame_s: now,
             latest: PoseReading::NotTracked { stamp_s: now, reason: "no frame yet".into() },
             point_local_m,
+            tracking,
         };
-        rig.capture_frame();
-        rig
+        rig.capture_frame()?;
+        Ok(rig)
     }
 
     pub fn twin(&self) -> &Twin {
@@ -48,12 +73,30 @@ impl TwinRig {
         &mut self.twin
     }
 
-    fn capture_frame(&mut self) {
+    fn capture_frame(&mut self) -> Result<(), RigError> {
         let stamp_s = self.twin.sim_time_s();
-        self.latest = match self.mode {
-            PoseMode::Truth => PoseReading::Tracked { pose: self.twin.object_point_o(self.point_local_m), stamp_s },
-        };
+        match self.mode {
+            PoseMode::Truth => {
+                self.latest = PoseReading::Tracked { pose: self.twin.object_point_o(self.point_local_m), stamp_s };
+            }
+            PoseMode::Camera => {
+                let tracking = self.tracking.as_mut().expect("camera mode has a tracker");
+                let observed = tracking.poll(&mut self.twin).map_err(|e| RigError::Setup(format!("twin camera: {e}")))?;
+                match observed {
+                    Some(Observation::Tracked(t)) => {
+                        let p = t.pose_o.point(self.point_local_m);
+                        self.latest = PoseReading::Tracked { pose: PlanarPose { x_m: p.x_m, y_m: p.y_m, yaw_rad: p.yaw_rad }, stamp_s: t.timestamp_s };
+                    }
+                    Some(Observation::NotTracked { timestamp_s, reason }) => {
+                        self.latest = PoseReading::NotTracked { stamp_s: timestamp_s, reason: format!("{reason:?}") };
+                    }
+                    // not due yet: the last frame stands, with its own (older) time stamp
+                    None => {}
+                }
+            }
+        }
         self.next_frame_s = stamp_s + 1.0 / self.frame_hz;
+        Ok(())
     }
 }
 
@@ -101,7 +144,7 @@ impl Clock for TwinRig {
             let steps = ((until - self.twin.sim_time_s()) / dt).round().max(1.0) as usize;
             self.twin.step_n(steps)?;
             if self.twin.sim_time_s() + 0.5 * dt >= self.next_frame_s {
-                self.capture_frame();
+                self.capture_frame()?;
             }
         }
         Ok(())
