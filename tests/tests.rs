@@ -4,6 +4,7 @@ mod util;
 
 mod cli;
 mod control;
+mod mechanism;
 mod models;
 mod twin_physics;
 mod vision;

@@ -1,6 +1,7 @@
 //! The `vfm` command line: one subcommand per user task; parsing here, work in the library.
 
 mod bench;
+mod calibrate;
 mod control;
 mod experiment;
 mod mechanism;
@@ -34,6 +35,8 @@ pub enum Command {
     Goto(control::GotoArgs),
     /// Track a path by follow-the-carrot.
     Track(control::TrackArgs),
+    /// Fit the unstated twin parameters (pad friction per object) to measured speeds.
+    Calibrate(calibrate::CalibrateArgs),
     /// The thesis' experiments.
     #[command(subcommand)]
     Experiment(experiment::ExperimentCommand),
@@ -52,6 +55,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Goto(args) => control::goto(args),
         Command::Track(args) => control::track(args),
         Command::Experiment(command) => experiment::run(command),
+        Command::Calibrate(args) => calibrate::run(args),
         Command::CameraCheck(args) => camera_check::run(args),
         Command::CalibrateCamera(args) => calibrate_camera::run(args),
         Command::MakeMarkers(args) => make_markers::run(args),

@@ -78,9 +78,30 @@ pub struct RigArgs {
     /// Give up after this long (s).
     #[arg(long, default_value_t = 30.0)]
     pub timeout_s: f64,
+    /// Twin parameter file to use instead of the embedded models/vfm/params.json (e.g. `vfm calibrate`'s).
+    #[arg(long)]
+    pub params: Option<std::path::PathBuf>,
 }
 
 impl RigArgs {
+    /// The defaults of the flags, for one object: what experiments start from.
+    pub fn for_object(object: ObjectKind, model: PhysicsModel, freq_hz: f64, grip_n: f64, params: Option<std::path::PathBuf>) -> Self {
+        use clap::Parser;
+        #[derive(Parser)]
+        struct Wrapper {
+            #[command(flatten)]
+            rig: RigArgs,
+        }
+        let mut rig = Wrapper::parse_from(["vfm"]).rig;
+        rig.object = object.to_string();
+        rig.model = model;
+        rig.freq_hz = freq_hz;
+        rig.grip_n = grip_n;
+        rig.params = params;
+        rig.pose = PoseMode::Truth;
+        rig
+    }
+
     pub fn twin_config(&self) -> anyhow::Result<TwinConfig> {
         let object: ObjectKind = self.object.parse()?;
         Ok(TwinConfig {
@@ -89,7 +110,16 @@ impl RigArgs {
             inclination_deg: self.inclination_deg,
             grip: Grip::Force { newtons: self.grip_n },
             object_start_m: [self.start_mm[0] * 1e-3, self.start_mm[1] * 1e-3],
+            models: self.model_source()?,
             ..TwinConfig::default()
+        })
+    }
+
+    pub fn model_source(&self) -> anyhow::Result<vfm::twin::ModelSource> {
+        let source = vfm::twin::ModelSource::Embedded;
+        Ok(match &self.params {
+            Some(path) => source.with_params_file(path)?,
+            None => source,
         })
     }
 

@@ -1,5 +1,6 @@
 //! The thesis' protocols (§5.3) on top of the rig and the controllers: no second code path.
 
+pub mod calibrate;
 pub mod goals;
 pub mod mechanism;
 pub mod paths;

@@ -97,12 +97,25 @@ pub struct ContactParams {
     pub source: String,
 }
 
+/// `models/vfm/params.json`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct ParamsFile {
-    version: u32,
-    about: String,
-    objects: BTreeMap<String, ContactParams>,
+pub struct ParamsFile {
+    pub version: u32,
+    pub about: String,
+    pub objects: BTreeMap<String, ContactParams>,
+}
+
+impl ParamsFile {
+    pub fn parse(text: &str) -> Result<Self, TwinError> {
+        let file: ParamsFile = serde_json::from_str(text).map_err(|e| TwinError::Params { reason: format!("vfm/params.json: {e}") })?;
+        if file.version != PARAMS_VERSION {
+            return Err(TwinError::Params {
+                reason: format!("vfm/params.json is version {}, this build reads version {PARAMS_VERSION}", file.version),
+            });
+        }
+        Ok(file)
+    }
 }
 
 /// Supported version of `models/vfm/params.json`.
@@ -117,14 +130,7 @@ pub struct ObjectParams {
 
 impl ObjectParams {
     pub fn load(source: &ModelSource, kind: ObjectKind) -> Result<Self, TwinError> {
-        let text = source.read("vfm/params.json")?;
-        let file: ParamsFile = serde_json::from_str(&text)
-            .map_err(|e| TwinError::Params { reason: format!("vfm/params.json: {e}") })?;
-        if file.version != PARAMS_VERSION {
-            return Err(TwinError::Params {
-                reason: format!("vfm/params.json is version {}, this build reads version {PARAMS_VERSION}", file.version),
-            });
-        }
+        let file = ParamsFile::parse(&source.read("vfm/params.json")?)?;
         let contact = file.objects.get(kind.file_stem()).cloned().ok_or_else(|| TwinError::Params {
             reason: format!("vfm/params.json has no entry for object `{kind}`"),
         })?;

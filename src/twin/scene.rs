@@ -75,9 +75,17 @@ pub enum ModelSource {
     Embedded,
     /// A directory laid out like the repository's `models/`.
     Dir(PathBuf),
+    /// Another source with its `vfm/params.json` replaced (a calibrated parameter file, `--params`).
+    WithParams { base: Box<ModelSource>, params_json: String },
 }
 
 impl ModelSource {
+    /// This source with the parameter file read from `path` instead.
+    pub fn with_params_file(self, path: &Path) -> Result<Self, TwinError> {
+        let params_json = std::fs::read_to_string(path).map_err(|e| TwinError::ModelFile { path: path.to_path_buf(), reason: e.to_string() })?;
+        Ok(ModelSource::WithParams { base: Box::new(self), params_json })
+    }
+
     /// Reads one binary asset (a texture) by its path relative to `models/`.
     pub fn read_bytes(&self, relative: &str) -> Result<Vec<u8>, TwinError> {
         match self {
@@ -90,11 +98,13 @@ impl ModelSource {
                 let path = dir.join(relative);
                 std::fs::read(&path).map_err(|e| TwinError::ModelFile { path, reason: e.to_string() })
             }
+            ModelSource::WithParams { base, .. } => base.read_bytes(relative),
         }
     }
 }
 
 impl ModelSource {
+
     /// Reads one model file by its path relative to `models/`.
     pub fn read(&self, relative: &str) -> Result<String, TwinError> {
         match self {
@@ -107,6 +117,8 @@ impl ModelSource {
                 let path = dir.join(relative);
                 std::fs::read_to_string(&path).map_err(|e| TwinError::ModelFile { path, reason: e.to_string() })
             }
+            ModelSource::WithParams { params_json, .. } if relative == "vfm/params.json" => Ok(params_json.clone()),
+            ModelSource::WithParams { base, .. } => base.read(relative),
         }
     }
 }

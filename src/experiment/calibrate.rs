@@ -1,0 +1,150 @@
+//! Calibration of the twin's unstated parameters against measured speeds: the pad-object friction
+//! of each object, fitted on the reduced-order model (cheap), to the thesis' Table 5.3 velocities by
+//! default or to a CSV of speeds measured on the real rig.
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::rig::{ReducedRig, SafeRig};
+use crate::twin::objects::ParamsFile;
+use crate::twin::reduced::{ReducedModel, ReducedParams};
+use crate::twin::{ModelSource, ObjectKind};
+
+use super::mechanism::{random_step_velocity, StepProtocol};
+
+#[derive(Debug, thiserror::Error)]
+pub enum CalibrationError {
+    #[error("cannot read targets {path}: {reason}")]
+    Unreadable { path: PathBuf, reason: String },
+    #[error("targets {path} line {line}: {reason}")]
+    Malformed { path: PathBuf, line: usize, reason: String },
+    #[error(transparent)]
+    Twin(#[from] crate::twin::TwinError),
+    #[error(transparent)]
+    Rig(#[from] crate::rig::RigError),
+}
+
+/// A measured speed to fit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SpeedTarget {
+    pub object: ObjectKind,
+    pub velocity_mm_s: f64,
+}
+
+/// Table 5.3's mean velocities (the cardboard did not translate: no target).
+pub fn thesis_targets() -> Vec<SpeedTarget> {
+    [
+        (ObjectKind::UtilityKnife, 9.7),
+        (ObjectKind::Ruler, 1.95),
+        (ObjectKind::IdCard, 12.95),
+        (ObjectKind::PaperSheet, 1.41),
+        (ObjectKind::Paperboard, 1.84),
+    ]
+    .into_iter()
+    .map(|(object, velocity_mm_s)| SpeedTarget { object, velocity_mm_s })
+    .collect()
+}
+
+/// Reads `object,velocity_mm_s` rows (a header line and `#` comments allowed).
+pub fn read_targets_csv(path: &Path) -> Result<Vec<SpeedTarget>, CalibrationError> {
+    let text = std::fs::read_to_string(path).map_err(|e| CalibrationError::Unreadable { path: path.into(), reason: e.to_string() })?;
+    let mut targets = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') || (i == 0 && line.starts_with("object")) {
+            continue;
+        }
+        let malformed = |reason: String| CalibrationError::Malformed { path: path.into(), line: i + 1, reason };
+        let (name, value) = line.split_once(',').ok_or_else(|| malformed(format!("expected `object,velocity_mm_s`, got `{line}`")))?;
+        let object: ObjectKind = name.trim().parse().map_err(|e: crate::twin::TwinError| malformed(e.to_string()))?;
+        let velocity_mm_s: f64 = value.trim().parse().map_err(|_| malformed(format!("`{}` is not a number", value.trim())))?;
+        if !(velocity_mm_s.is_finite() && velocity_mm_s >= 0.0) {
+            return Err(malformed(format!("velocity {velocity_mm_s} must be >= 0")));
+        }
+        targets.push(SpeedTarget { object, velocity_mm_s });
+    }
+    if targets.is_empty() {
+        return Err(CalibrationError::Malformed { path: path.into(), line: 0, reason: "no targets".into() });
+    }
+    Ok(targets)
+}
+
+/// Operating point of the protocol the targets were measured with.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct OperatingPoint {
+    pub freq_hz: f64,
+    pub grip_n: f64,
+    pub protocol: StepProtocol,
+}
+
+/// Mean random-step speed (mm/s) of `object` on the reduced model with the given friction.
+pub fn reduced_speed(source: &ModelSource, object: ObjectKind, friction: f64, op: &OperatingPoint) -> Result<f64, CalibrationError> {
+    let mut params = ReducedParams::from_model(source, object)?;
+    params.friction = friction;
+    let model = ReducedModel::new(params, op.grip_n, 0.0);
+    let mut rig = SafeRig::new(ReducedRig::new(model, 30.0, [0.0, 0.0]));
+    let settings = crate::rig::RunSettings { freq_hz: op.freq_hz, ..Default::default() };
+    Ok(random_step_velocity(&mut rig, &op.protocol, &settings, None)?.velocity_mm_s.mean)
+}
+
+/// One object's fit.
+#[derive(Debug, Clone, Serialize)]
+pub struct FrictionFit {
+    pub object: ObjectKind,
+    pub friction: f64,
+    pub target_mm_s: f64,
+    pub predicted_mm_s: f64,
+    /// (predicted - target) / target.
+    pub relative_residual: f64,
+    /// The MuJoCo twin's speed with the fitted value, when confirmed.
+    pub mujoco_mm_s: Option<f64>,
+}
+
+/// Coarse grid then two finer passes around the best value: the speed is not monotonic in the
+/// friction (too little: no grip in the stick phase; too much: no slip), so no bisection.
+pub fn fit_friction(target: SpeedTarget, mut speed_at: impl FnMut(f64) -> Result<f64, CalibrationError>) -> Result<FrictionFit, CalibrationError> {
+    let mut best = (f64::INFINITY, 0.5, 0.0);
+    let mut consider = |mu: f64, best: &mut (f64, f64, f64)| -> Result<(), CalibrationError> {
+        let v = speed_at(mu)?;
+        let miss = (v - target.velocity_mm_s).abs();
+        if miss < best.0 {
+            *best = (miss, mu, v);
+        }
+        Ok(())
+    };
+    // TPU against plastics, metal and paper: 0.15..1.2 (a fit outside that is a model gap, not a value).
+    for i in 0..=21 {
+        consider(0.15 + 0.05 * f64::from(i), &mut best)?;
+    }
+    for step in [0.01, 0.002] {
+        let centre = best.1;
+        for k in -4..=4 {
+            let mu = centre + step * f64::from(k);
+            if (0.15..=1.2).contains(&mu) {
+                consider(mu, &mut best)?;
+            }
+        }
+    }
+    let (_, friction, predicted) = best;
+    Ok(FrictionFit {
+        object: target.object,
+        friction,
+        target_mm_s: target.velocity_mm_s,
+        predicted_mm_s: predicted,
+        relative_residual: (predicted - target.velocity_mm_s) / target.velocity_mm_s.max(1e-9),
+        mujoco_mm_s: None,
+    })
+}
+
+/// The parameter file with the fitted frictions written in (and where they came from).
+pub fn calibrated_params(base: &str, fits: &[FrictionFit], what: &str) -> Result<String, CalibrationError> {
+    let mut file = ParamsFile::parse(base)?;
+    for fit in fits {
+        if let Some(entry) = file.objects.get_mut(fit.object.file_stem()) {
+            entry.tangential = (fit.friction * 1000.0).round() / 1000.0;
+            entry.source = format!("calibrated by `vfm calibrate` on the reduced model to {what}: {:.2} mm/s", fit.target_mm_s);
+        }
+    }
+    Ok(serde_json::to_string_pretty(&file).expect("params serialize") + "\n")
+}

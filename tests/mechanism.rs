@@ -1,0 +1,99 @@
+//! The reduced-order model against known cases and against MuJoCo, the calibration, and the
+//! mechanism experiments' output files.
+
+use std::process::Command;
+
+use vfm::experiment::calibrate::{fit_friction, read_targets_csv, reduced_speed, OperatingPoint, SpeedTarget};
+use vfm::experiment::mechanism::StepProtocol;
+use vfm::twin::drift::{run_drift, run_drift_reduced, DriftRun};
+use vfm::twin::{Grip, ModelSource, ObjectKind, SceneKind, Spin, TwinConfig};
+
+fn finger(grip_n: f64) -> TwinConfig {
+    TwinConfig { scene: SceneKind::Finger, grip: Grip::Force { newtons: grip_n }, ..TwinConfig::default() }
+}
+
+fn run(freq_hz: f64, spin: Spin) -> DriftRun {
+    DriftRun { freq_hz, spin, steer_rad: 0.0, duration_s: 0.4, sample_hz: 1000.0 }
+}
+
+fn reduced_vx(freq_hz: f64, grip_n: f64, spin: Spin) -> f64 {
+    run_drift_reduced(finger(grip_n), run(freq_hz, spin)).unwrap().mean_velocity_mm_s[0]
+}
+
+#[test]
+fn reduced_model_sticks_below_the_threshold_and_stays_put_with_the_erm_off() {
+    assert!(reduced_vx(150.0, 1.5, Spin::Ccw).abs() < 0.05, "150 Hz cannot overcome a 1.5 N grip");
+    assert!(reduced_vx(0.0, 0.5, Spin::Ccw).abs() < 1e-6, "ERM off");
+}
+
+#[test]
+fn reduced_model_reverses_with_the_spin_and_slows_with_grip() {
+    let (ccw, cw) = (reduced_vx(200.0, 0.5, Spin::Ccw), reduced_vx(200.0, 0.5, Spin::Cw));
+    assert!(ccw > 5.0 && cw < -5.0, "ccw {ccw}, cw {cw}");
+    let speeds: Vec<f64> = [0.5, 1.0, 1.5].iter().map(|&g| reduced_vx(200.0, g, Spin::Ccw)).collect();
+    assert!(speeds[0] > speeds[1] && speeds[1] > speeds[2], "{speeds:?}");
+}
+
+#[test]
+fn reduced_model_agrees_with_mujoco_within_5_percent() {
+    for (freq_hz, grip_n) in [(150.0, 0.5), (200.0, 0.5), (200.0, 1.0), (250.0, 0.5), (250.0, 1.0)] {
+        let mujoco = run_drift(finger(grip_n), run(freq_hz, Spin::Ccw), |_| {}).unwrap().speed_mm_s;
+        let reduced = run_drift_reduced(finger(grip_n), run(freq_hz, Spin::Ccw)).unwrap().speed_mm_s;
+        let error = (reduced / mujoco - 1.0).abs();
+        assert!(error < 0.05, "{freq_hz} Hz, {grip_n} N: MuJoCo {mujoco:.2}, reduced {reduced:.2} mm/s ({:.1} %)", error * 100.0);
+    }
+}
+
+#[test]
+fn calibration_recovers_a_known_friction_from_speeds_it_generated() {
+    let op = OperatingPoint { freq_hz: 200.0, grip_n: 0.5, protocol: StepProtocol { steps: 15, ..StepProtocol::default() } };
+    let source = ModelSource::Embedded;
+    let known = 0.45;
+    let measured = reduced_speed(&source, ObjectKind::UtilityKnife, known, &op).unwrap();
+    let target = SpeedTarget { object: ObjectKind::UtilityKnife, velocity_mm_s: measured };
+    let fit = fit_friction(target, |mu| reduced_speed(&source, ObjectKind::UtilityKnife, mu, &op)).unwrap();
+    assert!((fit.friction - known).abs() < 0.03, "recovered μ = {:.3} (generated with {known}), residual {:.3}", fit.friction, fit.relative_residual);
+    assert!(fit.relative_residual.abs() < 0.02);
+}
+
+#[test]
+fn malformed_target_files_are_reported_with_the_line() {
+    let file = std::env::temp_dir().join(format!("vfm-targets-{}.csv", std::process::id()));
+    std::fs::write(&file, "object,velocity_mm_s\nruler,1.9\nspoon,3\n").unwrap();
+    let error = read_targets_csv(&file).unwrap_err().to_string();
+    assert!(error.contains("line 3") && error.contains("spoon"), "{error}");
+    std::fs::write(&file, "object,velocity_mm_s\nruler,fast\n").unwrap();
+    assert!(read_targets_csv(&file).unwrap_err().to_string().contains("not a number"));
+    std::fs::write(&file, "object,velocity_mm_s\nid card,12.9\n").unwrap();
+    assert_eq!(read_targets_csv(&file).unwrap()[0].object, ObjectKind::IdCard);
+    std::fs::remove_file(file).ok();
+    assert!(read_targets_csv(std::path::Path::new("/nonexistent.csv")).unwrap_err().to_string().contains("cannot read targets"));
+}
+
+#[test]
+fn frequency_experiment_writes_json_csv_png_and_a_report() {
+    let out = std::env::temp_dir().join(format!("vfm-exp-freq-{}", std::process::id()));
+    let status = Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args(["experiment", "frequency", "--model", "reduced", "--steps", "12", "--freqs", "150,250", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let points = json["points"].as_array().unwrap();
+    assert_eq!(points.len(), 2);
+    let v: Vec<f64> = points.iter().map(|p| p["velocity_mm_s"]["mean"].as_f64().unwrap()).collect();
+    assert!(points.iter().all(|p| p["velocity_mm_s"]["std"].is_number() && p["freq_hz"].is_number()));
+    assert!(v[1] > v[0], "velocity rises with frequency: {v:?}");
+    for file in ["points.csv", "report.md", "velocity_vs_frequency.png"] {
+        assert!(out.join(file).exists(), "missing {file}");
+    }
+    std::fs::remove_dir_all(out).ok();
+}
+
+#[test]
+fn objects_experiment_rejects_an_unknown_object() {
+    let out = Command::new(env!("CARGO_BIN_EXE_vfm")).args(["experiment", "objects", "--objects", "ruler,spoon"]).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown object `spoon`"));
+}
