@@ -42,16 +42,22 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         twin.step_n(twin.steps_for(0.05))?; // past the spin-up transient
         let steps = twin.steps_for(args.duration_s);
         let (mut best_loop, mut best_raw) = (f64::INFINITY, f64::INFINITY);
-        for _ in 0..args.repeats.max(1) {
-            let t = Instant::now();
-            twin.step_n(steps)?;
-            best_loop = best_loop.min(t.elapsed().as_secs_f64());
-            let data = twin.data_mut();
-            let t = Instant::now();
-            for _ in 0..steps {
-                data.step();
+        // Alternate which loop goes first, keep the fastest of each: the least disturbed by the machine.
+        for round in 0..args.repeats.max(1) * 2 {
+            let ours_first = round % 2 == 0;
+            for ours in [ours_first, !ours_first] {
+                let t = Instant::now();
+                if ours {
+                    twin.step_n(steps)?;
+                    best_loop = best_loop.min(t.elapsed().as_secs_f64());
+                } else {
+                    let data = twin.data_mut();
+                    for _ in 0..steps {
+                        data.step();
+                    }
+                    best_raw = best_raw.min(t.elapsed().as_secs_f64());
+                }
             }
-            best_raw = best_raw.min(t.elapsed().as_secs_f64());
         }
         twin.check_health()?;
         let result = SceneBench {

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use clap::{Args, ValueEnum};
 
-use vfm::rig::{PoseMode, ReducedRig, RigError, RunSettings, SafeRig, SerialFinger, TwinRig, VirtualFingerRig};
+use vfm::rig::{HardwareRig, PoseMode, ReducedRig, RunSettings, SafeRig, SerialFinger, TwinRig, VirtualFingerRig, WebcamPoses};
 use vfm::twin::reduced::{ReducedModel, ReducedParams};
 use vfm::twin::{Grip, ObjectKind, SceneKind, Spin, Twin, TwinConfig};
 
@@ -49,6 +49,12 @@ pub struct RigArgs {
     /// Webcam index or video file (hardware rig).
     #[arg(long)]
     pub camera: Option<String>,
+    /// Camera intrinsics file (`vfm calibrate-camera` writes it; hardware rig).
+    #[arg(long)]
+    pub intrinsics: Option<std::path::PathBuf>,
+    /// Marker layout file: the printed reference and object markers (hardware rig).
+    #[arg(long)]
+    pub markers: Option<std::path::PathBuf>,
     /// Object in the twin.
     #[arg(long, default_value = "disk")]
     pub object: String,
@@ -158,6 +164,7 @@ impl RigArgs {
 
 /// A rig behind the safety wrapper, whichever backend was chosen.
 pub enum AnyRig {
+    Hardware(SafeRig<HardwareRig<WebcamPoses>>),
     Twin(SafeRig<TwinRig>),
     Reduced(SafeRig<ReducedRig>),
     VirtualFinger(SafeRig<VirtualFingerRig>),
@@ -174,20 +181,25 @@ impl AnyRig {
             }
             RigKind::Hardware => {
                 let port = args.port.as_deref().ok_or_else(|| anyhow::anyhow!("--rig hardware needs --port (e.g. /dev/ttyACM0)"))?;
-                // Connect first: a missing or busy port is the error a user needs to see.
-                let _finger = SerialFinger::connect(port, Default::default())?;
-                Err(RigError::Setup(
-                    "the hardware rig's webcam pose source is not in this build yet (camera pipeline issue); \
-                     the serial finger answered and homed"
-                        .into(),
-                )
-                .into())
+                let camera = args.camera.as_deref().ok_or_else(|| anyhow::anyhow!("--rig hardware needs --camera (a device index or a video file)"))?;
+                let intrinsics = args.intrinsics.as_deref().ok_or_else(|| anyhow::anyhow!("--rig hardware needs --intrinsics FILE (write it with `vfm calibrate-camera`)"))?;
+                let markers = args.markers.as_deref().ok_or_else(|| anyhow::anyhow!("--rig hardware needs --markers FILE (the printed marker layout)"))?;
+                // The finger first: a missing or busy port is the error a user must see at once.
+                let finger = SerialFinger::connect(port, Default::default())?;
+                let intrinsics = vfm::vision::CameraIntrinsics::load(intrinsics)?;
+                let layout = vfm::vision::MarkerLayout::load(markers)?;
+                let tracker = vfm::vision::ObjectTracker::new(intrinsics, &layout, &args.object, Default::default())?;
+                let source = vfm::vision::VideoSource::open(vfm::vision::VideoInput::parse(camera), Some((640, 480)), Some(args.frame_hz))?;
+                let start = std::time::Instant::now();
+                let poses = WebcamPoses::new(source, tracker, start, args.frame_hz, args.point_local_m());
+                Ok(AnyRig::Hardware(SafeRig::new(HardwareRig::new(finger, poses, start))))
             }
         }
     }
 
     pub fn as_rig(&mut self) -> &mut dyn vfm::rig::Rig {
         match self {
+            AnyRig::Hardware(rig) => rig,
             AnyRig::Twin(rig) => rig,
             AnyRig::Reduced(rig) => rig,
             AnyRig::VirtualFinger(rig) => rig,
@@ -197,6 +209,7 @@ impl AnyRig {
     /// Direction of gravity's pull in the object plane (frame O), where the rig knows it.
     pub fn downhill_dir(&self) -> Option<[f64; 2]> {
         let g = match self {
+            AnyRig::Hardware(_) => return None,
             AnyRig::Twin(rig) => rig.inner().twin().gravity_in_plane_o(),
             AnyRig::Reduced(rig) => [rig.inner().model().gravity_o[0], rig.inner().model().gravity_o[1]],
             AnyRig::VirtualFinger(rig) => rig.inner().world().twin().gravity_in_plane_o(),
@@ -207,6 +220,7 @@ impl AnyRig {
 
     pub fn safety_events(&self) -> Vec<String> {
         let events = match self {
+            AnyRig::Hardware(rig) => rig.events(),
             AnyRig::Twin(rig) => rig.events(),
             AnyRig::Reduced(rig) => rig.events(),
             AnyRig::VirtualFinger(rig) => rig.events(),

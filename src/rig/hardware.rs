@@ -83,8 +83,9 @@ pub struct HardwareRig<P: PoseSource> {
 }
 
 impl<P: PoseSource> HardwareRig<P> {
-    pub fn new(finger: SerialFinger, poses: P) -> Self {
-        Self { finger, poses, start: Instant::now() }
+    /// `clock_start` is the origin of the rig's clock, shared with the pose source's stamps.
+    pub fn new(finger: SerialFinger, poses: P, clock_start: Instant) -> Self {
+        Self { finger, poses, start: clock_start }
     }
 }
 

@@ -6,12 +6,14 @@ mod reduced_rig;
 mod run;
 mod safety;
 mod twin_rig;
+mod webcam;
 
 pub use hardware::{HardwareRig, SerialFinger, VirtualFingerRig};
 pub use reduced_rig::ReducedRig;
 pub use run::{run_controller, FrameRecord, RunReport, RunSettings};
 pub use safety::{SafeRig, SafetyEvent};
 pub use twin_rig::{PoseMode, TwinRig};
+pub use webcam::WebcamPoses;
 
 use crate::twin::sim::PlanarPose;
 use crate::twin::Spin;

@@ -74,6 +74,17 @@ pub fn fitted_slope(times: &[f64], values: &[f64]) -> f64 {
     if den > 0.0 { num / den } else { 0.0 }
 }
 
+/// Mean velocity (mm/s, frame O) fitted after the ERM's spin-up: the rotor needs ~3 spin-up time
+/// constants (40 ms) to reach speed. Returns the fit's start (s) and [vx, vy].
+fn fitted_velocity(trajectory: &[TrajectorySample], duration_s: f64) -> (f64, [f64; 2]) {
+    let fit_from_s = (0.12f64).min(duration_s / 3.0);
+    let window: Vec<&TrajectorySample> = trajectory.iter().filter(|s| s.t_s >= fit_from_s).collect();
+    let times: Vec<f64> = window.iter().map(|s| s.t_s).collect();
+    let vx = fitted_slope(&times, &window.iter().map(|s| s.x_mm).collect::<Vec<_>>());
+    let vy = fitted_slope(&times, &window.iter().map(|s| s.y_mm).collect::<Vec<_>>());
+    (fit_from_s, [vx, vy])
+}
+
 /// Builds the twin, runs the ERM at a fixed θ and reports the drift.
 pub fn run_drift(mut config: TwinConfig, run: DriftRun, mut on_progress: impl FnMut(f64)) -> Result<DriftSummary, TwinError> {
     if !(run.freq_hz.is_finite() && run.freq_hz >= 0.0) {
@@ -110,12 +121,7 @@ pub fn run_drift(mut config: TwinConfig, run: DriftRun, mut on_progress: impl Fn
         record(&twin);
         on_progress((i + 1) as f64 / samples as f64);
     }
-    // The rotor needs ~3 spin-up time constants (40 ms) to reach speed: fit after that.
-    let fit_from_s = (0.12f64).min(run.duration_s / 3.0);
-    let window: Vec<&TrajectorySample> = trajectory.iter().filter(|s| s.t_s >= fit_from_s).collect();
-    let times: Vec<f64> = window.iter().map(|s| s.t_s).collect();
-    let vx = fitted_slope(&times, &window.iter().map(|s| s.x_mm).collect::<Vec<_>>());
-    let vy = fitted_slope(&times, &window.iter().map(|s| s.y_mm).collect::<Vec<_>>());
+    let (fit_from_s, [vx, vy]) = fitted_velocity(&trajectory, run.duration_s);
     let end = twin.object_pose_o();
     let n = samples.max(1) as f64;
     Ok(DriftSummary {
@@ -158,7 +164,6 @@ pub fn run_drift_reduced(config: TwinConfig, run: DriftRun) -> Result<DriftSumma
     let steps_per_sample = model.steps_for(1.0 / run.sample_hz).max(1);
     let samples = (run.duration_s * run.sample_hz).round() as usize;
     let mut trajectory = Vec::with_capacity(samples + 1);
-    let start = model.object_pose();
     let record = |m: &ReducedModel, out: &mut Vec<TrajectorySample>| {
         let p = m.object_pose();
         out.push(TrajectorySample { t_s: m.time_s(), x_mm: p.x_m * 1e3, y_mm: p.y_m * 1e3, yaw_deg: 0.0 });
@@ -168,12 +173,7 @@ pub fn run_drift_reduced(config: TwinConfig, run: DriftRun) -> Result<DriftSumma
         model.step_n(steps_per_sample);
         record(&model, &mut trajectory);
     }
-    let fit_from_s = (0.12f64).min(run.duration_s / 3.0);
-    let window: Vec<&TrajectorySample> = trajectory.iter().filter(|s| s.t_s >= fit_from_s).collect();
-    let times: Vec<f64> = window.iter().map(|s| s.t_s).collect();
-    let vx = fitted_slope(&times, &window.iter().map(|s| s.x_mm).collect::<Vec<_>>());
-    let vy = fitted_slope(&times, &window.iter().map(|s| s.y_mm).collect::<Vec<_>>());
-    let _ = start;
+    let (fit_from_s, [vx, vy]) = fitted_velocity(&trajectory, run.duration_s);
     Ok(DriftSummary {
         object: config.object.to_string(),
         scene: "reduced".into(),
