@@ -95,6 +95,9 @@ pub struct ObjectsArgs {
 
 fn measure(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<VelocityResult> {
     let settings = rig_args.settings(None)?;
+    // Random steps stay well inside this object's grasp (a narrow ruler leaves it past ±8 mm).
+    let reach = vfm::twin::scene::grasp_reach_m(&rig_args.model_source()?, rig_args.object.parse()?)?;
+    let protocol = &StepProtocol { recentre_m: protocol.recentre_m.min(0.6 * reach), ..*protocol };
     let mut rig = AnyRig::build(rig_args)?;
     let downhill = rig.downhill_dir();
     Ok(random_step_velocity(rig.as_rig(), protocol, &settings, downhill)?)
@@ -197,8 +200,9 @@ struct InclinationResults {
     protocol: StepProtocol,
 }
 
-/// Downhill drift above this (mm/s) counts as sliding under gravity.
-const SLIDE_THRESHOLD_MM_S: f64 = 1.0;
+/// Downhill drift above this (mm/s, about a tenth of the drive speed) counts as sliding under
+/// gravity; below it the random steps' own scatter (±1 mm/s over 60-200 steps) dominates.
+const SLIDE_THRESHOLD_MM_S: f64 = 2.0;
 
 pub fn inclination(args: InclinationArgs) -> anyhow::Result<()> {
     let protocol = args.protocol.protocol()?;
@@ -298,13 +302,17 @@ pub fn objects(args: ObjectsArgs) -> anyhow::Result<()> {
     } else {
         args.objects.iter().map(|o| o.parse()).collect::<Result<_, _>>()?
     };
-    let goals = random_goals(args.goals, protocol.seed).into_iter().map(|g| [g[0] * 0.75, g[1] * 0.75]).collect::<Vec<_>>();
     let bar = super::progress_bar(objects.len() as u64, "objects");
     let results: Vec<anyhow::Result<ObjectResult>> = objects
         .par_iter()
         .map(|&object| {
-            let marker = vfm::twin::scene::marker_offset_m(&vfm::twin::ModelSource::Embedded, object)?;
             let rig_args = RigArgs { object: object.to_string(), ..args.rig.clone() };
+            let marker = vfm::twin::scene::marker_offset_m(&rig_args.model_source()?, object)?;
+            // Goals for the marker point around where it sits at rest, inside this object's grasp.
+            let reach = vfm::twin::scene::grasp_reach_m(&rig_args.model_source()?, object)?;
+            let scale = (0.75 * reach).min(0.015) / vfm::experiment::goals::GOAL_RADIUS_M;
+            let goals: Vec<[f64; 2]> =
+                random_goals(args.goals, protocol.seed).into_iter().map(|g| [marker[0] + g[0] * scale, marker[1] + g[1] * scale]).collect();
             let v = measure(&rig_args, &protocol)?;
             // Accuracy: drive the marker point, as the thesis did, to the goals in a row.
             let point_args = RigArgs { point_mm: vec![marker[0] * 1e3, marker[1] * 1e3], ..rig_args };
@@ -318,7 +326,7 @@ pub fn objects(args: ObjectsArgs) -> anyhow::Result<()> {
                 velocity_mm_s: v.velocity_mm_s,
                 accuracy_mm: accuracy,
                 reached,
-                goals: goals.len(),
+                goals: args.goals,
                 thesis_velocity_mm_s: thesis.map(|t| MeanStd::thesis(t.0)),
                 thesis_accuracy_mm: thesis.map(|t| MeanStd::thesis(t.1)),
             })
@@ -343,7 +351,7 @@ pub fn objects(args: ObjectsArgs) -> anyhow::Result<()> {
          | object | velocity (mm/s) | thesis | accuracy (mm) | thesis | reached |\n|---|---|---|---|---|---|\n{table}\n\
          Missing physics: the twin's objects are rigid plates. The cardboard's local deformation under the clamp (which in the \
          thesis made it rotate about the contact instead of translating) and the paper sheet's flexibility are not modelled.\n\n![plot](velocity_by_object.png)\n",
-        results.model, results.grip_n, protocol.steps, protocol.step_s, goals.len()
+        results.model, results.grip_n, protocol.steps, protocol.step_s, args.goals
     );
     let series = [
         Series { name: "twin", points: results.objects.iter().enumerate().map(|(i, o)| (i as f64, o.velocity_mm_s.mean, o.velocity_mm_s.std)).collect() },

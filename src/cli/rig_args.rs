@@ -215,7 +215,8 @@ impl AnyRig {
             AnyRig::VirtualFinger(rig) => rig.inner().world().twin().gravity_in_plane_o(),
         };
         let n = g[0].hypot(g[1]);
-        (n > 1e-6).then(|| [g[0] / n, g[1] / n])
+        // below ~3° of tilt there is no meaningful downhill
+        (n > 0.5).then(|| [g[0] / n, g[1] / n])
     }
 
     pub fn safety_events(&self) -> Vec<String> {

@@ -33,6 +33,8 @@ pub enum TwinError {
     Urdf { reason: String },
     #[error("invalid setting: {0}")]
     InvalidSetting(String),
+    #[error("the object slid out of the grasp at t = {time_s:.3} s (centre at ({x_mm:.1}, {y_mm:.1}) mm from O: the pad is past its edge)")]
+    ObjectLost { time_s: f64, x_mm: f64, y_mm: f64 },
     #[error("simulation diverged at t = {time_s:.4} s: {reason}")]
     Diverged { time_s: f64, reason: String },
 }

@@ -171,3 +171,15 @@ pub fn marker_offset_m(source: &ModelSource, object: ObjectKind) -> Result<[f64;
     let p = scene.model.site_pos()[site];
     Ok([p[0], p[1]])
 }
+
+/// How far (m) the object's centre can go from O in any direction with the pad still on it, less a
+/// 3 mm margin: the workspace the experiments draw goals and random steps in.
+pub fn grasp_reach_m(source: &ModelSource, object: ObjectKind) -> Result<f64, TwinError> {
+    let scene = load_scene(source, SceneKind::Finger, object)?;
+    let geom = scene
+        .model
+        .name_to_id(MjtObjBase::mjOBJ_GEOM, super::names::OBJECT_COLLISION_GEOM)
+        .ok_or_else(|| TwinError::MissingName { kind: "geom", name: super::names::OBJECT_COLLISION_GEOM.into() })?;
+    let half = scene.model.geom_size()[geom];
+    Ok((half[0].min(half[1]) - 3e-3).max(1e-3))
+}

@@ -365,8 +365,19 @@ impl Twin {
                 return Err(TwinError::Diverged { time_s, reason: format!("MuJoCo warning {} ({} times)", warning_name(kind), stat.number) });
             }
         }
+        // Past its edge the pad no longer holds the object: on the rig it would fall out of the grasp.
+        let p = self.object_pose_o();
+        let (sin, cos) = p.yaw_rad.sin_cos();
+        // O in the object's frame: R(yaw)^T (O - centre)
+        let (u, v) = (-(cos * p.x_m + sin * p.y_m), sin * p.x_m - cos * p.y_m);
+        let half = self.data.model().geom_size()[self.handles.geom_object];
+        if u.abs() > half[0] || v.abs() > half[1] {
+            return Err(TwinError::ObjectLost { time_s, x_mm: p.x_m * 1e3, y_mm: p.y_m * 1e3 });
+        }
         Ok(())
     }
+
+
 
     /// Advances the simulation by `steps` steps, checking health every `CHECK_EVERY_STEPS`.
     pub fn step_n(&mut self, steps: usize) -> Result<(), TwinError> {
