@@ -181,11 +181,11 @@ impl AnyRig {
             }
             RigKind::Hardware => {
                 let port = args.port.as_deref().ok_or_else(|| anyhow::anyhow!("--rig hardware needs --port (e.g. /dev/ttyACM0)"))?;
+                // The finger first: a missing or busy port is the error a user must see at once.
+                let finger = SerialFinger::connect(port, Default::default())?;
                 let camera = args.camera.as_deref().ok_or_else(|| anyhow::anyhow!("--rig hardware needs --camera (a device index or a video file)"))?;
                 let intrinsics = args.intrinsics.as_deref().ok_or_else(|| anyhow::anyhow!("--rig hardware needs --intrinsics FILE (write it with `vfm calibrate-camera`)"))?;
                 let markers = args.markers.as_deref().ok_or_else(|| anyhow::anyhow!("--rig hardware needs --markers FILE (the printed marker layout)"))?;
-                // The finger first: a missing or busy port is the error a user must see at once.
-                let finger = SerialFinger::connect(port, Default::default())?;
                 let intrinsics = vfm::vision::CameraIntrinsics::load(intrinsics)?;
                 let layout = vfm::vision::MarkerLayout::load(markers)?;
                 let tracker = vfm::vision::ObjectTracker::new(intrinsics, &layout, &args.object, Default::default())?;
