@@ -1,3 +1,4 @@
 //! VFM Twin: the MuJoCo digital twin and the rig software of the Vibratory Finger Manipulator.
 
+pub mod log;
 pub mod twin;

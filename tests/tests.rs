@@ -4,4 +4,5 @@ mod util;
 
 mod cli;
 mod models;
+mod recording;
 mod twin_physics;

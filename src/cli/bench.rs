@@ -19,6 +19,10 @@ pub struct BenchArgs {
     pub repeats: usize,
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Measure Rerun logging's cost instead: full-scene drift runs without and with logging (to a temporary .rrd)
+    /// of 30 Hz 640x480 images, 1 kHz scalars and 100 Hz body transforms.
+    #[arg(long)]
+    pub rerun: bool,
 }
 
 #[derive(Debug, Serialize)]
@@ -35,6 +39,9 @@ struct SceneBench {
 }
 
 pub fn run(args: BenchArgs) -> anyhow::Result<()> {
+    if args.rerun {
+        return super::bench_rerun::run(&args);
+    }
     let mut results = Vec::new();
     for scene in [SceneKind::Finger, SceneKind::Full] {
         let mut twin = Twin::new(TwinConfig { scene, ..TwinConfig::default() })?;

@@ -1,6 +1,7 @@
 //! The `vfm` command line: one subcommand per user task; parsing here, work in the library.
 
 mod bench;
+mod bench_rerun;
 mod sim;
 
 use std::io::Write;

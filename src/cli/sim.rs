@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 
-use vfm::twin::drift::{run_drift, DriftRun};
+use vfm::log::{Clock, Recorder, RerunFlags, TwinLogRates, TwinLogger};
+use vfm::twin::drift::{run_drift_observed, DriftRun};
 use vfm::twin::{Grip, ModelSource, ObjectKind, SceneKind, Spin, TwinConfig};
 
 #[derive(Debug, Args)]
@@ -49,6 +50,9 @@ pub struct SimArgs {
     /// Write the summary and trajectory here.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Rerun logging (none of these flags: no logging).
+    #[command(flatten)]
+    pub rerun: RerunFlags,
 }
 
 pub fn run(args: SimArgs) -> anyhow::Result<()> {
@@ -79,9 +83,14 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
         duration_s: args.duration_s,
         sample_hz: args.sample_hz,
     };
+    let mut recorder = Recorder::from_flags(&args.rerun, Clock::Sim)?;
+    let mut logger = TwinLogger::new(&mut recorder, TwinLogRates::default())?;
     let bar = super::progress_bar(1000, "simulating");
-    let summary = run_drift(config, run, |fraction| bar.set_position((fraction * 1000.0) as u64)).context("twin run failed")?;
+    let summary = run_drift_observed(config, run, |fraction| bar.set_position((fraction * 1000.0) as u64), &mut logger)
+        .context("twin run failed")?;
     bar.finish_and_clear();
+    drop(logger);
+    recorder.flush();
     println!("object            {} ({} scene)", summary.object, summary.scene);
     println!("ERM               {:.0} Hz {:?}, θ = {:.1}°", summary.freq_hz, summary.spin, summary.steer_deg);
     println!("grip f_b          {:.3} N (at rest)", summary.grip_n);
@@ -101,6 +110,9 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
     if let Some(path) = &args.json {
         super::write_json_atomically(path, &summary)?;
         println!("wrote             {}", path.display());
+    }
+    if recorder.failures() > 0 {
+        eprintln!("warning: {} Rerun log calls failed", recorder.failures());
     }
     Ok(())
 }

@@ -74,8 +74,40 @@ pub fn fitted_slope(times: &[f64], values: &[f64]) -> f64 {
     if den > 0.0 { num / den } else { 0.0 }
 }
 
+/// Watches a drift run without changing it (logging, live plots). Every method has a do-nothing default.
+pub trait DriftObserver {
+    /// After the twin is built and gripped, just before the ERM is started.
+    fn on_start(&mut self, _twin: &Twin, _run: &DriftRun) {}
+    /// True to be called after every physics step (it costs a call per step; keep [`Self::on_step`] cheap).
+    fn wants_every_step(&self) -> bool {
+        false
+    }
+    /// After every physics step, when [`Self::wants_every_step`].
+    fn on_step(&mut self, _twin: &Twin) {}
+    /// After every trajectory sample (`sample_hz`), including the first one at the start.
+    fn on_sample(&mut self, _twin: &Twin) {}
+    /// After the run, with its summary.
+    fn on_end(&mut self, _twin: &Twin, _summary: &DriftSummary) {}
+}
+
+/// The observer that watches nothing.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoObserver;
+
+impl DriftObserver for NoObserver {}
+
 /// Builds the twin, runs the ERM at a fixed θ and reports the drift.
-pub fn run_drift(mut config: TwinConfig, run: DriftRun, mut on_progress: impl FnMut(f64)) -> Result<DriftSummary, TwinError> {
+pub fn run_drift(config: TwinConfig, run: DriftRun, on_progress: impl FnMut(f64)) -> Result<DriftSummary, TwinError> {
+    run_drift_observed(config, run, on_progress, &mut NoObserver)
+}
+
+/// [`run_drift`] with an observer that sees the twin at every sample (and every step if it asks to).
+pub fn run_drift_observed(
+    mut config: TwinConfig,
+    run: DriftRun,
+    mut on_progress: impl FnMut(f64),
+    observer: &mut dyn DriftObserver,
+) -> Result<DriftSummary, TwinError> {
     if !(run.freq_hz.is_finite() && run.freq_hz >= 0.0) {
         return Err(TwinError::InvalidSetting(format!("ERM frequency {} Hz must be >= 0", run.freq_hz)));
     }
@@ -87,6 +119,7 @@ pub fn run_drift(mut config: TwinConfig, run: DriftRun, mut on_progress: impl Fn
     let mut twin = Twin::new(config)?;
     let t0 = twin.sim_time_s();
     let start = twin.object_pose_o();
+    observer.on_start(&twin, &run);
     twin.set_erm(run.freq_hz, run.spin);
 
     let steps_per_sample = twin.steps_for(1.0 / run.sample_hz).max(1);
@@ -102,12 +135,19 @@ pub fn run_drift(mut config: TwinConfig, run: DriftRun, mut on_progress: impl Fn
         });
     };
     record(&twin);
+    observer.on_sample(&twin);
+    let every_step = observer.wants_every_step();
     let (mut grip_sum, mut normal_sum) = (0.0, 0.0);
     for i in 0..samples {
-        twin.step_n(steps_per_sample)?;
+        if every_step {
+            twin.step_n_observed(steps_per_sample, |twin| observer.on_step(twin))?;
+        } else {
+            twin.step_n(steps_per_sample)?;
+        }
         grip_sum += twin.sleeve_force_n();
         normal_sum += twin.pad_normal_force_n();
         record(&twin);
+        observer.on_sample(&twin);
         on_progress((i + 1) as f64 / samples as f64);
     }
     // The rotor needs ~3 spin-up time constants (40 ms) to reach speed: fit after that.
@@ -118,7 +158,7 @@ pub fn run_drift(mut config: TwinConfig, run: DriftRun, mut on_progress: impl Fn
     let vy = fitted_slope(&times, &window.iter().map(|s| s.y_mm).collect::<Vec<_>>());
     let end = twin.object_pose_o();
     let n = samples.max(1) as f64;
-    Ok(DriftSummary {
+    let summary = DriftSummary {
         object: twin.config().object.to_string(),
         scene: format!("{:?}", twin.config().scene).to_lowercase(),
         freq_hz: run.freq_hz,
@@ -137,5 +177,7 @@ pub fn run_drift(mut config: TwinConfig, run: DriftRun, mut on_progress: impl Fn
         wall_time_s: started.elapsed().as_secs_f64(),
         steps: samples * steps_per_sample,
         trajectory,
-    })
+    };
+    observer.on_end(&twin, &summary);
+    Ok(summary)
 }

@@ -379,6 +379,22 @@ impl Twin {
         Ok(())
     }
 
+    /// Like [`Self::step_n`], calling `after_each(self)` after every step: read-only observers (filters, logging)
+    /// that need physics-rate samples. The same steps and checks as `step_n`, so results are identical.
+    pub fn step_n_observed(&mut self, steps: usize, mut after_each: impl FnMut(&Self)) -> Result<(), TwinError> {
+        let mut left = steps;
+        while left > 0 {
+            let chunk = left.min(CHECK_EVERY_STEPS);
+            for _ in 0..chunk {
+                self.data.step();
+                after_each(self);
+            }
+            left -= chunk;
+            self.check_health()?;
+        }
+        Ok(())
+    }
+
     /// Steps needed for `duration_s` of simulated time.
     pub fn steps_for(&self, duration_s: f64) -> usize {
         (duration_s / self.timestep_s).round().max(0.0) as usize

@@ -1,0 +1,154 @@
+//! `vfm bench --rerun`: what Rerun logging costs a twin run. Full-scene drift runs alternate without and with
+//! logging (30 Hz 640x480 synthetic images, 1 kHz scalars, 100 Hz body transforms, to a temporary `.rrd`); the
+//! ratio of the fastest of each is reported, measured in one run.
+
+use std::time::Instant;
+
+use anyhow::Context;
+use serde::Serialize;
+
+use vfm::log::{CameraView, Clock, Decimator, MarkerDetection, Pose3, Recorder, RerunFlags, TwinLogRates, TwinLogger};
+use vfm::twin::drift::{run_drift_observed, DriftObserver, DriftRun, DriftSummary};
+use vfm::twin::{Spin, Twin, TwinConfig};
+
+use super::bench::BenchArgs;
+
+const IMAGE_HZ: f64 = 30.0;
+const SCALAR_HZ: f64 = 1000.0;
+const WIDTH: u32 = 640;
+const HEIGHT: u32 = 480;
+
+#[derive(Debug, Serialize)]
+struct RerunBench {
+    sim_time_s: f64,
+    /// Wall time of the drift phase (after gripping, to the flushed end), fastest of the repeats (s).
+    plain_wall_s: f64,
+    logged_wall_s: f64,
+    /// Logged over plain, minus one (0.05 = 5 % slower).
+    overhead: f64,
+    rrd_bytes: u64,
+    images: usize,
+}
+
+/// Times the drift phase and, when logging, adds the synthetic camera stream.
+struct Bench<'a> {
+    logger: Option<TwinLogger<'a>>,
+    camera: Decimator,
+    image: Vec<u8>,
+    images: usize,
+    frame: i64,
+    started: Option<Instant>,
+    elapsed_s: f64,
+}
+
+impl DriftObserver for Bench<'_> {
+    fn on_start(&mut self, twin: &Twin, run: &DriftRun) {
+        self.started = Some(Instant::now());
+        if let Some(logger) = &mut self.logger {
+            logger.on_start(twin, run);
+        }
+    }
+    fn wants_every_step(&self) -> bool {
+        self.logger.as_ref().is_some_and(|l| l.wants_every_step())
+    }
+    fn on_step(&mut self, twin: &Twin) {
+        if let Some(logger) = &mut self.logger {
+            logger.on_step(twin);
+        }
+    }
+    fn on_sample(&mut self, twin: &Twin) {
+        let Some(logger) = &mut self.logger else { return };
+        logger.on_sample(twin);
+        let t = twin.sim_time_s();
+        if self.camera.due(t) {
+            // A moving pattern, so no two frames are equal (nothing gets cheaper by repetition).
+            let shift = self.frame as usize * 7;
+            for (i, px) in self.image.chunks_exact_mut(3).enumerate() {
+                let (x, y) = (i % WIDTH as usize, i / WIDTH as usize);
+                px[0] = ((x + shift) & 0xff) as u8;
+                px[1] = ((y + shift) & 0xff) as u8;
+                px[2] = ((x ^ y) & 0xff) as u8;
+            }
+            let detections = [MarkerDetection { id: 7, corners_px: [[300.0, 200.0], [340.0, 200.0], [340.0, 240.0], [300.0, 240.0]] }];
+            let recorder = logger.recorder();
+            recorder.set_time(t, self.frame);
+            recorder.log_camera(&CameraView {
+                width: WIDTH,
+                height: HEIGHT,
+                rgb8: Some(&self.image),
+                fx: 600.0,
+                fy: 600.0,
+                cx: 320.0,
+                cy: 240.0,
+                detections: &detections,
+                pose_world: Pose3::IDENTITY,
+            });
+            self.frame += 1;
+            self.images += 1;
+        }
+    }
+    fn on_end(&mut self, twin: &Twin, summary: &DriftSummary) {
+        if let Some(logger) = &mut self.logger {
+            logger.on_end(twin, summary); // flushes
+        }
+        self.elapsed_s = self.started.map(|s| s.elapsed().as_secs_f64()).unwrap_or(0.0);
+    }
+}
+
+fn one_run(duration_s: f64, save: Option<&std::path::Path>) -> anyhow::Result<(f64, usize)> {
+    let run = DriftRun { freq_hz: 200.0, spin: Spin::Ccw, steer_rad: 0.0, duration_s, sample_hz: SCALAR_HZ };
+    let mut recorder = match save {
+        Some(path) => Recorder::from_flags(&RerunFlags::parse_from(["--save".as_ref(), path.as_os_str()])?, Clock::Sim)?,
+        None => Recorder::disabled(),
+    };
+    let rates = TwinLogRates { signals_hz: SCALAR_HZ, ..TwinLogRates::default() };
+    let logger = if save.is_some() { Some(TwinLogger::new(&mut recorder, rates)?) } else { None };
+    let mut bench = Bench {
+        logger,
+        camera: Decimator::new(IMAGE_HZ),
+        image: vec![0; (WIDTH * HEIGHT * 3) as usize],
+        images: 0,
+        frame: 0,
+        started: None,
+        elapsed_s: 0.0,
+    };
+    run_drift_observed(TwinConfig::default(), run, |_| {}, &mut bench)?;
+    Ok((bench.elapsed_s, bench.images))
+}
+
+pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
+    let dir = std::env::temp_dir().join(format!("vfm-bench-rerun-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let rrd = dir.join("bench.rrd");
+    let (mut plain, mut logged, mut images, mut rrd_bytes) = (f64::INFINITY, f64::INFINITY, 0, 0);
+    for _ in 0..args.repeats.max(1) {
+        plain = plain.min(one_run(args.duration_s, None)?.0);
+        let (wall, n) = one_run(args.duration_s, Some(&rrd))?;
+        logged = logged.min(wall);
+        images = n;
+        rrd_bytes = std::fs::metadata(&rrd).map(|m| m.len()).unwrap_or(0);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    let result = RerunBench {
+        sim_time_s: args.duration_s,
+        plain_wall_s: plain,
+        logged_wall_s: logged,
+        overhead: logged / plain - 1.0,
+        rrd_bytes,
+        images,
+    };
+    println!(
+        "full scene, {:.2} s simulated: {:.3} s wall without logging, {:.3} s with ({} images 640x480 at 30 Hz, scalars at 1 kHz, \
+         bodies at 100 Hz; {:.1} MB .rrd): overhead {:+.1} %",
+        result.sim_time_s,
+        result.plain_wall_s,
+        result.logged_wall_s,
+        result.images,
+        result.rrd_bytes as f64 / 1e6,
+        result.overhead * 100.0
+    );
+    if let Some(path) = &args.json {
+        super::write_json_atomically(path, &result)?;
+    }
+    Ok(())
+}

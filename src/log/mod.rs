@@ -1,0 +1,111 @@
+//! Rerun logging for both rigs: one [`Recorder`], the same calls and entity paths for the twin and the hardware.
+//!
+//! Everything a person needs to debug a run visually goes through here; no other module talks to Rerun.
+//! A [`Recorder`] made from no flags is disabled: every call returns at once (no allocation, no I/O).
+//!
+//! # What a run loop calls
+//! Once, after the recorder is made (both rigs):
+//! - [`Recorder::log_twin_scene_static`] with the twin's `MjModel` (the hardware rig builds a [`crate::twin::Twin`]
+//!   at the rig's arm pose once for this and for [`Recorder::log_twin_bodies`], so the 3-D scene shows the rig);
+//! - [`Recorder::log_event`] `("homing ...")` and the like as they happen.
+//!
+//! Every control frame (30 Hz), in this order:
+//! 1. [`Recorder::set_time`]`(time_s, frame)`: twin sim time, or seconds since the run started on hardware
+//!    ([`Clock::Wall`] turns it into a wall-clock timeline);
+//! 2. twin only: [`Recorder::log_twin_bodies`]`(twin.data())` and
+//!    [`Recorder::log_frame_o`]`(twin.frame_o_world().into())` (hardware: once, from the calibrated pose);
+//! 3. [`Recorder::log_object_pose`]`(truth, estimate)`: truth is `Some` on the twin, `None` on hardware;
+//!    estimate is the camera's pose, `None` while not tracked;
+//! 4. [`Recorder::log_camera`] with the frame, intrinsics, detections and the camera pose;
+//! 5. [`Recorder::log_control`] with the controller's goal, via point, path, carrot, θ and ERM command;
+//! 6. [`Recorder::log_signals`] with what the rig measures ([`Signals`]: unset fields are not logged);
+//! 7. hardware only: [`Recorder::log_link_stats`] with the serial link's counters;
+//! 8. [`Recorder::log_event`] on goal reached, tracking lost/found, faults, the safety wrapper stopping the ERM.
+//!
+//! Physics-rate signals (the pad's contact force at 50 kHz) go through a [`LowPass`] every step and a
+//! [`Decimator`] to at most [`MAX_SCALAR_RATE_HZ`] before [`Recorder::log_signals`]; [`TwinLogger`] does
+//! that for open-loop twin runs (`vfm sim`) and shows how.
+//!
+//! # Entity tree
+//! See [`paths`]. `world` is `RIGHT_HAND_Z_UP`; the model's bodies nest as in MuJoCo's kinematic tree
+//! (`world/arm_mount/base_link/shoulder_link/...`), each with its transform relative to its parent and its
+//! geoms under `<body>/geoms/<geom>` (static).
+
+mod args;
+mod blueprint;
+mod inspect;
+mod recorder;
+mod scene;
+mod signal;
+mod twin_logger;
+
+pub use args::RerunFlags;
+pub use blueprint::default_blueprint;
+pub use inspect::{rows_per_entity, RowCounts};
+pub use recorder::{
+    CameraView, Clock, ControlView, EventLevel, LinkStats, MarkerDetection, Pose3, Recorder, Signals, APPLICATION_ID,
+};
+pub use scene::{body_entity_paths, geom_entity_paths, moving_body_paths};
+pub use signal::{Decimator, LowPass};
+pub use twin_logger::{TwinLogRates, TwinLogger};
+
+/// Highest rate (Hz) at which any time series is logged: more is not something a person can look at.
+pub const MAX_SCALAR_RATE_HZ: f64 = 200.0;
+
+/// What can go wrong setting up a recording or reading one back.
+#[derive(Debug, thiserror::Error)]
+pub enum LogError {
+    #[error("cannot start the Rerun recording: {reason}")]
+    Start { reason: String },
+    #[error("cannot decode the recording: {reason}")]
+    Decode { reason: String },
+    #[error("invalid logging setting: {0}")]
+    InvalidSetting(String),
+}
+
+/// Entity paths. The twin and the hardware rig log the same paths wherever the data is the same.
+pub mod paths {
+    /// Root of the 3-D scene (`RIGHT_HAND_Z_UP`); the model's body tree hangs below it.
+    pub const WORLD: &str = "world";
+    /// Frame O in world, with its axes; the object poses and the control overlay are children, in O's coordinates.
+    pub const FRAME_O: &str = "world/frame_o";
+    /// Ground-truth object pose (twin only).
+    pub const OBJECT_TRUTH: &str = "world/frame_o/object/truth";
+    /// Object pose estimated from the camera (cleared while not tracked).
+    pub const OBJECT_ESTIMATE: &str = "world/frame_o/object/estimate";
+    pub const GOAL: &str = "world/frame_o/control/goal";
+    pub const VIA: &str = "world/frame_o/control/via";
+    pub const CARROT: &str = "world/frame_o/control/carrot";
+    pub const PATH: &str = "world/frame_o/control/path";
+    /// The commanded θ as an arrow on the object plane, from the controlled point.
+    pub const THETA: &str = "world/frame_o/control/theta";
+    /// The trail of the controlled point.
+    pub const TRAIL: &str = "world/frame_o/control/trail";
+    /// The camera: pose in world + pinhole; the image and the 2-D overlays are children.
+    pub const CAMERA: &str = "world/camera";
+    pub const CAMERA_IMAGE: &str = "world/camera/image";
+    /// Detected marker outlines and ids, drawn over the image.
+    pub const MARKERS: &str = "world/camera/image/markers";
+    /// Text events (homing, goal reached, tracking lost, faults, ERM stopped by the safety wrapper).
+    pub const EVENTS: &str = "events";
+
+    /// Root of the time series; one entity per signal, grouped one plot per folder.
+    pub const PLOTS: &str = "plots";
+    pub const POSITION_ERROR_MM: &str = "plots/error/position_mm";
+    pub const THETA_COMMANDED_DEG: &str = "plots/theta/commanded_deg";
+    pub const THETA_MEASURED_DEG: &str = "plots/theta/measured_deg";
+    pub const ERM_COMMANDED_HZ: &str = "plots/erm/commanded_hz";
+    pub const ERM_MEASURED_HZ: &str = "plots/erm/measured_hz";
+    /// +1 ccw, −1 cw, 0 off.
+    pub const ERM_SPIN: &str = "plots/erm/spin";
+    pub const GRIP_FORCE_N: &str = "plots/force/grip_n";
+    /// Pad contact normal force, low-passed.
+    pub const PAD_NORMAL_N: &str = "plots/force/pad_normal_n";
+    pub const VELOCITY_X_MM_S: &str = "plots/velocity/x_mm_s";
+    pub const VELOCITY_Y_MM_S: &str = "plots/velocity/y_mm_s";
+    pub const SPEED_MM_S: &str = "plots/velocity/speed_mm_s";
+    pub const ROUND_TRIP_MS: &str = "plots/link/round_trip_ms";
+    pub const CRC_ERRORS: &str = "plots/link/crc_errors";
+    pub const RETRIES: &str = "plots/link/retries";
+    pub const FAULTS: &str = "plots/link/faults";
+}

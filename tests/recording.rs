@@ -1,0 +1,236 @@
+//! Rerun recordings decoded without a viewer: the entity paths and row counts a short twin run and a run-loop
+//! frame sequence produce, the same paths for both rigs where the data is the same, and "no flag = no logging".
+
+use std::process::Command;
+
+use vfm::log::{
+    geom_entity_paths, moving_body_paths, paths, rows_per_entity, CameraView, Clock, ControlView, EventLevel, LinkStats,
+    MarkerDetection, Pose3, Recorder, RerunFlags, RowCounts, Signals, TwinLogRates, TwinLogger,
+};
+use vfm::twin::drift::{run_drift_observed, DriftRun};
+use vfm::twin::scene::{load_scene, ModelSource, SceneKind};
+use vfm::twin::sim::PlanarPose;
+use vfm::twin::{ObjectKind, Spin, Twin, TwinConfig};
+
+fn decode(recorder: &mut Recorder, storage: &rerun::sink::MemorySinkStorage) -> RowCounts {
+    recorder.flush();
+    let bytes = storage.drain_as_bytes().expect("memory sink drains");
+    rows_per_entity(&bytes).expect("recording decodes")
+}
+
+#[test]
+fn twin_drift_records_scene_bodies_poses_control_and_decimated_signals() {
+    let (mut recorder, storage) = Recorder::memory(Clock::Sim).unwrap();
+    let run = DriftRun { freq_hz: 200.0, spin: Spin::Ccw, steer_rad: 0.3, duration_s: 0.1, sample_hz: 1000.0 };
+    let mut logger = TwinLogger::new(&mut recorder, TwinLogRates::default()).unwrap();
+    let summary = run_drift_observed(TwinConfig::default(), run, |_| {}, &mut logger).unwrap();
+    drop(logger);
+    let rows = decode(&mut recorder, &storage);
+    assert_eq!(recorder.failures(), 0);
+    assert_eq!(summary.trajectory.len(), 101);
+
+    // 101 samples 1 ms apart, from the first: 100 Hz -> 11 rows, 200 Hz -> 21, 30 Hz -> 4 (0, 34, 67, 100 ms).
+    let model = load_scene(&ModelSource::Embedded, SceneKind::Full, ObjectKind::Disk).unwrap().model;
+    let moving = moving_body_paths(&model);
+    assert!(moving.iter().any(|p| p.ends_with("/shoulder_link")), "{moving:?}");
+    assert!(moving.iter().any(|p| p.starts_with("world/arm_mount/base_link/shoulder_link/") && p.ends_with("/object")));
+    for path in &moving {
+        assert_eq!(rows.temporal(path), 11, "{path}");
+    }
+    let geoms = geom_entity_paths(&model);
+    assert!(geoms.len() > 20, "{geoms:?}");
+    for path in &geoms {
+        assert_eq!(rows.static_(path), 1, "{path}");
+    }
+    assert_eq!(rows.static_(paths::WORLD), 1);
+    assert_eq!(rows.temporal(paths::FRAME_O), 11);
+    assert_eq!(rows.temporal(paths::OBJECT_TRUTH), 11);
+    assert_eq!(rows.temporal(paths::OBJECT_ESTIMATE), 0);
+    assert_eq!(rows.temporal(paths::THETA), 4);
+    assert_eq!(rows.temporal(paths::TRAIL), 4);
+    for absent in [paths::GOAL, paths::VIA, paths::CARROT, paths::PATH, paths::CAMERA_IMAGE, paths::POSITION_ERROR_MM] {
+        assert_eq!(rows.temporal(absent), 0, "{absent}");
+    }
+    assert_eq!(rows.temporal(paths::CAMERA), 1, "the overhead camera's pose and pinhole, once");
+    for path in [paths::THETA_COMMANDED_DEG, paths::THETA_MEASURED_DEG, paths::ERM_COMMANDED_HZ, paths::ERM_MEASURED_HZ, paths::ERM_SPIN] {
+        assert_eq!(rows.temporal(path), 21, "{path}");
+        assert_eq!(rows.static_(path), 1, "{path} series name");
+    }
+    // Filtered and differenced signals have no value before the first step.
+    for path in [paths::GRIP_FORCE_N, paths::PAD_NORMAL_N, paths::VELOCITY_X_MM_S, paths::VELOCITY_Y_MM_S, paths::SPEED_MM_S] {
+        assert_eq!(rows.temporal(path), 20, "{path}");
+    }
+    assert_eq!(rows.temporal(paths::EVENTS), 2);
+    assert!(rows.blueprint_rows > 0, "the default blueprint travels with the recording");
+    assert!(rows.paths().iter().all(|p| p == "world" || p.starts_with("world/") || p.starts_with("plots/") || p == "events"
+        || p.starts_with("__")), "{:?}", rows.paths());
+}
+
+/// One rig's frames as the run loop logs them (module docs of `vfm::log`): the twin has ground truth and body
+/// state; the hardware has neither but has the serial link.
+#[derive(Clone, Copy, PartialEq)]
+enum Rig {
+    Twin,
+    Hardware,
+}
+
+const FRAMES: i64 = 12;
+
+fn run_loop_recording(rig: Rig) -> RowCounts {
+    let clock = if rig == Rig::Twin { Clock::Sim } else { Clock::Wall };
+    let (mut recorder, storage) = Recorder::memory(clock).unwrap();
+    let mut twin = Twin::new(TwinConfig { scene: SceneKind::Full, ..TwinConfig::default() }).unwrap();
+    recorder.log_twin_scene_static(twin.model());
+    recorder.log_event(EventLevel::Info, "homing done");
+    if rig == Rig::Hardware {
+        // The hardware shows the rig at its configured pose, once.
+        recorder.set_time(0.0, 0);
+        recorder.log_twin_bodies(twin.data());
+        recorder.log_frame_o(twin.frame_o_world().into());
+    }
+    let path = [[0.0, 0.0], [0.005, 0.002], [0.01, 0.0]];
+    let (w, h) = (64u32, 48u32);
+    let image = vec![128u8; (w * h * 3) as usize];
+    for frame in 0..FRAMES {
+        let t = frame as f64 / 30.0;
+        recorder.set_time(t, frame);
+        let truth = twin.object_pose_o();
+        if rig == Rig::Twin {
+            recorder.log_twin_bodies(twin.data());
+            recorder.log_frame_o(twin.frame_o_world().into());
+        }
+        // The camera loses the marker in frames 5 and 6.
+        let tracked = !(5..=6).contains(&frame);
+        let estimate = tracked.then_some(PlanarPose { x_m: truth.x_m + 1e-4, ..truth });
+        recorder.log_object_pose((rig == Rig::Twin).then_some(truth), estimate);
+        let detections = [MarkerDetection { id: 3, corners_px: [[10.0, 10.0], [20.0, 10.0], [20.0, 20.0], [10.0, 20.0]] }];
+        recorder.log_camera(&CameraView {
+            width: w,
+            height: h,
+            rgb8: Some(&image),
+            fx: 50.0,
+            fy: 50.0,
+            cx: 32.0,
+            cy: 24.0,
+            detections: if tracked { &detections } else { &[] },
+            pose_world: Pose3::IDENTITY,
+        });
+        let controlled = estimate.map(|p| [p.x_m + frame as f64 * 2e-4, p.y_m]);
+        recorder.log_control(&ControlView {
+            goal_m: Some([0.01, 0.0]),
+            via_m: Some([0.005, 0.002]),
+            carrot_m: Some([0.004, 0.001]),
+            path_m: &path,
+            controlled_point_m: controlled,
+            steer_rad: 0.2,
+            erm_on: tracked,
+        });
+        recorder.log_signals(&Signals {
+            position_error_mm: Some(10.0 - frame as f64 * 0.2),
+            steer_commanded_rad: Some(0.2),
+            steer_measured_rad: Some(twin.steer_rad()),
+            erm_commanded_hz: Some(200.0),
+            erm_measured_hz: Some(190.0),
+            erm_spin: Some(1),
+            grip_force_n: Some(0.5),
+            pad_normal_force_n: (rig == Rig::Twin).then_some(0.6),
+            object_velocity_mm_s: Some([5.0, 0.0]),
+        });
+        if rig == Rig::Hardware {
+            recorder.log_link_stats(&LinkStats { round_trip_ms: 1.7, crc_errors: 0, retries: frame as u64 / 4, faults: 0 });
+        }
+        if frame == 5 {
+            recorder.log_event(EventLevel::Warn, "tracking lost");
+        }
+        if rig == Rig::Twin {
+            twin.step_n(50).unwrap();
+        }
+    }
+    recorder.log_event(EventLevel::Info, "goal reached");
+    decode(&mut recorder, &storage)
+}
+
+#[test]
+fn twin_and_hardware_run_loops_log_the_same_paths_for_the_same_data() {
+    let twin = run_loop_recording(Rig::Twin);
+    let hardware = run_loop_recording(Rig::Hardware);
+    let n = FRAMES as usize;
+    let shared = [
+        (paths::OBJECT_ESTIMATE, n - 2 + 1), // tracked frames plus one clear when the track is lost
+        (paths::CAMERA, n),
+        (paths::CAMERA_IMAGE, n),
+        (paths::MARKERS, n),
+        (paths::GOAL, n),
+        (paths::VIA, n),
+        (paths::CARROT, n),
+        (paths::PATH, n),
+        (paths::THETA, n),
+        (paths::TRAIL, n - 2),
+        (paths::POSITION_ERROR_MM, n),
+        (paths::THETA_COMMANDED_DEG, n),
+        (paths::THETA_MEASURED_DEG, n),
+        (paths::ERM_COMMANDED_HZ, n),
+        (paths::ERM_MEASURED_HZ, n),
+        (paths::ERM_SPIN, n),
+        (paths::GRIP_FORCE_N, n),
+        (paths::VELOCITY_X_MM_S, n),
+        (paths::SPEED_MM_S, n),
+        (paths::EVENTS, 3), // homing (before any time is set), tracking lost, goal reached
+    ];
+    for (path, expected) in shared {
+        assert_eq!(twin.temporal(path), expected, "twin {path}");
+        assert_eq!(hardware.temporal(path), expected, "hardware {path}");
+    }
+    assert_eq!(twin.static_(paths::EVENTS) + hardware.static_(paths::EVENTS), 0);
+    assert_eq!((twin.temporal(paths::OBJECT_TRUTH), hardware.temporal(paths::OBJECT_TRUTH)), (n, 0));
+    assert_eq!((twin.temporal(paths::PAD_NORMAL_N), hardware.temporal(paths::PAD_NORMAL_N)), (n, 0));
+    for link in [paths::ROUND_TRIP_MS, paths::CRC_ERRORS, paths::RETRIES, paths::FAULTS] {
+        assert_eq!((twin.temporal(link), hardware.temporal(link)), (0, n), "{link}");
+    }
+    assert_eq!((twin.temporal(paths::FRAME_O), hardware.temporal(paths::FRAME_O)), (n, 1));
+    // The same scene and body tree on both rigs.
+    let model = load_scene(&ModelSource::Embedded, SceneKind::Full, ObjectKind::Disk).unwrap().model;
+    for path in moving_body_paths(&model) {
+        assert_eq!((twin.temporal(&path), hardware.temporal(&path)), (n, 1), "{path}");
+    }
+    assert_eq!(twin.static_rows, hardware.static_rows);
+}
+
+#[test]
+fn no_rerun_flag_means_no_recording() {
+    let none = RerunFlags::parse_from(Vec::<String>::new()).unwrap();
+    assert!(!none.requested());
+    assert!(!Recorder::from_flags(&none, Clock::Sim).unwrap().is_enabled());
+    for args in [&["--save", "x.rrd"][..], &["--spawn"], &["--connect"], &["--connect", "rerun+http://127.0.0.1:9876/proxy"], &["--stdout"]] {
+        assert!(RerunFlags::parse_from(args.iter().copied()).unwrap().requested(), "{args:?}");
+    }
+    assert!(!RerunFlags::parse_from(["--bind", "127.0.0.1"]).unwrap().requested(), "--bind alone starts nothing");
+
+    // A disabled recorder accepts every call and does nothing.
+    let mut recorder = Recorder::disabled();
+    recorder.set_time(0.0, 0);
+    recorder.log_object_pose(None, None);
+    recorder.log_control(&ControlView::default());
+    recorder.log_signals(&Signals::default());
+    recorder.log_link_stats(&LinkStats::default());
+    recorder.log_event(EventLevel::Error, "nothing");
+    assert!(!recorder.is_enabled());
+    assert_eq!(recorder.failures(), 0);
+}
+
+#[test]
+fn vfm_sim_save_writes_a_recording_the_tests_can_read() {
+    let path = std::env::temp_dir().join(format!("vfm-sim-{}.rrd", std::process::id()));
+    let out = Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args(["sim", "--scene", "finger", "--duration-s", "0.05", "--save"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let rows = rows_per_entity(&std::fs::read(&path).unwrap()).unwrap();
+    std::fs::remove_file(&path).ok();
+    assert_eq!(rows.temporal(paths::OBJECT_TRUTH), 6, "100 Hz over 50 ms, from the first sample");
+    assert_eq!(rows.temporal(paths::PAD_NORMAL_N), 10);
+    assert!(rows.paths().iter().any(|p| p.starts_with("world/") && p.ends_with("/object")), "{:?}", rows.paths());
+    assert!(rows.blueprint_rows > 0);
+}
