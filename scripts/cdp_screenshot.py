@@ -2,6 +2,8 @@
 """Screenshot of the page open in a headless Chromium, over its DevTools port (standard library only).
 
 usage: cdp_screenshot.py DEVTOOLS_PORT OUT.png [WIDTH HEIGHT]
+
+Without a size the page is captured as the browser window lays it out (--window-size).
 """
 import base64
 import json
@@ -9,6 +11,7 @@ import os
 import socket
 import struct
 import sys
+import time
 import urllib.request
 
 
@@ -103,6 +106,8 @@ def main():
     if len(sys.argv) == 5:
         width, height = int(sys.argv[3]), int(sys.argv[4])
         call("Emulation.setDeviceMetricsOverride", {"width": width, "height": height, "deviceScaleFactor": 1, "mobile": False})
+        # The viewer lays out again after a resize; a capture right away misses the plots' lines.
+        time.sleep(5)
     shot = call("Page.captureScreenshot", {"format": "png"})
     with open(out, "wb") as f:
         f.write(base64.b64decode(shot["data"]))

@@ -4,7 +4,7 @@
 use std::process::Command;
 
 use vfm::log::{
-    geom_entity_paths, moving_body_paths, paths, rows_per_entity, CameraView, Clock, ControlView, EventLevel, LinkStats,
+    geom_entity_paths, moving_body_paths, Layout, paths, rows_per_entity, CameraView, Clock, ControlView, EventLevel, LinkStats,
     MarkerDetection, Pose3, Recorder, RerunFlags, RowCounts, Signals, TwinLogRates, TwinLogger,
 };
 use vfm::twin::drift::{run_drift_observed, DriftRun};
@@ -20,7 +20,7 @@ fn decode(recorder: &mut Recorder, storage: &rerun::sink::MemorySinkStorage) -> 
 
 #[test]
 fn twin_drift_records_scene_bodies_poses_control_and_decimated_signals() {
-    let (mut recorder, storage) = Recorder::memory(Clock::Sim).unwrap();
+    let (mut recorder, storage) = Recorder::memory(Clock::Sim, Layout::NoCamera).unwrap();
     let run = DriftRun { freq_hz: 200.0, spin: Spin::Ccw, steer_rad: 0.3, duration_s: 0.1, sample_hz: 1000.0 };
     let mut logger = TwinLogger::new(&mut recorder, TwinLogRates::default()).unwrap();
     let summary = run_drift_observed(TwinConfig::default(), run, |_| {}, &mut logger).unwrap();
@@ -48,10 +48,10 @@ fn twin_drift_records_scene_bodies_poses_control_and_decimated_signals() {
     assert_eq!(rows.temporal(paths::OBJECT_ESTIMATE), 0);
     assert_eq!(rows.temporal(paths::THETA), 4);
     assert_eq!(rows.temporal(paths::TRAIL), 4);
-    for absent in [paths::GOAL, paths::VIA, paths::CARROT, paths::PATH, paths::CAMERA_IMAGE, paths::POSITION_ERROR_MM] {
+    for absent in [paths::GOAL, paths::VIA, paths::CARROT, paths::PATH, paths::CAMERA_IMAGE, paths::MARKERS, paths::POSITION_ERROR_MM] {
         assert_eq!(rows.temporal(absent), 0, "{absent}");
     }
-    assert_eq!(rows.temporal(paths::CAMERA), 1, "the overhead camera's pose and pinhole, once");
+    assert_eq!(rows.temporal(paths::CAMERA), 0, "vfm sim renders no camera frames");
     for path in [paths::THETA_COMMANDED_DEG, paths::THETA_MEASURED_DEG, paths::ERM_COMMANDED_HZ, paths::ERM_MEASURED_HZ, paths::ERM_SPIN] {
         assert_eq!(rows.temporal(path), 21, "{path}");
         assert_eq!(rows.static_(path), 1, "{path} series name");
@@ -78,7 +78,7 @@ const FRAMES: i64 = 12;
 
 fn run_loop_recording(rig: Rig) -> RowCounts {
     let clock = if rig == Rig::Twin { Clock::Sim } else { Clock::Wall };
-    let (mut recorder, storage) = Recorder::memory(clock).unwrap();
+    let (mut recorder, storage) = Recorder::memory(clock, Layout::WithCamera).unwrap();
     let mut twin = Twin::new(TwinConfig { scene: SceneKind::Full, ..TwinConfig::default() }).unwrap();
     recorder.log_twin_scene_static(twin.model());
     recorder.log_event(EventLevel::Info, "homing done");
@@ -200,7 +200,7 @@ fn twin_and_hardware_run_loops_log_the_same_paths_for_the_same_data() {
 fn no_rerun_flag_means_no_recording() {
     let none = RerunFlags::parse_from(Vec::<String>::new()).unwrap();
     assert!(!none.requested());
-    assert!(!Recorder::from_flags(&none, Clock::Sim).unwrap().is_enabled());
+    assert!(!Recorder::from_flags(&none, Clock::Sim, Layout::WithCamera).unwrap().is_enabled());
     for args in [&["--save", "x.rrd"][..], &["--spawn"], &["--connect"], &["--connect", "rerun+http://127.0.0.1:9876/proxy"], &["--stdout"]] {
         assert!(RerunFlags::parse_from(args.iter().copied()).unwrap().requested(), "{args:?}");
     }

@@ -7,7 +7,7 @@ use std::time::Instant;
 use anyhow::Context;
 use serde::Serialize;
 
-use vfm::log::{CameraView, Clock, Decimator, MarkerDetection, Pose3, Recorder, RerunFlags, TwinLogRates, TwinLogger};
+use vfm::log::{CameraView, Clock, Decimator, Layout, MarkerDetection, Pose3, Recorder, RerunFlags, TwinLogRates, TwinLogger};
 use vfm::twin::drift::{run_drift_observed, DriftObserver, DriftRun, DriftSummary};
 use vfm::twin::{Spin, Twin, TwinConfig};
 
@@ -26,6 +26,9 @@ struct RerunBench {
     logged_wall_s: f64,
     /// Logged over plain, minus one (0.05 = 5 % slower).
     overhead: f64,
+    /// The same without the images: the cost of the twin's own streams (bodies, poses, control, 1 kHz scalars).
+    logged_no_images_wall_s: f64,
+    overhead_no_images: f64,
     rrd_bytes: u64,
     images: usize,
 }
@@ -33,6 +36,7 @@ struct RerunBench {
 /// Times the drift phase and, when logging, adds the synthetic camera stream.
 struct Bench<'a> {
     logger: Option<TwinLogger<'a>>,
+    with_images: bool,
     camera: Decimator,
     image: Vec<u8>,
     images: usize,
@@ -60,7 +64,7 @@ impl DriftObserver for Bench<'_> {
         let Some(logger) = &mut self.logger else { return };
         logger.on_sample(twin);
         let t = twin.sim_time_s();
-        if self.camera.due(t) {
+        if self.with_images && self.camera.due(t) {
             // A moving pattern, so no two frames are equal (nothing gets cheaper by repetition).
             let shift = self.frame as usize * 7;
             for (i, px) in self.image.chunks_exact_mut(3).enumerate() {
@@ -95,16 +99,17 @@ impl DriftObserver for Bench<'_> {
     }
 }
 
-fn one_run(duration_s: f64, save: Option<&std::path::Path>) -> anyhow::Result<(f64, usize)> {
+fn one_run(duration_s: f64, save: Option<&std::path::Path>, with_images: bool) -> anyhow::Result<(f64, usize)> {
     let run = DriftRun { freq_hz: 200.0, spin: Spin::Ccw, steer_rad: 0.0, duration_s, sample_hz: SCALAR_HZ };
     let mut recorder = match save {
-        Some(path) => Recorder::from_flags(&RerunFlags::parse_from(["--save".as_ref(), path.as_os_str()])?, Clock::Sim)?,
+        Some(path) => Recorder::from_flags(&RerunFlags::parse_from(["--save".as_ref(), path.as_os_str()])?, Clock::Sim, Layout::WithCamera)?,
         None => Recorder::disabled(),
     };
     let rates = TwinLogRates { signals_hz: SCALAR_HZ, ..TwinLogRates::default() };
     let logger = if save.is_some() { Some(TwinLogger::new(&mut recorder, rates)?) } else { None };
     let mut bench = Bench {
         logger,
+        with_images,
         camera: Decimator::new(IMAGE_HZ),
         image: vec![0; (WIDTH * HEIGHT * 3) as usize],
         images: 0,
@@ -120,10 +125,11 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let dir = std::env::temp_dir().join(format!("vfm-bench-rerun-{}", std::process::id()));
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let rrd = dir.join("bench.rrd");
-    let (mut plain, mut logged, mut images, mut rrd_bytes) = (f64::INFINITY, f64::INFINITY, 0, 0);
+    let (mut plain, mut logged, mut no_images, mut images, mut rrd_bytes) = (f64::INFINITY, f64::INFINITY, f64::INFINITY, 0, 0);
     for _ in 0..args.repeats.max(1) {
-        plain = plain.min(one_run(args.duration_s, None)?.0);
-        let (wall, n) = one_run(args.duration_s, Some(&rrd))?;
+        plain = plain.min(one_run(args.duration_s, None, false)?.0);
+        no_images = no_images.min(one_run(args.duration_s, Some(&rrd), false)?.0);
+        let (wall, n) = one_run(args.duration_s, Some(&rrd), true)?;
         logged = logged.min(wall);
         images = n;
         rrd_bytes = std::fs::metadata(&rrd).map(|m| m.len()).unwrap_or(0);
@@ -134,18 +140,21 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         plain_wall_s: plain,
         logged_wall_s: logged,
         overhead: logged / plain - 1.0,
+        logged_no_images_wall_s: no_images,
+        overhead_no_images: no_images / plain - 1.0,
         rrd_bytes,
         images,
     };
     println!(
         "full scene, {:.2} s simulated: {:.3} s wall without logging, {:.3} s with ({} images 640x480 at 30 Hz, scalars at 1 kHz, \
-         bodies at 100 Hz; {:.1} MB .rrd): overhead {:+.1} %",
+         bodies at 100 Hz; {:.1} MB .rrd): overhead {:+.1} % ({:+.1} % without the images)",
         result.sim_time_s,
         result.plain_wall_s,
         result.logged_wall_s,
         result.images,
         result.rrd_bytes as f64 / 1e6,
-        result.overhead * 100.0
+        result.overhead * 100.0,
+        result.overhead_no_images * 100.0
     );
     if let Some(path) = &args.json {
         super::write_json_atomically(path, &result)?;

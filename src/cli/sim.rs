@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 
-use vfm::log::{Clock, Recorder, RerunFlags, TwinLogRates, TwinLogger};
+use vfm::log::{Clock, Layout, Recorder, RerunFlags, TwinLogRates, TwinLogger};
 use vfm::twin::drift::{run_drift_observed, DriftRun};
 use vfm::twin::{Grip, ModelSource, ObjectKind, SceneKind, Spin, TwinConfig};
 
@@ -83,7 +83,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
         duration_s: args.duration_s,
         sample_hz: args.sample_hz,
     };
-    let mut recorder = Recorder::from_flags(&args.rerun, Clock::Sim)?;
+    let mut recorder = Recorder::from_flags(&args.rerun, Clock::Sim, Layout::NoCamera)?;
     let mut logger = TwinLogger::new(&mut recorder, TwinLogRates::default())?;
     let bar = super::progress_bar(1000, "simulating");
     let summary = run_drift_observed(config, run, |fraction| bar.set_position((fraction * 1000.0) as u64), &mut logger)

@@ -20,10 +20,19 @@ const PLOTS: [(&str, &str); 6] = [
     ("serial link", "plots/link"),
 ];
 
+/// Which views the default layout has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Layout {
+    /// Runs with camera frames (the run loop on either rig).
+    WithCamera,
+    /// Runs without (open-loop `vfm sim`): the plots get the camera's room.
+    NoCamera,
+}
+
 /// Left: the whole rig in 3-D above a close-up of the object plane (frame O). Right: the camera image with its
-/// marker overlays, a grid of time series, the event log. The time panel follows the clock's timeline; the
+/// marker overlays (with [`Layout::WithCamera`]), a grid of time series, the event log. The time panel follows the clock's timeline; the
 /// blueprint and selection panels start collapsed.
-pub fn default_blueprint(clock: Clock) -> Blueprint {
+pub fn default_blueprint(clock: Clock, layout: Layout) -> Blueprint {
     let scene = Vertical::new([
         Spatial3DView::new("scene").with_origin(paths::WORLD).into(),
         Spatial3DView::new("object plane (frame O)").with_origin(paths::FRAME_O).into(),
@@ -31,12 +40,15 @@ pub fn default_blueprint(clock: Clock) -> Blueprint {
     .with_row_shares([0.62, 0.38]);
     let plots: Vec<ContainerLike> =
         PLOTS.iter().map(|&(name, origin)| TimeSeriesView::new(name).with_origin(origin).into()).collect();
-    let right = Vertical::new([
-        Spatial2DView::new("camera").with_origin(paths::CAMERA).into(),
-        Grid::new(plots).with_grid_columns(2).into(),
-        TextLogView::new("events").with_origin(paths::EVENTS).into(),
-    ])
-    .with_row_shares([0.36, 0.46, 0.18]);
+    let grid = Grid::new(plots).with_grid_columns(2).into();
+    let events = TextLogView::new("events").with_origin(paths::EVENTS).into();
+    let right = match layout {
+        Layout::WithCamera => {
+            Vertical::new([Spatial2DView::new("camera").with_origin(paths::CAMERA).into(), grid, events])
+                .with_row_shares([0.36, 0.46, 0.18])
+        }
+        Layout::NoCamera => Vertical::new([grid, events]).with_row_shares([0.8, 0.2]),
+    };
     Blueprint::new(Horizontal::new([scene.into(), right.into()]).with_column_shares([0.5, 0.5]))
         .with_time_panel(TimePanel::new().with_timeline(clock.timeline()))
         // The views get the room; both side panels open with one click.

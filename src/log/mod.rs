@@ -40,7 +40,7 @@ mod signal;
 mod twin_logger;
 
 pub use args::RerunFlags;
-pub use blueprint::default_blueprint;
+pub use blueprint::{default_blueprint, Layout};
 pub use inspect::{rows_per_entity, RowCounts};
 pub use recorder::{
     CameraView, Clock, ControlView, EventLevel, LinkStats, MarkerDetection, Pose3, Recorder, Signals, APPLICATION_ID,

@@ -6,7 +6,7 @@ use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use rerun::RecordingStream;
 
 use super::paths;
-use super::{LogError, RerunFlags};
+use super::{Layout, LogError, RerunFlags};
 use crate::twin::sim::PlanarPose;
 
 /// The Rerun application id of every VFM recording.
@@ -149,7 +149,8 @@ pub struct MarkerDetection {
 pub struct CameraView<'a> {
     pub width: u32,
     pub height: u32,
-    /// Row-major RGB8 pixels (`width * height * 3` bytes); `None` logs only the pinhole and the detections.
+    /// Row-major RGB8 pixels (`width * height * 3` bytes). `None` logs only the pinhole and the detections; do
+    /// that only next to frames: in the 0.36 web viewer a pinhole that never had an image blanked the page's plots.
     pub rgb8: Option<&'a [u8]>,
     /// Intrinsics (pixels).
     pub fx: f64,
@@ -194,13 +195,13 @@ impl Recorder {
     }
 
     /// From the command line: disabled unless a Rerun flag was given; sends the default blueprint.
-    pub fn from_flags(flags: &RerunFlags, clock: Clock) -> Result<Self, LogError> {
+    pub fn from_flags(flags: &RerunFlags, clock: Clock, layout: Layout) -> Result<Self, LogError> {
         if !flags.requested() {
             return Ok(Self::disabled());
         }
         let (stream, _serve_guard) = flags
             .rerun_args()
-            .init_with_blueprint(APPLICATION_ID, super::default_blueprint(clock))
+            .init_with_blueprint(APPLICATION_ID, super::default_blueprint(clock, layout))
             .map_err(|e| LogError::Start { reason: format!("{e:#}") })?;
         Ok(Self::from_stream(stream, clock))
     }
@@ -215,9 +216,9 @@ impl Recorder {
     }
 
     /// A recorder into memory with the default blueprint; drain the storage for `.rrd` bytes (tests, tools).
-    pub fn memory(clock: Clock) -> Result<(Self, rerun::sink::MemorySinkStorage), LogError> {
+    pub fn memory(clock: Clock, layout: Layout) -> Result<(Self, rerun::sink::MemorySinkStorage), LogError> {
         let (stream, storage) = rerun::RecordingStreamBuilder::new(APPLICATION_ID)
-            .with_blueprint(super::default_blueprint(clock))
+            .with_blueprint(super::default_blueprint(clock, layout))
             .memory()
             .map_err(|e| LogError::Start { reason: e.to_string() })?;
         Ok((Self::from_stream(stream, clock), storage))

@@ -1,18 +1,12 @@
 //! [`TwinLogger`]: logs an open-loop twin run (`vfm sim`) through the [`Recorder`]'s rig-agnostic calls, decimating
 //! physics-rate signals; also the worked example of what a run loop calls on the twin.
 
-use mujoco_rs::prelude::*;
-
-use super::recorder::{CameraView, ControlView, EventLevel, Pose3, Recorder, Signals};
+use super::recorder::{ControlView, EventLevel, Recorder, Signals};
 use super::signal::{Decimator, LowPass};
 use super::{LogError, MAX_SCALAR_RATE_HZ};
 use crate::twin::drift::{DriftObserver, DriftRun, DriftSummary};
-use crate::twin::names::OVERHEAD_CAMERA;
 use crate::twin::sim::PlanarPose;
 use crate::twin::Twin;
-
-/// Image size assumed for the overhead camera's pinhole when no frame is rendered (pixels).
-const CAMERA_RESOLUTION: [u32; 2] = [640, 480];
 
 /// How often each stream is logged during a twin run (Hz of simulated time).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -109,28 +103,6 @@ impl<'a> TwinLogger<'a> {
     pub fn recorder(&mut self) -> &mut Recorder {
         self.recorder
     }
-
-    /// The overhead camera's pose and pinhole from the model (no image: `vfm sim` renders none).
-    fn log_model_camera(&mut self, twin: &Twin) {
-        let model = twin.model();
-        let Some(cam) = model.name_to_id(MjtObjBase::mjOBJ_CAMERA, OVERHEAD_CAMERA) else { return };
-        let data = twin.data();
-        let pose = Pose3::from_mujoco_camera(data.cam_xpos()[cam], data.cam_xmat()[cam]);
-        let fovy_rad = model.cam_fovy()[cam].to_radians();
-        let [w, h] = CAMERA_RESOLUTION;
-        let f = 0.5 * h as f64 / (0.5 * fovy_rad).tan();
-        self.recorder.log_camera(&CameraView {
-            width: w,
-            height: h,
-            rgb8: None,
-            fx: f,
-            fy: f,
-            cx: w as f64 / 2.0,
-            cy: h as f64 / 2.0,
-            detections: &[],
-            pose_world: pose,
-        });
-    }
 }
 
 impl DriftObserver for TwinLogger<'_> {
@@ -141,8 +113,9 @@ impl DriftObserver for TwinLogger<'_> {
         self.run = Some(*run);
         self.timestep_s = twin.timestep_s();
         self.recorder.set_time(twin.sim_time_s(), 0);
+        // No camera: `vfm sim` renders no frames, and a pinhole without an image blanked every time series plot of
+        // the 0.36 web viewer's page. The camera pipeline logs frames through `Recorder::log_camera`.
         self.recorder.log_twin_scene_static(twin.model());
-        self.log_model_camera(twin);
         let spin = if run.spin.sign() > 0.0 { "ccw" } else { "cw" };
         self.recorder.log_event(
             EventLevel::Info,
