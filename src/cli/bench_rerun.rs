@@ -29,6 +29,10 @@ struct RerunBench {
     /// The same without the images: the cost of the twin's own streams (bodies, poses, control, 1 kHz scalars).
     logged_no_images_wall_s: f64,
     overhead_no_images: f64,
+    /// CPU time of the whole process (all threads, Rerun's included) over the same phase, fastest repeat (s).
+    plain_cpu_s: f64,
+    logged_cpu_s: f64,
+    cpu_overhead: f64,
     rrd_bytes: u64,
     images: usize,
 }
@@ -41,13 +45,28 @@ struct Bench<'a> {
     image: Vec<u8>,
     images: usize,
     frame: i64,
-    started: Option<Instant>,
+    started: Option<(Instant, f64)>,
     elapsed_s: f64,
+    cpu_s: f64,
 }
+
+/// CPU time (user + system, all threads) of this process so far (s), from `/proc/self/stat`; 0 where unavailable.
+fn process_cpu_s() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else { return 0.0 };
+    // The command name may hold spaces: split after its closing parenthesis.
+    let Some(rest) = stat.rsplit_once(')').map(|(_, r)| r) else { return 0.0 };
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = |i: usize| fields.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    // utime and stime are fields 14 and 15 of the line: 12 and 13 after the name (index 11 and 12 here).
+    (ticks(11) + ticks(12)) / CLOCK_TICKS_PER_S
+}
+
+/// Linux's USER_HZ, 100 on every mainstream architecture.
+const CLOCK_TICKS_PER_S: f64 = 100.0;
 
 impl DriftObserver for Bench<'_> {
     fn on_start(&mut self, twin: &Twin, run: &DriftRun) {
-        self.started = Some(Instant::now());
+        self.started = Some((Instant::now(), process_cpu_s()));
         if let Some(logger) = &mut self.logger {
             logger.on_start(twin, run);
         }
@@ -95,11 +114,14 @@ impl DriftObserver for Bench<'_> {
         if let Some(logger) = &mut self.logger {
             logger.on_end(twin, summary); // flushes
         }
-        self.elapsed_s = self.started.map(|s| s.elapsed().as_secs_f64()).unwrap_or(0.0);
+        if let Some((wall, cpu)) = self.started {
+            self.elapsed_s = wall.elapsed().as_secs_f64();
+            self.cpu_s = process_cpu_s() - cpu;
+        }
     }
 }
 
-fn one_run(duration_s: f64, save: Option<&std::path::Path>, with_images: bool) -> anyhow::Result<(f64, usize)> {
+fn one_run(duration_s: f64, save: Option<&std::path::Path>, with_images: bool) -> anyhow::Result<(f64, f64, usize)> {
     let run = DriftRun { freq_hz: 200.0, spin: Spin::Ccw, steer_rad: 0.0, duration_s, sample_hz: SCALAR_HZ };
     let mut recorder = match save {
         Some(path) => Recorder::from_flags(&RerunFlags::parse_from(["--save".as_ref(), path.as_os_str()])?, Clock::Sim, Layout::WithCamera)?,
@@ -116,9 +138,10 @@ fn one_run(duration_s: f64, save: Option<&std::path::Path>, with_images: bool) -
         frame: 0,
         started: None,
         elapsed_s: 0.0,
+        cpu_s: 0.0,
     };
     run_drift_observed(TwinConfig::default(), run, |_| {}, &mut bench)?;
-    Ok((bench.elapsed_s, bench.images))
+    Ok((bench.elapsed_s, bench.cpu_s, bench.images))
 }
 
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
@@ -126,11 +149,14 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let rrd = dir.join("bench.rrd");
     let (mut plain, mut logged, mut no_images, mut images, mut rrd_bytes) = (f64::INFINITY, f64::INFINITY, f64::INFINITY, 0, 0);
+    let (mut plain_cpu, mut logged_cpu) = (f64::INFINITY, f64::INFINITY);
+    // Interleaved, fastest of each: the least disturbed by whatever else runs on the machine.
     for _ in 0..args.repeats.max(1) {
-        plain = plain.min(one_run(args.duration_s, None, false)?.0);
+        let (wall, cpu, _) = one_run(args.duration_s, None, false)?;
+        (plain, plain_cpu) = (plain.min(wall), plain_cpu.min(cpu));
         no_images = no_images.min(one_run(args.duration_s, Some(&rrd), false)?.0);
-        let (wall, n) = one_run(args.duration_s, Some(&rrd), true)?;
-        logged = logged.min(wall);
+        let (wall, cpu, n) = one_run(args.duration_s, Some(&rrd), true)?;
+        (logged, logged_cpu) = (logged.min(wall), logged_cpu.min(cpu));
         images = n;
         rrd_bytes = std::fs::metadata(&rrd).map(|m| m.len()).unwrap_or(0);
     }
@@ -142,19 +168,25 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         overhead: logged / plain - 1.0,
         logged_no_images_wall_s: no_images,
         overhead_no_images: no_images / plain - 1.0,
+        plain_cpu_s: plain_cpu,
+        logged_cpu_s: logged_cpu,
+        cpu_overhead: logged_cpu / plain_cpu - 1.0,
         rrd_bytes,
         images,
     };
     println!(
         "full scene, {:.2} s simulated: {:.3} s wall without logging, {:.3} s with ({} images 640x480 at 30 Hz, scalars at 1 kHz, \
-         bodies at 100 Hz; {:.1} MB .rrd): overhead {:+.1} % ({:+.1} % without the images)",
+         bodies at 100 Hz; {:.1} MB .rrd): overhead {:+.1} % ({:+.1} % without the images); CPU time {:.2} s vs {:.2} s: {:+.1} %",
         result.sim_time_s,
         result.plain_wall_s,
         result.logged_wall_s,
         result.images,
         result.rrd_bytes as f64 / 1e6,
         result.overhead * 100.0,
-        result.overhead_no_images * 100.0
+        result.overhead_no_images * 100.0,
+        result.logged_cpu_s,
+        result.plain_cpu_s,
+        result.cpu_overhead * 100.0
     );
     if let Some(path) = &args.json {
         super::write_json_atomically(path, &result)?;

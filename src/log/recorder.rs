@@ -20,6 +20,17 @@ const TRAIL_MIN_STEP_M: f64 = 0.1e-3;
 const THETA_ARROW_M: f32 = 0.015;
 /// Axis length of the object pose markers (m).
 const OBJECT_AXES_M: f32 = 0.02;
+/// Time series are buffered and sent as columns once they span this much of the run's time (s): one message per
+/// signal instead of one row per sample (a row costs microseconds), and a live viewer lags by no more than this.
+const SCALAR_BATCH_S: f64 = 0.05;
+
+/// Samples of one time series not yet sent.
+#[derive(Debug, Default)]
+struct ScalarColumn {
+    times_s: Vec<f64>,
+    frames: Vec<i64>,
+    values: Vec<f64>,
+}
 
 /// Which clock the `time_s` of [`Recorder::set_time`] is on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -180,6 +191,11 @@ pub struct Recorder {
     failures: usize,
     /// The moving bodies and their entity paths, resolved on first use (see `log_twin_bodies`).
     pub(super) moving_bodies: Option<std::sync::Arc<Vec<(usize, String)>>>,
+    /// The time of what is logged next (`set_time`), for the buffered time series.
+    now: (f64, i64),
+    /// Buffered time series by entity path, and the time of their oldest unsent sample.
+    scalars: std::collections::BTreeMap<&'static str, ScalarColumn>,
+    scalars_since_s: Option<f64>,
 }
 
 impl std::fmt::Debug for Recorder {
@@ -191,7 +207,7 @@ impl std::fmt::Debug for Recorder {
 impl Recorder {
     /// A recorder that logs nothing.
     pub fn disabled() -> Self {
-        Self { stream: None, clock: Clock::Sim, wall_start_s: 0.0, trail: Vec::new(), estimate_shown: false, failures: 0, moving_bodies: None }
+        Self { stream: None, clock: Clock::Sim, wall_start_s: 0.0, trail: Vec::new(), estimate_shown: false, failures: 0, moving_bodies: None, now: (0.0, 0), scalars: Default::default(), scalars_since_s: None }
     }
 
     /// From the command line: disabled unless a Rerun flag was given; sends the default blueprint.
@@ -236,6 +252,7 @@ impl Recorder {
     /// Sets the time of everything logged next: `time_s` on the [`Clock`]'s timeline and `frame` on `frame`.
     pub fn set_time(&mut self, time_s: f64, frame: i64) {
         let Some(rec) = &self.stream else { return };
+        self.now = (time_s, frame);
         match self.clock {
             Clock::Sim => rec.set_duration_secs(Clock::Sim.timeline(), time_s),
             Clock::Wall => rec.set_timestamp_secs_since_epoch(Clock::Wall.timeline(), self.wall_start_s + time_s),
@@ -243,8 +260,10 @@ impl Recorder {
         rec.set_time_sequence("frame", frame);
     }
 
-    /// Flushes to the sink (call before reading a memory sink or at the end of a run).
+    /// Sends the buffered time series and flushes to the sink (call before reading a memory sink, or at the end of
+    /// a run; dropping the recorder does it too).
     pub fn flush(&mut self) {
+        self.send_scalars();
         if let Some(rec) = &self.stream {
             if let Err(e) = rec.flush_blocking() {
                 eprintln!("warning: Rerun flush failed: {e}");
@@ -367,7 +386,9 @@ impl Recorder {
 
     /// The time series; one entity per signal under `plots/`.
     pub fn log_signals(&mut self, signals: &Signals) {
-        let Some(rec) = self.stream.clone() else { return };
+        if self.stream.is_none() {
+            return;
+        }
         let speed = signals.object_velocity_mm_s.map(|v| v[0].hypot(v[1]));
         let values = [
             (paths::POSITION_ERROR_MM, signals.position_error_mm),
@@ -384,22 +405,66 @@ impl Recorder {
         ];
         for (path, value) in values {
             if let Some(v) = value {
-                self.record(rec.log(path, &rerun::Scalars::single(v)));
+                self.push_scalar(path, v);
             }
+        }
+        self.send_scalars_if_due();
+    }
+
+    fn push_scalar(&mut self, path: &'static str, value: f64) {
+        let (time_s, frame) = self.now;
+        let column = self.scalars.entry(path).or_default();
+        column.times_s.push(time_s);
+        column.frames.push(frame);
+        column.values.push(value);
+        self.scalars_since_s.get_or_insert(time_s);
+    }
+
+    fn send_scalars_if_due(&mut self) {
+        if self.scalars_since_s.is_some_and(|since| self.now.0 - since >= SCALAR_BATCH_S) {
+            self.send_scalars();
+        }
+    }
+
+    /// Sends every buffered time series as columns on the clock's timeline and `frame`.
+    fn send_scalars(&mut self) {
+        self.scalars_since_s = None;
+        let Some(rec) = self.stream.clone() else { return };
+        let columns = std::mem::take(&mut self.scalars);
+        for (path, column) in columns {
+            if column.values.is_empty() {
+                continue;
+            }
+            let time = match self.clock {
+                Clock::Sim => rerun::TimeColumn::new_duration_secs(Clock::Sim.timeline(), column.times_s),
+                Clock::Wall => rerun::TimeColumn::new_timestamp_secs_since_epoch(
+                    Clock::Wall.timeline(),
+                    column.times_s.into_iter().map(|t| self.wall_start_s + t),
+                ),
+            };
+            let frame = rerun::TimeColumn::new_sequence("frame", column.frames);
+            let result = rerun::Scalars::new(column.values)
+                .columns_of_unit_batches()
+                .map_err(rerun::RecordingStreamError::from)
+                .and_then(|batches| rec.send_columns(path, [time, frame], batches));
+            self.record(result);
         }
     }
 
     /// The hardware finger's serial link: round trip and cumulative error counters.
     pub fn log_link_stats(&mut self, stats: &LinkStats) {
-        let Some(rec) = self.stream.clone() else { return };
+        if self.stream.is_none() {
+            return;
+        }
         for (path, value) in [
             (paths::ROUND_TRIP_MS, stats.round_trip_ms),
             (paths::CRC_ERRORS, stats.crc_errors as f64),
             (paths::RETRIES, stats.retries as f64),
             (paths::FAULTS, stats.faults as f64),
         ] {
-            self.record(rec.log(path, &rerun::Scalars::single(value)));
+            self.push_scalar(path, value);
         }
+        self.send_scalars_if_due();
     }
 
     /// One camera frame: pose + pinhole, the image, and the detected markers (outline + id) over it.

@@ -19,8 +19,11 @@ pub struct TwinLogRates {
     pub signals_hz: f64,
     /// The control overlay (θ arrow, trail): the run loop's 30 Hz.
     pub control_hz: f64,
-    /// Cut-off of the low-pass on the pad's contact normal force and the sleeve force, fed every step.
+    /// Cut-off of the low-pass on the pad's contact normal force and the sleeve force.
     pub force_cutoff_hz: f64,
+    /// Rate at which the forces are fed to their low-pass (Hz, at most the physics rate): reading MuJoCo's contact
+    /// forces every 20 µs step cost ~10 % of the run; 10 kHz still averages ~800 samples per time constant.
+    pub force_sample_hz: f64,
     /// Cut-off of the low-pass on the object velocity (differenced at every sample).
     pub velocity_cutoff_hz: f64,
 }
@@ -34,6 +37,7 @@ impl Default for TwinLogRates {
             control_hz: 30.0,
             // Well below the 150-250 Hz ERM so the force shows the grip's slow changes, not the vibration.
             force_cutoff_hz: 20.0,
+            force_sample_hz: 10_000.0,
             velocity_cutoff_hz: 10.0,
         }
     }
@@ -47,6 +51,7 @@ impl TwinLogRates {
             ("signals_hz", self.signals_hz),
             ("control_hz", self.control_hz),
             ("force_cutoff_hz", self.force_cutoff_hz),
+            ("force_sample_hz", self.force_sample_hz),
             ("velocity_cutoff_hz", self.velocity_cutoff_hz),
         ] {
             if !(v.is_finite() && v > 0.0) {
@@ -72,6 +77,9 @@ pub struct TwinLogger<'a> {
     last_pose: Option<(f64, PlanarPose)>,
     run: Option<DriftRun>,
     timestep_s: f64,
+    /// The forces are read every this many steps.
+    force_every_steps: usize,
+    steps: usize,
     frame: i64,
 }
 
@@ -91,6 +99,8 @@ impl<'a> TwinLogger<'a> {
             last_pose: None,
             run: None,
             timestep_s: 0.0,
+            force_every_steps: 1,
+            steps: 0,
             frame: 0,
         })
     }
@@ -112,6 +122,7 @@ impl DriftObserver for TwinLogger<'_> {
         }
         self.run = Some(*run);
         self.timestep_s = twin.timestep_s();
+        self.force_every_steps = ((1.0 / self.rates.force_sample_hz) / self.timestep_s).round().max(1.0) as usize;
         self.recorder.set_time(twin.sim_time_s(), 0);
         // No camera: `vfm sim` renders no frames, and a pinhole without an image blanked every time series plot of
         // the 0.36 web viewer's page. The camera pipeline logs frames through `Recorder::log_camera`.
@@ -134,8 +145,12 @@ impl DriftObserver for TwinLogger<'_> {
     }
 
     fn on_step(&mut self, twin: &Twin) {
-        self.pad_force.update(twin.pad_normal_force_n(), self.timestep_s);
-        self.sleeve_force.update(twin.sleeve_force_n(), self.timestep_s);
+        self.steps += 1;
+        if self.steps % self.force_every_steps == 0 {
+            let dt = self.timestep_s * self.force_every_steps as f64;
+            self.pad_force.update(twin.pad_normal_force_n(), dt);
+            self.sleeve_force.update(twin.sleeve_force_n(), dt);
+        }
     }
 
     fn on_sample(&mut self, twin: &Twin) {
