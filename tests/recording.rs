@@ -24,7 +24,6 @@ fn twin_drift_records_scene_bodies_poses_control_and_decimated_signals() {
     let run = DriftRun { freq_hz: 200.0, spin: Spin::Ccw, steer_rad: 0.3, duration_s: 0.1, sample_hz: 1000.0 };
     let mut logger = TwinLogger::new(&mut recorder, TwinLogRates::default()).unwrap();
     let summary = run_drift_observed(TwinConfig::default(), run, |_| {}, &mut logger).unwrap();
-    drop(logger);
     let rows = decode(&mut recorder, &storage);
     assert_eq!(recorder.failures(), 0);
     assert_eq!(summary.trajectory.len(), 101);
@@ -205,6 +204,8 @@ fn no_rerun_flag_means_no_recording() {
         assert!(RerunFlags::parse_from(args.iter().copied()).unwrap().requested(), "{args:?}");
     }
     assert!(!RerunFlags::parse_from(["--bind", "127.0.0.1"]).unwrap().requested(), "--bind alone starts nothing");
+    assert!(RerunFlags::parse_from(["--stdout"]).unwrap().to_stdout());
+    assert!(!RerunFlags::parse_from(["--save", "x.rrd"]).unwrap().to_stdout());
 
     // A disabled recorder accepts every call and does nothing.
     let mut recorder = Recorder::disabled();
@@ -233,4 +234,14 @@ fn vfm_sim_save_writes_a_recording_the_tests_can_read() {
     assert_eq!(rows.temporal(paths::PAD_NORMAL_N), 10);
     assert!(rows.paths().iter().any(|p| p.starts_with("world/") && p.ends_with("/object")), "{:?}", rows.paths());
     assert!(rows.blueprint_rows > 0);
+
+    // `--stdout`: the recording is all of stdout (the summary moves to stderr), ready for `| rerun -`.
+    let out = Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args(["sim", "--scene", "finger", "--duration-s", "0.02", "--stdout"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("mean velocity"));
+    let rows = rows_per_entity(&out.stdout).expect("stdout is a recording");
+    assert_eq!(rows.temporal(paths::OBJECT_TRUTH), 3, "100 Hz over 20 ms, from the first sample");
 }

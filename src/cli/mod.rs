@@ -21,14 +21,14 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run the twin open-loop at a fixed steering angle and report how the object drifts.
-    Sim(sim::SimArgs),
+    Sim(Box<sim::SimArgs>),
     /// Measure stepping speed: our loop against raw mj_step, finger-only and full scene.
     Bench(bench::BenchArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
-        Command::Sim(args) => sim::run(args),
+        Command::Sim(args) => sim::run(*args),
         Command::Bench(args) => bench::run(args),
     }
 }

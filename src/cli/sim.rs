@@ -89,19 +89,25 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
     let summary = run_drift_observed(config, run, |fraction| bar.set_position((fraction * 1000.0) as u64), &mut logger)
         .context("twin run failed")?;
     bar.finish_and_clear();
-    drop(logger);
     recorder.flush();
-    println!("object            {} ({} scene)", summary.object, summary.scene);
-    println!("ERM               {:.0} Hz {:?}, θ = {:.1}°", summary.freq_hz, summary.spin, summary.steer_deg);
-    println!("grip f_b          {:.3} N (at rest)", summary.grip_n);
-    println!("inclination       {:.2}° (measured)", summary.inclination_deg);
-    println!(
+    // With `--stdout` the recording owns stdout: the summary goes to stderr.
+    let to_stderr = args.rerun.to_stdout();
+    macro_rules! say {
+        ($($arg:tt)*) => {
+            if to_stderr { eprintln!($($arg)*) } else { println!($($arg)*) }
+        };
+    }
+    say!("object            {} ({} scene)", summary.object, summary.scene);
+    say!("ERM               {:.0} Hz {:?}, θ = {:.1}°", summary.freq_hz, summary.spin, summary.steer_deg);
+    say!("grip f_b          {:.3} N (at rest)", summary.grip_n);
+    say!("inclination       {:.2}° (measured)", summary.inclination_deg);
+    say!(
         "mean velocity     [{:.3}, {:.3}] mm/s in frame O (fit over {:.2}-{:.2} s)",
         summary.mean_velocity_mm_s[0], summary.mean_velocity_mm_s[1], summary.fit_window_s[0], summary.fit_window_s[1]
     );
-    println!("speed             {:.3} mm/s towards {:.1}°", summary.speed_mm_s, summary.drift_direction_deg);
-    println!("rotation          {:.3}°", summary.rotation_deg);
-    println!(
+    say!("speed             {:.3} mm/s towards {:.1}°", summary.speed_mm_s, summary.drift_direction_deg);
+    say!("rotation          {:.3}°", summary.rotation_deg);
+    say!(
         "time              {:.2} s simulated in {:.2} s wall ({:.2}x real time)",
         summary.sim_time_s,
         summary.wall_time_s,
@@ -109,7 +115,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
     );
     if let Some(path) = &args.json {
         super::write_json_atomically(path, &summary)?;
-        println!("wrote             {}", path.display());
+        say!("wrote             {}", path.display());
     }
     if recorder.failures() > 0 {
         eprintln!("warning: {} Rerun log calls failed", recorder.failures());

@@ -12,6 +12,7 @@ use clap::{ArgMatches, Args, Command, FromArgMatches};
 pub struct RerunFlags {
     args: rerun::clap::RerunArgs,
     requested: bool,
+    stdout: bool,
 }
 
 /// The argument ids `rerun::clap::RerunArgs` defines that turn logging on.
@@ -21,6 +22,11 @@ impl RerunFlags {
     /// True when the user asked for a recording (any of the sink flags).
     pub fn requested(&self) -> bool {
         self.requested
+    }
+
+    /// True with `--stdout`: the recording is written to stdout, so the command must print nothing else there.
+    pub fn to_stdout(&self) -> bool {
+        self.stdout
     }
 
     /// The wrapped Rerun arguments (used only when [`Self::requested`]).
@@ -46,7 +52,8 @@ impl FromArgMatches for RerunFlags {
         let requested = SINK_FLAGS
             .iter()
             .any(|id| matches!(matches.value_source(id), Some(ValueSource::CommandLine | ValueSource::EnvVariable)));
-        Ok(Self { args, requested })
+        let stdout = matches.try_get_one::<bool>("stdout").ok().flatten().copied().unwrap_or(false);
+        Ok(Self { args, requested, stdout })
     }
 
     fn update_from_arg_matches(&mut self, matches: &ArgMatches) -> Result<(), clap::Error> {

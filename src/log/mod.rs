@@ -4,7 +4,11 @@
 //! A [`Recorder`] made from no flags is disabled: every call returns at once (no allocation, no I/O).
 //!
 //! # What a run loop calls
-//! Once, after the recorder is made (both rigs):
+//! The command flattens [`RerunFlags`] into its arguments (`#[command(flatten)] rerun: RerunFlags`) and makes
+//! the recorder with `Recorder::from_flags(&args.rerun, Clock::Sim /* twin */ or Clock::Wall /* hardware */,
+//! Layout::WithCamera)?`; pass `&mut recorder` to the loop (a disabled one costs nothing).
+//!
+//! Once, at the start (both rigs):
 //! - [`Recorder::log_twin_scene_static`] with the twin's `MjModel` (the hardware rig builds a [`crate::twin::Twin`]
 //!   at the rig's arm pose once for this and for [`Recorder::log_twin_bodies`], so the 3-D scene shows the rig);
 //! - [`Recorder::log_event`] `("homing ...")` and the like as they happen.
@@ -18,9 +22,13 @@
 //!    estimate is the camera's pose, `None` while not tracked;
 //! 4. [`Recorder::log_camera`] with the frame, intrinsics, detections and the camera pose;
 //! 5. [`Recorder::log_control`] with the controller's goal, via point, path, carrot, θ and ERM command;
-//! 6. [`Recorder::log_signals`] with what the rig measures ([`Signals`]: unset fields are not logged);
+//! 6. [`Recorder::log_signals`] with what the rig measures ([`Signals`]: unset fields are not logged; the
+//!    samples are buffered and sent as columns every 50 ms of run time);
 //! 7. hardware only: [`Recorder::log_link_stats`] with the serial link's counters;
 //! 8. [`Recorder::log_event`] on goal reached, tracking lost/found, faults, the safety wrapper stopping the ERM.
+//!
+//! At the end, [`Recorder::flush`] (or drop it). `tests/recording.rs` (`run_loop_recording`) is this sequence
+//! for both rigs, with the row counts it must produce.
 //!
 //! Physics-rate signals (the pad's contact force at 50 kHz) go through a [`LowPass`] every step and a
 //! [`Decimator`] to at most [`MAX_SCALAR_RATE_HZ`] before [`Recorder::log_signals`]; [`TwinLogger`] does

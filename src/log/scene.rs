@@ -11,6 +11,7 @@ use super::Recorder;
 const INFINITE_PLANE_HALF_M: f32 = 0.75;
 
 /// Entity path of every body, indexed by body id (`world` for body 0), following the kinematic tree.
+#[allow(clippy::needless_range_loop)] // ids index several MuJoCo arrays at once
 pub fn body_entity_paths(model: &MjModel) -> Vec<String> {
     let nbody = model.ffi().nbody as usize;
     let parents = model.body_parentid();
@@ -113,14 +114,15 @@ impl Recorder {
     /// The model's geometry, once per recording: every body's entity (fixed bodies get their static transform),
     /// and under each body its geoms as boxes, spheres, ellipsoids, capsules, cylinders and planes (static).
     /// Meshes and height fields are not drawn (the VFM models have none).
+    #[allow(clippy::needless_range_loop)] // geom ids index several MuJoCo arrays at once
     pub fn log_twin_scene_static(&mut self, model: &MjModel) {
         let Some(rec) = self.stream().cloned() else { return };
         let bodies = body_entity_paths(model);
         let moving = moving_bodies(model);
-        for body in 1..bodies.len() {
+        for (body, path) in bodies.iter().enumerate().skip(1) {
             if !moving.contains(&body) {
                 let offset = transform(Vector3::from(model.body_pos()[body]), quat(model.body_quat()[body]));
-                self.record(rec.log_static(bodies[body].as_str(), &offset));
+                self.record(rec.log_static(path.as_str(), &offset));
             }
         }
         let sizes = model.geom_size();

@@ -146,7 +146,7 @@ impl DriftObserver for TwinLogger<'_> {
 
     fn on_step(&mut self, twin: &Twin) {
         self.steps += 1;
-        if self.steps % self.force_every_steps == 0 {
+        if self.steps.is_multiple_of(self.force_every_steps) {
             let dt = self.timestep_s * self.force_every_steps as f64;
             self.pad_force.update(twin.pad_normal_force_n(), dt);
             self.sleeve_force.update(twin.sleeve_force_n(), dt);
