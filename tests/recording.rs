@@ -20,7 +20,7 @@ fn decode(recorder: &mut Recorder, storage: &rerun::sink::MemorySinkStorage) -> 
 
 #[test]
 fn twin_drift_records_scene_bodies_poses_control_and_decimated_signals() {
-    let (mut recorder, storage) = Recorder::memory(Clock::Sim, Layout::NoCamera).unwrap();
+    let (mut recorder, storage) = Recorder::memory(Clock::Sim, Layout::OpenLoopTwin).unwrap();
     let run = DriftRun { freq_hz: 200.0, spin: Spin::Ccw, steer_rad: 0.3, duration_s: 0.1, sample_hz: 1000.0 };
     let mut logger = TwinLogger::new(&mut recorder, TwinLogRates::default()).unwrap();
     let summary = run_drift_observed(TwinConfig::default(), run, |_| {}, &mut logger).unwrap();
@@ -77,7 +77,7 @@ const FRAMES: i64 = 12;
 
 fn run_loop_recording(rig: Rig) -> RowCounts {
     let clock = if rig == Rig::Twin { Clock::Sim } else { Clock::Wall };
-    let (mut recorder, storage) = Recorder::memory(clock, Layout::WithCamera).unwrap();
+    let (mut recorder, storage) = Recorder::memory(clock, Layout::RunLoop).unwrap();
     let mut twin = Twin::new(TwinConfig { scene: SceneKind::Full, ..TwinConfig::default() }).unwrap();
     recorder.log_twin_scene_static(twin.model());
     recorder.log_event(EventLevel::Info, "homing done");
@@ -199,7 +199,7 @@ fn twin_and_hardware_run_loops_log_the_same_paths_for_the_same_data() {
 fn no_rerun_flag_means_no_recording() {
     let none = RerunFlags::parse_from(Vec::<String>::new()).unwrap();
     assert!(!none.requested());
-    assert!(!Recorder::from_flags(&none, Clock::Sim, Layout::WithCamera).unwrap().is_enabled());
+    assert!(!Recorder::from_flags(&none, Clock::Sim, Layout::RunLoop).unwrap().is_enabled());
     for args in [&["--save", "x.rrd"][..], &["--spawn"], &["--connect"], &["--connect", "rerun+http://127.0.0.1:9876/proxy"], &["--stdout"]] {
         assert!(RerunFlags::parse_from(args.iter().copied()).unwrap().requested(), "{args:?}");
     }

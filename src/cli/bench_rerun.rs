@@ -124,7 +124,7 @@ impl DriftObserver for Bench<'_> {
 fn one_run(duration_s: f64, save: Option<&std::path::Path>, with_images: bool) -> anyhow::Result<(f64, f64, usize)> {
     let run = DriftRun { freq_hz: 200.0, spin: Spin::Ccw, steer_rad: 0.0, duration_s, sample_hz: SCALAR_HZ };
     let mut recorder = match save {
-        Some(path) => Recorder::from_flags(&RerunFlags::parse_from(["--save".as_ref(), path.as_os_str()])?, Clock::Sim, Layout::WithCamera)?,
+        Some(path) => Recorder::from_flags(&RerunFlags::parse_from(["--save".as_ref(), path.as_os_str()])?, Clock::Sim, Layout::RunLoop)?,
         None => Recorder::disabled(),
     };
     let rates = TwinLogRates { signals_hz: SCALAR_HZ, ..TwinLogRates::default() };

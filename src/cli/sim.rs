@@ -83,7 +83,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
         duration_s: args.duration_s,
         sample_hz: args.sample_hz,
     };
-    let mut recorder = Recorder::from_flags(&args.rerun, Clock::Sim, Layout::NoCamera)?;
+    let mut recorder = Recorder::from_flags(&args.rerun, Clock::Sim, Layout::OpenLoopTwin)?;
     let mut logger = TwinLogger::new(&mut recorder, TwinLogRates::default())?;
     let bar = super::progress_bar(1000, "simulating");
     let summary = run_drift_observed(config, run, |fraction| bar.set_position((fraction * 1000.0) as u64), &mut logger)

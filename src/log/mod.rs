@@ -6,7 +6,7 @@
 //! # What a run loop calls
 //! The command flattens [`RerunFlags`] into its arguments (`#[command(flatten)] rerun: RerunFlags`) and makes
 //! the recorder with `Recorder::from_flags(&args.rerun, Clock::Sim /* twin */ or Clock::Wall /* hardware */,
-//! Layout::WithCamera)?`; pass `&mut recorder` to the loop (a disabled one costs nothing).
+//! Layout::RunLoop)?`; pass `&mut recorder` to the loop (a disabled one costs nothing).
 //!
 //! Once, at the start (both rigs):
 //! - [`Recorder::log_twin_scene_static`] with the twin's `MjModel` (the hardware rig builds a [`crate::twin::Twin`]
