@@ -29,12 +29,13 @@ fn twin_drift_records_scene_bodies_poses_control_and_decimated_signals() {
     assert_eq!(summary.trajectory.len(), 101);
 
     // 101 samples 1 ms apart, from the first: 100 Hz -> 11 rows, 200 Hz -> 21, 30 Hz -> 4 (0, 34, 67, 100 ms).
+    // Bodies at 30 Hz, poses at 100 Hz, signals at 200 Hz, control at 30 Hz (`TwinLogRates::default()`).
     let model = load_scene(&ModelSource::Embedded, SceneKind::Full, ObjectKind::Disk).unwrap().model;
     let moving = moving_body_paths(&model);
     assert!(moving.iter().any(|p| p.ends_with("/shoulder_link")), "{moving:?}");
     assert!(moving.iter().any(|p| p.starts_with("world/arm_mount/base_link/shoulder_link/") && p.ends_with("/object")));
     for path in &moving {
-        assert_eq!(rows.temporal(path), 11, "{path}");
+        assert_eq!(rows.temporal(path), 4, "{path}");
     }
     let geoms = geom_entity_paths(&model);
     assert!(geoms.len() > 20, "{geoms:?}");

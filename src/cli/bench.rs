@@ -20,7 +20,7 @@ pub struct BenchArgs {
     #[arg(long)]
     pub json: Option<PathBuf>,
     /// Measure Rerun logging's cost instead: full-scene drift runs without and with logging (to a temporary .rrd)
-    /// of 30 Hz 640x480 images, 1 kHz scalars and 100 Hz body transforms.
+    /// of 30 Hz 640x480 images, 1 kHz scalars and the twin's streams (bodies 30 Hz, poses 100 Hz).
     #[arg(long)]
     pub rerun: bool,
 }

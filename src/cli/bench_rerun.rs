@@ -1,5 +1,5 @@
 //! `vfm bench --rerun`: what Rerun logging costs a twin run. Full-scene drift runs alternate without and with
-//! logging (30 Hz 640x480 synthetic images, 1 kHz scalars, 100 Hz body transforms, to a temporary `.rrd`); the
+//! logging (30 Hz 640x480 synthetic images, 1 kHz scalars, the twin's default rates otherwise, to a temporary `.rrd`); the
 //! ratio of the fastest of each is reported, measured in one run.
 
 use std::time::Instant;
@@ -33,6 +33,11 @@ struct RerunBench {
     plain_cpu_s: f64,
     logged_cpu_s: f64,
     cpu_overhead: f64,
+    /// CPU time of the simulating thread alone (s): the cost on the twin loop's critical path; the rest of
+    /// `logged_cpu_s` ran on Rerun's own threads (batcher, encoder, file writer).
+    plain_thread_cpu_s: f64,
+    logged_thread_cpu_s: f64,
+    thread_cpu_overhead: f64,
     rrd_bytes: u64,
     images: usize,
 }
@@ -45,14 +50,24 @@ struct Bench<'a> {
     image: Vec<u8>,
     images: usize,
     frame: i64,
-    started: Option<(Instant, f64)>,
+    started: Option<(Instant, f64, f64)>,
     elapsed_s: f64,
     cpu_s: f64,
+    thread_cpu_s: f64,
 }
 
 /// CPU time (user + system, all threads) of this process so far (s), from `/proc/self/stat`; 0 where unavailable.
 fn process_cpu_s() -> f64 {
-    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else { return 0.0 };
+    cpu_s_from("/proc/self/stat")
+}
+
+/// CPU time of the calling thread so far (s).
+fn thread_cpu_s() -> f64 {
+    cpu_s_from("/proc/thread-self/stat")
+}
+
+fn cpu_s_from(path: &str) -> f64 {
+    let Ok(stat) = std::fs::read_to_string(path) else { return 0.0 };
     // The command name may hold spaces: split after its closing parenthesis.
     let Some(rest) = stat.rsplit_once(')').map(|(_, r)| r) else { return 0.0 };
     let fields: Vec<&str> = rest.split_whitespace().collect();
@@ -66,7 +81,7 @@ const CLOCK_TICKS_PER_S: f64 = 100.0;
 
 impl DriftObserver for Bench<'_> {
     fn on_start(&mut self, twin: &Twin, run: &DriftRun) {
-        self.started = Some((Instant::now(), process_cpu_s()));
+        self.started = Some((Instant::now(), process_cpu_s(), thread_cpu_s()));
         if let Some(logger) = &mut self.logger {
             logger.on_start(twin, run);
         }
@@ -114,14 +129,15 @@ impl DriftObserver for Bench<'_> {
         if let Some(logger) = &mut self.logger {
             logger.on_end(twin, summary); // flushes
         }
-        if let Some((wall, cpu)) = self.started {
+        if let Some((wall, cpu, thread)) = self.started {
             self.elapsed_s = wall.elapsed().as_secs_f64();
             self.cpu_s = process_cpu_s() - cpu;
+            self.thread_cpu_s = thread_cpu_s() - thread;
         }
     }
 }
 
-fn one_run(duration_s: f64, save: Option<&std::path::Path>, with_images: bool) -> anyhow::Result<(f64, f64, usize)> {
+fn one_run(duration_s: f64, save: Option<&std::path::Path>, with_images: bool) -> anyhow::Result<RunTimes> {
     let run = DriftRun { freq_hz: 200.0, spin: Spin::Ccw, steer_rad: 0.0, duration_s, sample_hz: SCALAR_HZ };
     let mut recorder = match save {
         Some(path) => Recorder::from_flags(&RerunFlags::parse_from(["--save".as_ref(), path.as_os_str()])?, Clock::Sim, Layout::RunLoop)?,
@@ -139,9 +155,17 @@ fn one_run(duration_s: f64, save: Option<&std::path::Path>, with_images: bool) -
         started: None,
         elapsed_s: 0.0,
         cpu_s: 0.0,
+        thread_cpu_s: 0.0,
     };
     run_drift_observed(TwinConfig::default(), run, |_| {}, &mut bench)?;
-    Ok((bench.elapsed_s, bench.cpu_s, bench.images))
+    Ok(RunTimes { wall_s: bench.elapsed_s, cpu_s: bench.cpu_s, thread_cpu_s: bench.thread_cpu_s, images: bench.images })
+}
+
+struct RunTimes {
+    wall_s: f64,
+    cpu_s: f64,
+    thread_cpu_s: f64,
+    images: usize,
 }
 
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
@@ -149,15 +173,15 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let rrd = dir.join("bench.rrd");
     let (mut plain, mut logged, mut no_images, mut images, mut rrd_bytes) = (f64::INFINITY, f64::INFINITY, f64::INFINITY, 0, 0);
-    let (mut plain_cpu, mut logged_cpu) = (f64::INFINITY, f64::INFINITY);
+    let (mut plain_cpu, mut logged_cpu, mut plain_thread, mut logged_thread) = (f64::INFINITY, f64::INFINITY, f64::INFINITY, f64::INFINITY);
     // Interleaved, fastest of each: the least disturbed by whatever else runs on the machine.
     for _ in 0..args.repeats.max(1) {
-        let (wall, cpu, _) = one_run(args.duration_s, None, false)?;
-        (plain, plain_cpu) = (plain.min(wall), plain_cpu.min(cpu));
-        no_images = no_images.min(one_run(args.duration_s, Some(&rrd), false)?.0);
-        let (wall, cpu, n) = one_run(args.duration_s, Some(&rrd), true)?;
-        (logged, logged_cpu) = (logged.min(wall), logged_cpu.min(cpu));
-        images = n;
+        let run = one_run(args.duration_s, None, false)?;
+        (plain, plain_cpu, plain_thread) = (plain.min(run.wall_s), plain_cpu.min(run.cpu_s), plain_thread.min(run.thread_cpu_s));
+        no_images = no_images.min(one_run(args.duration_s, Some(&rrd), false)?.wall_s);
+        let run = one_run(args.duration_s, Some(&rrd), true)?;
+        (logged, logged_cpu, logged_thread) = (logged.min(run.wall_s), logged_cpu.min(run.cpu_s), logged_thread.min(run.thread_cpu_s));
+        images = run.images;
         rrd_bytes = std::fs::metadata(&rrd).map(|m| m.len()).unwrap_or(0);
     }
     std::fs::remove_dir_all(&dir).ok();
@@ -171,12 +195,15 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         plain_cpu_s: plain_cpu,
         logged_cpu_s: logged_cpu,
         cpu_overhead: logged_cpu / plain_cpu - 1.0,
+        plain_thread_cpu_s: plain_thread,
+        logged_thread_cpu_s: logged_thread,
+        thread_cpu_overhead: logged_thread / plain_thread - 1.0,
         rrd_bytes,
         images,
     };
     println!(
         "full scene, {:.2} s simulated: {:.3} s wall without logging, {:.3} s with ({} images 640x480 at 30 Hz, scalars at 1 kHz, \
-         bodies at 100 Hz; {:.1} MB .rrd): overhead {:+.1} % ({:+.1} % without the images); CPU time {:.2} s vs {:.2} s: {:+.1} %",
+         bodies at 30 Hz, poses at 100 Hz; {:.1} MB .rrd): overhead {:+.1} % ({:+.1} % without the images); CPU time {:.2} s vs {:.2} s: {:+.1} % (simulating thread {:.2} s vs {:.2} s: {:+.1} %)",
         result.sim_time_s,
         result.plain_wall_s,
         result.logged_wall_s,
@@ -186,7 +213,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         result.overhead_no_images * 100.0,
         result.logged_cpu_s,
         result.plain_cpu_s,
-        result.cpu_overhead * 100.0
+        result.cpu_overhead * 100.0,
+        result.logged_thread_cpu_s,
+        result.plain_thread_cpu_s,
+        result.thread_cpu_overhead * 100.0
     );
     if let Some(path) = &args.json {
         super::write_json_atomically(path, &result)?;

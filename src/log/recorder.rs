@@ -190,7 +190,7 @@ pub struct Recorder {
     estimate_shown: bool,
     failures: usize,
     /// The moving bodies and their entity paths, resolved on first use (see `log_twin_bodies`).
-    pub(super) moving_bodies: Option<std::sync::Arc<Vec<(usize, String)>>>,
+    pub(super) moving_bodies: Option<std::sync::Arc<Vec<(usize, rerun::EntityPath)>>>,
     /// The time of what is logged next (`set_time`), for the buffered time series.
     now: (f64, i64),
     /// Buffered time series by entity path, and the time of their oldest unsent sample.

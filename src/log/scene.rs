@@ -100,12 +100,14 @@ fn color(model: &MjModel, geom: usize) -> Option<rerun::Color> {
 }
 
 impl Recorder {
-    fn body_paths(&mut self, model: &MjModel) -> std::sync::Arc<Vec<(usize, String)>> {
+    /// Parsed once: parsing a deep path string on every log call was a visible share of the logging cost.
+    fn body_paths(&mut self, model: &MjModel) -> std::sync::Arc<Vec<(usize, rerun::EntityPath)>> {
         if let Some(cached) = &self.moving_bodies {
             return cached.clone();
         }
         let all = body_entity_paths(model);
-        let moving: Vec<(usize, String)> = moving_bodies(model).into_iter().map(|b| (b, all[b].clone())).collect();
+        let moving: Vec<(usize, rerun::EntityPath)> =
+            moving_bodies(model).into_iter().map(|b| (b, rerun::EntityPath::from(all[b].as_str()))).collect();
         let moving = std::sync::Arc::new(moving);
         self.moving_bodies = Some(moving.clone());
         moving
@@ -169,7 +171,7 @@ impl Recorder {
     }
 
     /// The transforms of the bodies that move, each relative to its parent body (so the tree composes them).
-    /// Log it at most ~100 Hz: it is one row per moving body.
+    /// Log it at the run loop's rate (30 Hz): it is one row per moving body (21 in the full scene).
     pub fn log_twin_bodies<M: mujoco_rs::wrappers::mj_model::traits::ModelType>(&mut self, data: &MjData<M>) {
         let Some(rec) = self.stream().cloned() else { return };
         let model = data.model();
@@ -182,7 +184,7 @@ impl Recorder {
             let inv = parent_q.inverse();
             let t = inv * (Vector3::from(xpos[body]) - Vector3::from(xpos[parent]));
             let r = inv * quat(xquat[body]);
-            self.record(rec.log(path.as_str(), &transform(t, r)));
+            self.record(rec.log(path.clone(), &transform(t, r)));
         }
     }
 }

@@ -31,7 +31,9 @@ pub struct TwinLogRates {
 impl Default for TwinLogRates {
     fn default() -> Self {
         Self {
-            bodies_hz: 100.0,
+            // The arm and gripper barely move in a drift run and the pad's and rotor's motion is far beyond what a
+            // recording can show: the run loop's 30 Hz is enough, and bodies are most of the rows.
+            bodies_hz: 30.0,
             poses_hz: 100.0,
             signals_hz: MAX_SCALAR_RATE_HZ,
             control_hz: 30.0,
