@@ -22,7 +22,7 @@ pub struct TwinLogRates {
     /// Cut-off of the low-pass on the pad's contact normal force and the sleeve force.
     pub force_cutoff_hz: f64,
     /// Rate at which the forces are fed to their low-pass (Hz, at most the physics rate): reading MuJoCo's contact
-    /// forces every 20 µs step cost ~10 % of the run; 10 kHz still averages ~800 samples per time constant.
+    /// forces at every 20 µs step is a needless cost; 10 kHz still averages ~80 samples per time constant.
     pub force_sample_hz: f64,
     /// Cut-off of the low-pass on the object velocity (differenced at every sample).
     pub velocity_cutoff_hz: f64,
