@@ -3,5 +3,6 @@
 pub mod control;
 pub mod experiment;
 pub mod rig;
+pub mod log;
 pub mod twin;
 pub mod vision;

@@ -6,5 +6,6 @@ mod cli;
 mod control;
 mod mechanism;
 mod models;
+mod recording;
 mod twin_physics;
 mod vision;

@@ -9,6 +9,7 @@ mod rig_args;
 mod calibrate_camera;
 mod camera_check;
 mod make_markers;
+mod bench_rerun;
 mod sim;
 
 use std::io::Write;
@@ -28,7 +29,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run the twin open-loop at a fixed steering angle and report how the object drifts.
-    Sim(sim::SimArgs),
+    Sim(Box<sim::SimArgs>),
     /// Measure stepping speed: our loop against raw mj_step, finger-only and full scene.
     Bench(bench::BenchArgs),
     /// Drive the object to a goal with control law (4.20), directly or via the origin.
@@ -50,7 +51,7 @@ pub enum Command {
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
-        Command::Sim(args) => sim::run(args),
+        Command::Sim(args) => sim::run(*args),
         Command::Bench(args) => bench::run(args),
         Command::Goto(args) => control::goto(args),
         Command::Track(args) => control::track(args),
