@@ -19,22 +19,72 @@
          Matte: a specular highlight on a printed label would wash out the code. -->
     <texture name="aruco_id0" type="2d" file="assets/aruco_4x4_50_id0.png"/>
     <material name="aruco_id0" texture="aruco_id0" specular="0" shininess="0" reflectance="0"/>
-    <texture name="aruco_id1" type="2d" file="assets/aruco_4x4_50_id1.png"/>
-    <material name="aruco_id1" texture="aruco_id1" specular="0" shininess="0" reflectance="0"/>
-    <texture name="aruco_id2" type="2d" file="assets/aruco_4x4_50_id2.png"/>
-    <material name="aruco_id2" texture="aruco_id2" specular="0" shininess="0" reflectance="0"/>
-    <texture name="aruco_id3" type="2d" file="assets/aruco_4x4_50_id3.png"/>
-    <material name="aruco_id3" texture="aruco_id3" specular="0" shininess="0" reflectance="0"/>
-    <texture name="aruco_id4" type="2d" file="assets/aruco_4x4_50_id4.png"/>
-    <material name="aruco_id4" texture="aruco_id4" specular="0" shininess="0" reflectance="0"/>
-    <texture name="aruco_id5" type="2d" file="assets/aruco_4x4_50_id5.png"/>
-    <material name="aruco_id5" texture="aruco_id5" specular="0" shininess="0" reflectance="0"/>
-    <texture name="aruco_id6" type="2d" file="assets/aruco_4x4_50_id6.png"/>
-    <material name="aruco_id6" texture="aruco_id6" specular="0" shininess="0" reflectance="0"/>
-    <texture name="aruco_id7" type="2d" file="assets/aruco_4x4_50_id7.png"/>
-    <material name="aruco_id7" texture="aruco_id7" specular="0" shininess="0" reflectance="0"/>
     <texture name="aruco_id9" type="2d" file="assets/aruco_4x4_50_id9.png"/>
     <material name="aruco_id9" texture="aruco_id9" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id10" type="2d" file="assets/aruco_4x4_50_id10.png"/>
+    <material name="aruco_id10" texture="aruco_id10" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id11" type="2d" file="assets/aruco_4x4_50_id11.png"/>
+    <material name="aruco_id11" texture="aruco_id11" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id12" type="2d" file="assets/aruco_4x4_50_id12.png"/>
+    <material name="aruco_id12" texture="aruco_id12" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id13" type="2d" file="assets/aruco_4x4_50_id13.png"/>
+    <material name="aruco_id13" texture="aruco_id13" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id14" type="2d" file="assets/aruco_4x4_50_id14.png"/>
+    <material name="aruco_id14" texture="aruco_id14" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id15" type="2d" file="assets/aruco_4x4_50_id15.png"/>
+    <material name="aruco_id15" texture="aruco_id15" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id16" type="2d" file="assets/aruco_4x4_50_id16.png"/>
+    <material name="aruco_id16" texture="aruco_id16" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id17" type="2d" file="assets/aruco_4x4_50_id17.png"/>
+    <material name="aruco_id17" texture="aruco_id17" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id18" type="2d" file="assets/aruco_4x4_50_id18.png"/>
+    <material name="aruco_id18" texture="aruco_id18" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id19" type="2d" file="assets/aruco_4x4_50_id19.png"/>
+    <material name="aruco_id19" texture="aruco_id19" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id20" type="2d" file="assets/aruco_4x4_50_id20.png"/>
+    <material name="aruco_id20" texture="aruco_id20" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id21" type="2d" file="assets/aruco_4x4_50_id21.png"/>
+    <material name="aruco_id21" texture="aruco_id21" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id22" type="2d" file="assets/aruco_4x4_50_id22.png"/>
+    <material name="aruco_id22" texture="aruco_id22" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id23" type="2d" file="assets/aruco_4x4_50_id23.png"/>
+    <material name="aruco_id23" texture="aruco_id23" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id24" type="2d" file="assets/aruco_4x4_50_id24.png"/>
+    <material name="aruco_id24" texture="aruco_id24" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id25" type="2d" file="assets/aruco_4x4_50_id25.png"/>
+    <material name="aruco_id25" texture="aruco_id25" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id26" type="2d" file="assets/aruco_4x4_50_id26.png"/>
+    <material name="aruco_id26" texture="aruco_id26" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id27" type="2d" file="assets/aruco_4x4_50_id27.png"/>
+    <material name="aruco_id27" texture="aruco_id27" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id28" type="2d" file="assets/aruco_4x4_50_id28.png"/>
+    <material name="aruco_id28" texture="aruco_id28" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id29" type="2d" file="assets/aruco_4x4_50_id29.png"/>
+    <material name="aruco_id29" texture="aruco_id29" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id30" type="2d" file="assets/aruco_4x4_50_id30.png"/>
+    <material name="aruco_id30" texture="aruco_id30" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id31" type="2d" file="assets/aruco_4x4_50_id31.png"/>
+    <material name="aruco_id31" texture="aruco_id31" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id32" type="2d" file="assets/aruco_4x4_50_id32.png"/>
+    <material name="aruco_id32" texture="aruco_id32" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id33" type="2d" file="assets/aruco_4x4_50_id33.png"/>
+    <material name="aruco_id33" texture="aruco_id33" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id34" type="2d" file="assets/aruco_4x4_50_id34.png"/>
+    <material name="aruco_id34" texture="aruco_id34" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id35" type="2d" file="assets/aruco_4x4_50_id35.png"/>
+    <material name="aruco_id35" texture="aruco_id35" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id36" type="2d" file="assets/aruco_4x4_50_id36.png"/>
+    <material name="aruco_id36" texture="aruco_id36" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id37" type="2d" file="assets/aruco_4x4_50_id37.png"/>
+    <material name="aruco_id37" texture="aruco_id37" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id38" type="2d" file="assets/aruco_4x4_50_id38.png"/>
+    <material name="aruco_id38" texture="aruco_id38" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id39" type="2d" file="assets/aruco_4x4_50_id39.png"/>
+    <material name="aruco_id39" texture="aruco_id39" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id40" type="2d" file="assets/aruco_4x4_50_id40.png"/>
+    <material name="aruco_id40" texture="aruco_id40" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id41" type="2d" file="assets/aruco_4x4_50_id41.png"/>
+    <material name="aruco_id41" texture="aruco_id41" specular="0" shininess="0" reflectance="0"/>
     <material name="marker_plate" rgba="0.9 0.9 0.9 1" specular="0"/>
   </asset>
 </mujoco>

@@ -127,8 +127,12 @@ pub fn run(args: CameraCheckArgs) -> anyhow::Result<()> {
         p.mean, p.p95, p.max, o.mean, o.p95, o.max
     );
     println!(
-        "time per frame: render {:.1} ms ({:.0} fps), degrade {:.1} ms, track {:.1} ms ({:.0} fps); detector {:.2} ms vs OpenCV detectMarkers {:.2} ms: ratio {:.2}; {} draws re-drawn (a marker hidden)",
-        report.render_ms, report.render_fps, report.degrade_ms, report.detect_ms, report.detect_fps, report.wrapper_detect_ms, report.opencv_detect_ms, report.detect_overhead_ratio, report.occluded_draws
+        "time per frame: render {:.1} ms ({:.0} fps), degrade {:.1} ms, track {:.1} ms ({:.0} fps); detector {:.2} ms vs OpenCV detectMarkers {:.2} ms: ratio {:.2}",
+        report.render_ms, report.render_fps, report.degrade_ms, report.detect_ms, report.detect_fps, report.wrapper_detect_ms, report.opencv_detect_ms, report.detect_overhead_ratio
+    );
+    println!(
+        "ground truth: {} frames with no object marker in full view, {} with the reference hidden; detection {:.1} % of the frames with both in view; object markers in view {:.2} per frame, used {:.2} per tracked frame",
+        report.no_visible_marker_draws, report.reference_hidden_draws, report.detection_rate_visible * 100.0, report.mean_visible_object_markers, report.mean_markers_used
     );
     if let Some(path) = &args.json {
         super::write_json_atomically(path, &report)?;

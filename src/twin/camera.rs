@@ -15,7 +15,7 @@ use super::TwinError;
 use crate::vision::layout::LAYOUT_VERSION;
 use crate::vision::markers::DICTIONARY_NAME;
 use crate::vision::tracker::TrackerSettings;
-use crate::vision::{CameraIntrinsics, Degradation, Frame, MarkerLayout, ObjectMarker, ObjectTracker, Observation, ReferenceMarker, VisionError};
+use crate::vision::{CameraIntrinsics, Degradation, Frame, MarkerLayout, ObjectBoard, ObjectMarker, ObjectTracker, Observation, ReferenceMarker, VisionError};
 
 /// Frame rate of the thesis' webcam (Hz); the twin renders at this rate of simulated time.
 pub const CAMERA_RATE_HZ: f64 = 30.0;
@@ -35,9 +35,7 @@ pub enum CameraError {
     #[error("model is missing the {kind} `{name}` the camera needs")]
     MissingName { kind: &'static str, name: String },
     #[error("the {site} site needs user data \"ArUco id, printed size mm\" (got {got:?})")]
-    MarkerUserData { site: &'static str, got: Vec<f64> },
-    #[error("no pose with both markers in view found in {draws} draws: the gripper hides the object marker")]
-    NoVisiblePose { draws: usize },
+    MarkerUserData { site: String, got: Vec<f64> },
     #[error(transparent)]
     Twin(#[from] TwinError),
     #[error(transparent)]
@@ -126,12 +124,12 @@ impl TwinCamera {
     }
 }
 
-fn marker_user(model: &MjModel, site: usize, name: &'static str) -> Result<(i32, f64), CameraError> {
+fn marker_user(model: &MjModel, site: usize, name: &str) -> Result<(i32, f64), CameraError> {
     let n = model.ffi().nuser_site.max(0) as usize;
     let user = model.site_user().get(site * n..(site + 1) * n).map(|u| u.to_vec()).unwrap_or_default();
     match user.as_slice() {
         [id, size, ..] if *id >= 0.0 && id.fract() == 0.0 && *size > 0.0 => Ok((*id as i32, *size)),
-        _ => Err(CameraError::MarkerUserData { site: name, got: user }),
+        _ => Err(CameraError::MarkerUserData { site: name.to_string(), got: user }),
     }
 }
 
@@ -140,15 +138,26 @@ fn site_world(twin: &Twin, site: usize) -> (Vector3<f64>, Matrix3<f64>) {
     (Vector3::new(p[0], p[1], p[2]), Matrix3::from_row_slice(&twin.data().site_xmat()[site]))
 }
 
-/// The marker layout of the twin's model: the reference marker's pose in frame O and the object
-/// marker's place on the object, with the ids and printed sizes from the sites' user data.
+/// The object's marker board sites (`object_marker_0`, `object_marker_1`, ... while they exist).
+pub fn object_marker_sites(model: &MjModel) -> Vec<(usize, String)> {
+    (0..)
+        .map(object_marker_name)
+        .map_while(|name| model.name_to_id(MjtObjBase::mjOBJ_SITE, &name).map(|id| (id, name)))
+        .collect()
+}
+
+/// The marker layout of the twin's model: the reference marker's pose in frame O and the object's
+/// marker board (each marker's place on the object), with the ids and printed sizes from the sites'
+/// user data.
 pub fn marker_layout(twin: &Twin) -> Result<MarkerLayout, CameraError> {
     let model = twin.model();
     let ref_site = find(model, MjtObjBase::mjOBJ_SITE, "site", REFERENCE_MARKER_SITE)?;
-    let obj_site = find(model, MjtObjBase::mjOBJ_SITE, "site", OBJECT_MARKER_SITE)?;
+    let sites = object_marker_sites(model);
+    if sites.is_empty() {
+        return Err(CameraError::MissingName { kind: "site", name: object_marker_name(0) });
+    }
     let body = find(model, MjtObjBase::mjOBJ_BODY, "body", OBJECT_BODY)?;
     let (ref_id, ref_mm) = marker_user(model, ref_site, REFERENCE_MARKER_SITE)?;
-    let (obj_id, obj_mm) = marker_user(model, obj_site, OBJECT_MARKER_SITE)?;
     let (o, ro) = twin.frame_o_world();
     let (p, r) = site_world(twin, ref_site);
     let p_o = ro.transpose() * (p - o);
@@ -157,9 +166,16 @@ pub fn marker_layout(twin: &Twin) -> Result<MarkerLayout, CameraError> {
         let x = twin.data().xpos()[body];
         (Vector3::new(x[0], x[1], x[2]), Matrix3::from_row_slice(&twin.data().xmat()[body]))
     };
-    let (ps, rs) = site_world(twin, obj_site);
-    let offset = rb.transpose() * (ps - pb);
-    let r_local = rb.transpose() * rs;
+    let mut markers = Vec::new();
+    let mut top_o = f64::NEG_INFINITY;
+    for (site, name) in &sites {
+        let (id, size_mm) = marker_user(model, *site, name)?;
+        let (ps, rs) = site_world(twin, *site);
+        let offset = rb.transpose() * (ps - pb);
+        let r_local = rb.transpose() * rs;
+        top_o = top_o.max((ro.transpose() * (ps - o)).z);
+        markers.push(ObjectMarker { id, size_mm, offset_m: [offset.x, offset.y], yaw_rad: r_local[(1, 0)].atan2(r_local[(0, 0)]) + TEXTURE_YAW_RAD });
+    }
     Ok(MarkerLayout {
         version: LAYOUT_VERSION,
         dictionary: DICTIONARY_NAME.to_string(),
@@ -168,15 +184,9 @@ pub fn marker_layout(twin: &Twin) -> Result<MarkerLayout, CameraError> {
             size_mm: ref_mm,
             position_o_m: [p_o.x, p_o.y],
             yaw_o_rad: r_o[(1, 0)].atan2(r_o[(0, 0)]) + TEXTURE_YAW_RAD,
-            height_above_object_m: p_o.z - (ro.transpose() * (ps - o)).z,
+            height_above_object_m: p_o.z - top_o,
         },
-        objects: vec![ObjectMarker {
-            object: twin.config().object.file_stem().to_string(),
-            id: obj_id,
-            size_mm: obj_mm,
-            offset_m: [offset.x, offset.y],
-            yaw_rad: r_local[(1, 0)].atan2(r_local[(0, 0)]) + TEXTURE_YAW_RAD,
-        }],
+        objects: vec![ObjectBoard { object: twin.config().object.file_stem().to_string(), markers }],
     })
 }
 
@@ -208,9 +218,22 @@ pub fn pose_kinematically(twin: &mut Twin, inclination_deg: f64, x_m: f64, y_m: 
     Ok(())
 }
 
-/// Ground-truth visibility of both markers (object and reference) from the camera.
+/// Ground-truth visibility from the camera: the reference marker and at least one marker of the
+/// object's board in full view.
 pub fn markers_visible(twin: &mut Twin, camera: &TwinCamera) -> Result<bool, CameraError> {
-    Ok(marker_visible(twin, camera, OBJECT_MARKER_GEOM)? && marker_visible(twin, camera, REFERENCE_MARKER_GEOM)?)
+    Ok(marker_visible(twin, camera, REFERENCE_MARKER_GEOM)? && visible_object_markers(twin, camera)? > 0)
+}
+
+/// How many of the object's board markers are in full view by ground truth ([`marker_visible`]).
+pub fn visible_object_markers(twin: &mut Twin, camera: &TwinCamera) -> Result<usize, CameraError> {
+    let names: Vec<String> = object_marker_sites(twin.model()).into_iter().map(|(_, n)| n).collect();
+    let mut count = 0;
+    for name in names {
+        if marker_visible(twin, camera, &name)? {
+            count += 1;
+        }
+    }
+    Ok(count)
 }
 
 /// Ground-truth visibility of a marker label geom from the camera: rays from the camera to the

@@ -7,7 +7,8 @@ use std::time::Instant;
 use rand::{Rng, SeedableRng};
 use serde::Serialize;
 
-use super::camera::{marker_layout, markers_visible, pose_kinematically, CameraError, TwinCamera};
+use super::camera::{marker_layout, marker_visible, pose_kinematically, visible_object_markers, CameraError, TwinCamera};
+use super::names::REFERENCE_MARKER_GEOM;
 use super::sim::{Twin, TwinConfig};
 use crate::vision::detector::draw_detections;
 use crate::vision::tracker::{wrap_pi, TrackerSettings};
@@ -38,6 +39,9 @@ pub struct CheckedFrame {
     pub index: usize,
     pub inclination_deg: f64,
     pub truth_mm_deg: [f64; 3],
+    /// Object markers in full view by ground truth (ray casting), and whether the reference is.
+    pub visible_object_markers: usize,
+    pub reference_visible: bool,
     /// `None` when not tracked.
     pub measured_mm_deg: Option<[f64; 3]>,
     pub position_error_mm: Option<f64>,
@@ -70,7 +74,8 @@ impl Stats {
 pub struct CameraCheckReport {
     pub frames: usize,
     pub object: String,
-    /// Fraction of frames (with the object marker in view by ground truth) that gave a pose.
+    /// Fraction of all frames that gave a pose (poses are not re-drawn: a frame where the fingers hide
+    /// every object marker counts as a miss).
     pub detection_rate: f64,
     /// Object centre (x, y) error in frame O.
     pub position_error_mm: Stats,
@@ -95,8 +100,19 @@ pub struct CameraCheckReport {
     pub max_offset_mm: f64,
     pub max_inclination_deg: f64,
     pub seed: u64,
-    /// Drawn poses re-drawn because the gripper hid the marker or it left the image.
+    /// Frames where, by ground truth, no object marker or the reference was in full view (kept and
+    /// counted in `detection_rate`).
     pub occluded_draws: usize,
+    /// Frames where, by ground truth, none of the object's markers was in full view.
+    pub no_visible_marker_draws: usize,
+    /// Frames where, by ground truth, the reference marker was not in full view.
+    pub reference_hidden_draws: usize,
+    /// Fraction of frames tracked among those where by ground truth the reference and an object
+    /// marker were in full view.
+    pub detection_rate_visible: f64,
+    /// Mean number of object markers in full view per frame (ground truth), and used by the tracker.
+    pub mean_visible_object_markers: f64,
+    pub mean_markers_used: f64,
     /// Frames not tracked, with the reason.
     pub not_tracked: Vec<CheckedFrame>,
     /// Every frame: ground truth and measurement.
@@ -114,24 +130,17 @@ pub fn run_camera_check(config: &CameraCheckConfig, mut on_frame: impl FnMut(usi
     let mut tracker = ObjectTracker::new(camera.intrinsics().clone(), &layout, &object, TrackerSettings::default())?;
     let mut rng = rand::rngs::StdRng::seed_from_u64(config.seed);
     let (mut render_s, mut detect_s, mut raw_s, mut wrapper_s, mut degrade_s) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    let mut occluded_draws = 0;
+    let mut markers_used = 0u64;
     let mut results = Vec::with_capacity(config.frames);
     for index in 0..config.frames {
-        // Draw until the gripper hides neither marker (ground truth by ray casting).
-        let inclination_deg = loop {
-            let r = config.max_offset_m * rng.gen::<f64>().sqrt();
-            let a = rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
-            let yaw = rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
-            let inc = rng.gen_range(0.0..=config.max_inclination_deg);
-            pose_kinematically(&mut twin, inc, r * a.cos(), r * a.sin(), yaw)?;
-            if markers_visible(&mut twin, &camera)? {
-                break inc;
-            }
-            occluded_draws += 1;
-            if occluded_draws > 100 * config.frames.max(1) {
-                return Err(CameraError::NoVisiblePose { draws: occluded_draws });
-            }
-        };
+        // Uniform over the workspace; occluded draws are kept (ground truth by ray casting).
+        let r = config.max_offset_m * rng.gen::<f64>().sqrt();
+        let a = rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
+        let yaw = rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
+        let inclination_deg = rng.gen_range(0.0..=config.max_inclination_deg);
+        pose_kinematically(&mut twin, inclination_deg, r * a.cos(), r * a.sin(), yaw)?;
+        let visible = visible_object_markers(&mut twin, &camera)?;
+        let reference_visible = marker_visible(&mut twin, &camera, REFERENCE_MARKER_GEOM)?;
         let t0 = Instant::now();
         let rendered = camera.render(&mut twin)?;
         render_s += t0.elapsed().as_secs_f64();
@@ -162,10 +171,13 @@ pub fn run_camera_check(config: &CameraCheckConfig, mut on_frame: impl FnMut(usi
             Observation::Tracked(t) => {
                 let dx = t.pose_o.x_m - truth.x_m;
                 let dy = t.pose_o.y_m - truth.y_m;
+                markers_used += u64::from(t.markers_used);
                 CheckedFrame {
                     index,
                     inclination_deg,
                     truth_mm_deg,
+                    visible_object_markers: visible,
+                    reference_visible,
                     measured_mm_deg: Some([t.pose_o.x_m * 1e3, t.pose_o.y_m * 1e3, t.pose_o.yaw_rad.to_degrees()]),
                     position_error_mm: Some(dx.hypot(dy) * 1e3),
                     orientation_error_deg: Some(wrap_pi(t.pose_o.yaw_rad - truth.yaw_rad).abs().to_degrees()),
@@ -176,6 +188,8 @@ pub fn run_camera_check(config: &CameraCheckConfig, mut on_frame: impl FnMut(usi
                 index,
                 inclination_deg,
                 truth_mm_deg,
+                visible_object_markers: visible,
+                reference_visible,
                 measured_mm_deg: None,
                 position_error_mm: None,
                 orientation_error_deg: None,
@@ -215,7 +229,15 @@ pub fn run_camera_check(config: &CameraCheckConfig, mut on_frame: impl FnMut(usi
         max_offset_mm: config.max_offset_m * 1e3,
         max_inclination_deg: config.max_inclination_deg,
         seed: config.seed,
-        occluded_draws,
+        occluded_draws: results.iter().filter(|r| r.visible_object_markers == 0 || !r.reference_visible).count(),
+        no_visible_marker_draws: results.iter().filter(|r| r.visible_object_markers == 0).count(),
+        reference_hidden_draws: results.iter().filter(|r| !r.reference_visible).count(),
+        detection_rate_visible: {
+            let v: Vec<&CheckedFrame> = results.iter().filter(|r| r.visible_object_markers > 0 && r.reference_visible).collect();
+            v.iter().filter(|r| r.position_error_mm.is_some()).count() as f64 / v.len().max(1) as f64
+        },
+        mean_visible_object_markers: results.iter().map(|r| r.visible_object_markers as f64).sum::<f64>() / n,
+        mean_markers_used: markers_used as f64 / tracked.len().max(1) as f64,
         not_tracked: results.iter().filter(|r| r.not_tracked.is_some()).cloned().collect(),
         per_frame: results,
     })

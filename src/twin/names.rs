@@ -24,6 +24,7 @@ pub const OBJECT_BODY: &str = "object";
 
 /// Frame O (thesis §4.1.2): on the shaft axis at the pad's contact plane, z = pad normal.
 pub const FRAME_O_SITE: &str = "vfm_O";
+/// The point on the object the thesis tracked and drove (its single marker's centre, Table 5.3).
 pub const OBJECT_MARKER_SITE: &str = "object_marker";
 pub const PAD_GEOM: &str = "vfm_pad_contact";
 pub const BALL_GEOM: &str = "passive_ball";
@@ -32,8 +33,15 @@ pub const OVERHEAD_CAMERA: &str = "overhead";
 /// The reference marker's site on the passive fingertip (frame O for the camera); its `user` data is
 /// "ArUco id, printed size mm", like the object marker's.
 pub const REFERENCE_MARKER_SITE: &str = "reference_marker";
-/// The object marker's textured label geom (for occlusion checks by ray casting).
-pub const OBJECT_MARKER_GEOM: &str = "object_marker";
+/// The object's marker board: sites `object_marker_<k>` (user "ArUco id, printed size mm") and their
+/// textured label geoms of the same name (for occlusion checks by ray casting), k = 0, 1, ...
+pub const OBJECT_MARKER_PREFIX: &str = "object_marker_";
+/// The first marker of every object's board (site and label geom).
+pub const OBJECT_MARKER_GEOM: &str = "object_marker_0";
+/// The board's k-th marker site and label geom.
+pub fn object_marker_name(k: usize) -> String {
+    format!("{OBJECT_MARKER_PREFIX}{k}")
+}
 /// The reference marker's textured label geom.
 pub const REFERENCE_MARKER_GEOM: &str = "reference_marker";
 

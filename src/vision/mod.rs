@@ -18,7 +18,7 @@ pub use degrade::Degradation;
 pub use detector::{DetectedMarker, MarkerDetector, MarkerPose};
 pub use frame::Frame;
 pub use intrinsics::CameraIntrinsics;
-pub use layout::{MarkerLayout, ObjectMarker, ReferenceMarker};
+pub use layout::{MarkerLayout, ObjectBoard, ObjectMarker, ReferenceMarker};
 pub use tracker::{NotTracked, ObjectTracker, Observation, PoseO, Tracked};
 pub use webcam::{VideoInput, VideoSource};
 

@@ -1,5 +1,6 @@
-//! The pose source: one image in, the object's planar pose in frame O out, from the object's marker
-//! measured against the reference marker (so the camera's own pose is never needed). Every failure is
+//! The pose source: one image in, the object's planar pose in frame O out, from every visible marker
+//! of the object's board measured against the reference marker (so the camera's own pose is never
+//! needed). Every failure is
 //! an explicit [`NotTracked`] result carrying the frame's timestamp: never an old pose passed off as new.
 
 use nalgebra::{Matrix3, Rotation2, Vector2, Vector3};
@@ -8,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use super::detector::{marker_poses, DetectedMarker, DetectorSettings, MarkerDetector, MarkerPose};
 use super::frame::Frame;
 use super::intrinsics::CameraIntrinsics;
-use super::layout::{MarkerLayout, ObjectMarker, ReferenceMarker};
+use super::layout::{MarkerLayout, ObjectBoard, ObjectMarker, ReferenceMarker};
 use super::VisionError;
 
 /// A planar pose in frame O (m, rad).
@@ -32,12 +33,17 @@ impl PoseO {
 pub struct Tracked {
     /// The object's origin (its centre of mass) in frame O.
     pub pose_o: PoseO,
-    /// The object marker's centre in frame O.
+    /// The centre and direction in frame O (from the fitted pose) of the first of the board's markers
+    /// that was seen, `marker_id`.
     pub marker_o: PoseO,
+    pub marker_id: i32,
+    /// How many of the board's markers the pose was fitted to.
+    pub markers_used: u32,
     /// Time stamp of the frame this came from (s).
     pub timestamp_s: f64,
-    /// How well one plane explains both markers (mm): the object marker's corners back-projected onto
-    /// the plane against its printed square, and the reference's corners reprojected.
+    /// How well one plane and one planar pose explain all markers (mm): RMS of the used object markers'
+    /// corners back-projected onto the plane against the board's corners at the fitted pose, combined
+    /// with the reference's corners reprojected.
     pub residual_mm: f64,
     /// Angle between the reference marker's own normal and the plane's fitted normal (deg).
     pub normal_disagreement_deg: f64,
@@ -49,16 +55,17 @@ pub struct Tracked {
 pub enum NotTracked {
     /// No marker of the dictionary in the image.
     NoMarker,
-    /// The object's marker is not in view (occluded, out of frame); ids that were seen are listed
+    /// None of the object's markers is in view (occluded, out of frame); ids that were seen are listed
     /// (a marker with another id is ignored, never taken for the object).
     ObjectMarkerMissing { seen_ids: Vec<i32> },
     /// The reference marker (frame O) is not in view.
     ReferenceMissing { seen_ids: Vec<i32> },
     /// The same id was found more than once: which one is the object is ambiguous.
     DuplicateMarker { id: i32 },
-    /// No pair of the two markers' pose solutions agrees on the plane: a pose flip.
+    /// No object marker's pose solutions agree with the reference's on the plane: a pose flip.
     PoseFlip { normal_disagreement_deg: f64 },
-    /// No plane explains both markers well: a misdetected corner, a bent or partly hidden marker.
+    /// No plane and pose explain the reference and any object marker well: a misdetected corner, a bent
+    /// or partly hidden marker (a marker that disagrees with the others is dropped first).
     BadFit { residual_mm: f64 },
 }
 
@@ -107,7 +114,7 @@ pub struct ObjectTracker {
     detector: MarkerDetector,
     intrinsics: CameraIntrinsics,
     reference: ReferenceMarker,
-    object: ObjectMarker,
+    board: ObjectBoard,
     settings: TrackerSettings,
     last_detections: Vec<DetectedMarker>,
 }
@@ -117,19 +124,25 @@ impl ObjectTracker {
     pub fn new(intrinsics: CameraIntrinsics, layout: &MarkerLayout, object: &str, settings: TrackerSettings) -> Result<Self, VisionError> {
         intrinsics.validate().map_err(|r| VisionError::InvalidSetting(format!("intrinsics: {r}")))?;
         layout.validate().map_err(|r| VisionError::InvalidSetting(format!("marker layout: {r}")))?;
-        let object = layout
+        let board = layout
             .object(object)
             .cloned()
             .ok_or_else(|| VisionError::InvalidSetting(format!("the marker layout has no object `{object}`")))?;
-        Ok(Self { detector: MarkerDetector::new(settings.detector)?, intrinsics, reference: layout.reference.clone(), object, settings, last_detections: Vec::new() })
+        Ok(Self { detector: MarkerDetector::new(settings.detector)?, intrinsics, reference: layout.reference.clone(), board, settings, last_detections: Vec::new() })
     }
 
     pub fn intrinsics(&self) -> &CameraIntrinsics {
         &self.intrinsics
     }
 
+    /// The first marker of the object's board.
     pub fn object_marker(&self) -> &ObjectMarker {
-        &self.object
+        &self.board.markers[0]
+    }
+
+    /// The object's marker board.
+    pub fn board(&self) -> &ObjectBoard {
+        &self.board
     }
 
     /// The markers found in the last frame (for drawing).
@@ -172,40 +185,74 @@ impl ObjectTracker {
                 (one, _) => Ok(one),
             }
         };
-        let object = match pick(self.object.id) {
-            Err(id) => return not(NotTracked::DuplicateMarker { id }),
-            Ok(None) => return not(NotTracked::ObjectMarkerMissing { seen_ids: seen_ids() }),
-            Ok(Some(m)) => m,
-        };
+        let mut seen: Vec<(&ObjectMarker, &DetectedMarker)> = Vec::new();
+        for m in &self.board.markers {
+            match pick(m.id) {
+                Err(id) => return not(NotTracked::DuplicateMarker { id }),
+                Ok(None) => {}
+                Ok(Some(d)) => seen.push((m, d)),
+            }
+        }
+        if seen.is_empty() {
+            return not(NotTracked::ObjectMarkerMissing { seen_ids: seen_ids() });
+        }
         let reference = match pick(self.reference.id) {
             Err(id) => return not(NotTracked::DuplicateMarker { id }),
             Ok(None) => return not(NotTracked::ReferenceMissing { seen_ids: seen_ids() }),
             Ok(Some(m)) => m,
         };
         let ref_poses = self.candidates(reference, self.reference.size_mm)?;
-        let obj_poses = self.candidates(object, self.object.size_mm)?;
+        let Some(r) = ref_poses.first().cloned() else { return not(NotTracked::NoMarker) };
         // Candidate normals of O's plane: each marker's IPPE solutions and the means of the pairs that
-        // agree (both markers lie parallel to the plane). A marker's normal is the poorly measured part
-        // of its pose, and one solution may be the flipped one.
-        let mut normals: Vec<Vector3<f64>> = ref_poses.iter().chain(&obj_poses).map(|p| p.normal()).collect();
+        // agree with the reference's (all markers lie parallel to the plane). A marker's normal is the
+        // poorly measured part of its pose, and one solution may be the flipped one.
+        let mut normals: Vec<Vector3<f64>> = ref_poses.iter().map(|p| p.normal()).collect();
         let mut closest = f64::INFINITY;
-        for r in &ref_poses {
-            for o in &obj_poses {
-                let angle = r.normal().angle(&o.normal()).to_degrees();
-                closest = closest.min(angle);
-                if angle <= self.settings.max_normal_disagreement_deg {
-                    normals.push((r.normal() + o.normal()).normalize());
+        for (m, d) in &seen {
+            for o in self.candidates(d, m.size_mm)? {
+                normals.push(o.normal());
+                for rp in &ref_poses {
+                    let angle = rp.normal().angle(&o.normal()).to_degrees();
+                    closest = closest.min(angle);
+                    if angle <= self.settings.max_normal_disagreement_deg {
+                        normals.push((rp.normal() + o.normal()).normalize());
+                    }
                 }
             }
         }
         if closest > self.settings.max_normal_disagreement_deg {
             return not(NotTracked::PoseFlip { normal_disagreement_deg: closest });
         }
-        let Some(r) = ref_poses.first() else { return not(NotTracked::NoMarker) };
-        // Pick the normal that makes everything consistent, then refine it locally.
+        // Fit with every seen marker; while the fit is bad, drop the marker that disagrees most.
+        loop {
+            let (fit, n) = self.best_plane(&r, reference, &seen, &normals);
+            if fit.residual_mm <= self.settings.max_residual_mm {
+                let angle = r.normal().angle(&n).to_degrees();
+                let (first, _) = seen[0];
+                let p = fit.pose_o.point(first.offset_m);
+                return Ok(Observation::Tracked(Tracked {
+                    pose_o: fit.pose_o,
+                    marker_o: PoseO { yaw_rad: wrap_pi(p.yaw_rad + first.yaw_rad), ..p },
+                    marker_id: first.id,
+                    markers_used: seen.len() as u32,
+                    timestamp_s,
+                    residual_mm: fit.residual_mm,
+                    normal_disagreement_deg: angle,
+                }));
+            }
+            if seen.len() == 1 {
+                return not(NotTracked::BadFit { residual_mm: fit.residual_mm });
+            }
+            let worst = fit.per_marker_m.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| i).expect("markers");
+            seen.remove(worst);
+        }
+    }
+
+    /// The plane normal (among `normals`, then refined locally) whose fit leaves the least residual.
+    fn best_plane(&self, r: &MarkerPose, reference: &DetectedMarker, seen: &[(&ObjectMarker, &DetectedMarker)], normals: &[Vector3<f64>]) -> (PlaneFit, Vector3<f64>) {
         let mut best = normals
             .iter()
-            .map(|n| (self.plane_fit(r, reference, object, n), *n))
+            .map(|n| (self.plane_fit(r, reference, seen, n), *n))
             .min_by(|a, b| a.0.residual_mm.total_cmp(&b.0.residual_mm))
             .expect("at least one candidate");
         let mut step = 4f64.to_radians();
@@ -218,7 +265,7 @@ impl ObjectTracker {
                         continue;
                     }
                     let n = (centre + u * (f64::from(i) * step).tan() + v * (f64::from(j) * step).tan()).normalize();
-                    let fit = self.plane_fit(r, reference, object, &n);
+                    let fit = self.plane_fit(r, reference, seen, &n);
                     if fit.residual_mm < best.0.residual_mm {
                         best = (fit, n);
                     }
@@ -226,64 +273,67 @@ impl ObjectTracker {
             }
             step /= 2.0;
         }
-        let (fit, n) = best;
-        if fit.residual_mm > self.settings.max_residual_mm {
-            return not(NotTracked::BadFit { residual_mm: fit.residual_mm });
-        }
-        let marker_o = fit.marker_o;
-        let angle = r.normal().angle(&n).to_degrees();
-        let yaw = marker_o.yaw_rad - self.object.yaw_rad;
-        let origin = Vector2::new(marker_o.x_m, marker_o.y_m) - Rotation2::new(yaw) * Vector2::from(self.object.offset_m);
-        Ok(Observation::Tracked(Tracked {
-            pose_o: PoseO { x_m: origin.x, y_m: origin.y, yaw_rad: wrap_pi(yaw) },
-            marker_o,
-            timestamp_s,
-            residual_mm: fit.residual_mm,
-            normal_disagreement_deg: angle,
-        }))
+        best
     }
 
-    /// The object marker in O's plane given the plane's normal `n` (camera frame, towards the camera):
-    /// the plane passes `height_above_object` below the reference marker; the object marker's corners
-    /// are back-projected onto it (so neither marker's depth estimate is used beyond the reference's),
-    /// and the residual says how well that explains what was seen: the back-projected corners against
-    /// a square of the printed size, and the reference's corners reprojected with normal `n`.
-    fn plane_fit(&self, reference: &MarkerPose, ref_marker: &DetectedMarker, obj_marker: &DetectedMarker, n: &Vector3<f64>) -> PlaneFit {
+    /// The object's pose in O's plane given the plane's normal `n` (camera frame, towards the camera):
+    /// the plane passes `height_above_object` below the reference marker; the seen object markers'
+    /// corners are back-projected onto it (so no marker's depth estimate is used beyond the
+    /// reference's), and the object's planar pose is the least-squares rigid fit of the board's
+    /// corners to them. The residual says how well that explains what was seen: the corners' RMS
+    /// misfit, and the reference's corners reprojected with normal `n`.
+    fn plane_fit(&self, reference: &MarkerPose, ref_marker: &DetectedMarker, seen: &[(&ObjectMarker, &DetectedMarker)], n: &Vector3<f64>) -> PlaneFit {
+        let failed = || PlaneFit { residual_mm: f64::INFINITY, pose_o: PoseO { x_m: 0.0, y_m: 0.0, yaw_rad: 0.0 }, per_marker_m: vec![0.0; seen.len()] };
         let x_ref = reference.rotation.column(0).into_owned();
         let x = (x_ref - n * n.dot(&x_ref)).normalize();
         let y = n.cross(&x);
         let plane = Matrix3::from_columns(&[x, y, *n]);
         let origin = reference.translation_m - n * self.reference.height_above_object_m;
-        let mut q = [Vector2::zeros(); 4];
-        for (k, c) in obj_marker.corners_px.iter().enumerate() {
-            let ray = self.intrinsics.unproject([f64::from(c[0]), f64::from(c[1])]);
-            let ray = Vector3::new(ray[0], ray[1], 1.0);
-            let denom = n.dot(&ray);
-            if denom.abs() < 1e-9 {
-                return PlaneFit { residual_mm: f64::INFINITY, marker_o: PoseO { x_m: 0.0, y_m: 0.0, yaw_rad: 0.0 } };
-            }
-            let p = ray * (n.dot(&origin) / denom);
-            let local = plane.transpose() * (p - origin);
-            q[k] = Vector2::new(local.x, local.y);
-        }
-        let side = self.object.size_mm * 1e-3;
-        let mut sq = 0.0;
-        for k in 0..4 {
-            sq += ((q[(k + 1) % 4] - q[k]).norm() - side).powi(2);
-        }
-        for k in 0..2 {
-            sq += ((q[k + 2] - q[k]).norm() - side * std::f64::consts::SQRT_2).powi(2);
-        }
-        let square_rms_m = (sq / 6.0).sqrt();
-        let ref_rms_m = self.rms_with_normal(reference, ref_marker, self.reference.size_mm, n) * reference.translation_m.z / self.intrinsics.fx;
-        let centre = (q[0] + q[1] + q[2] + q[3]) / 4.0;
-        let x_dir = (q[1] - q[0]) + (q[2] - q[3]);
-        let yaw_in_ref = x_dir.y.atan2(x_dir.x);
         let rot = Rotation2::new(self.reference.yaw_o_rad);
-        let p = Vector2::from(self.reference.position_o_m) + rot * centre;
+        let base = Vector2::from(self.reference.position_o_m);
+        // (board corner in the object's frame, seen corner in O)
+        let mut pairs: Vec<(Vector2<f64>, Vector2<f64>)> = Vec::with_capacity(4 * seen.len());
+        for (m, d) in seen {
+            for (k, c) in d.corners_px.iter().enumerate() {
+                let ray = self.intrinsics.unproject([f64::from(c[0]), f64::from(c[1])]);
+                let ray = Vector3::new(ray[0], ray[1], 1.0);
+                let denom = n.dot(&ray);
+                if denom.abs() < 1e-9 {
+                    return failed();
+                }
+                let p = ray * (n.dot(&origin) / denom);
+                let local = plane.transpose() * (p - origin);
+                pairs.push((Vector2::from(m.corners_m()[k]), base + rot * Vector2::new(local.x, local.y)));
+            }
+        }
+        let count = pairs.len() as f64;
+        let s_mean = pairs.iter().map(|p| p.0).sum::<Vector2<f64>>() / count;
+        let t_mean = pairs.iter().map(|p| p.1).sum::<Vector2<f64>>() / count;
+        let (mut dot, mut cross) = (0.0, 0.0);
+        for (s, t) in &pairs {
+            let (a, b) = (s - s_mean, t - t_mean);
+            dot += a.dot(&b);
+            cross += a.x * b.y - a.y * b.x;
+        }
+        let yaw = cross.atan2(dot);
+        let r = Rotation2::new(yaw);
+        let origin_o = t_mean - r * s_mean;
+        let mut per_marker_m = vec![0.0; seen.len()];
+        let mut sq = 0.0;
+        for (i, (s, t)) in pairs.iter().enumerate() {
+            let e = (r * s + origin_o - t).norm_squared();
+            sq += e;
+            per_marker_m[i / 4] += e / 4.0;
+        }
+        for e in &mut per_marker_m {
+            *e = e.sqrt();
+        }
+        let corners_rms_m = (sq / count).sqrt();
+        let ref_rms_m = self.rms_with_normal(reference, ref_marker, self.reference.size_mm, n) * reference.translation_m.z / self.intrinsics.fx;
         PlaneFit {
-            residual_mm: square_rms_m.hypot(ref_rms_m) * 1e3,
-            marker_o: PoseO { x_m: p.x, y_m: p.y, yaw_rad: wrap_pi(self.reference.yaw_o_rad + yaw_in_ref) },
+            residual_mm: corners_rms_m.hypot(ref_rms_m) * 1e3,
+            pose_o: PoseO { x_m: origin_o.x, y_m: origin_o.y, yaw_rad: wrap_pi(yaw) },
+            per_marker_m,
         }
     }
 
@@ -316,7 +366,9 @@ impl ObjectTracker {
 
 struct PlaneFit {
     residual_mm: f64,
-    marker_o: PoseO,
+    pose_o: PoseO,
+    /// RMS corner misfit of each seen marker (m).
+    per_marker_m: Vec<f64>,
 }
 
 /// Two unit vectors perpendicular to `n` and to each other.
