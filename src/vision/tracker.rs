@@ -90,6 +90,9 @@ impl Observation {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrackerSettings {
     pub detector: DetectorSettings,
+    /// A second detection pass for frames where the first finds no reference or no object marker
+    /// (`None`: one pass).
+    pub fallback_detector: Option<DetectorSettings>,
     /// The two markers' normals may disagree by up to this (deg) before the frame is a pose flip.
     pub max_normal_disagreement_deg: f64,
     /// A pose solution is considered only if its reprojection error is within this factor of the
@@ -105,13 +108,14 @@ impl Default for TrackerSettings {
         // 20 deg: the true normals are parallel, but a 20 mm marker seen square-on from 0.3 m has
         // its tilt only to ±5-7 deg (the perspective cue is tiny); a flipped solution of a marker
         // tilted by t from the line of sight lies 2t away.
-        Self { detector: DetectorSettings::default(), max_normal_disagreement_deg: 20.0, solution_error_factor: 3.0, max_residual_mm: 1.0 }
+        Self { detector: DetectorSettings::default(), fallback_detector: Some(DetectorSettings::fallback()), max_normal_disagreement_deg: 20.0, solution_error_factor: 3.0, max_residual_mm: 1.0 }
     }
 }
 
 /// Tracks one object against the reference marker.
 pub struct ObjectTracker {
     detector: MarkerDetector,
+    fallback: Option<MarkerDetector>,
     intrinsics: CameraIntrinsics,
     reference: ReferenceMarker,
     board: ObjectBoard,
@@ -128,7 +132,8 @@ impl ObjectTracker {
             .object(object)
             .cloned()
             .ok_or_else(|| VisionError::InvalidSetting(format!("the marker layout has no object `{object}`")))?;
-        Ok(Self { detector: MarkerDetector::new(settings.detector)?, intrinsics, reference: layout.reference.clone(), board, settings, last_detections: Vec::new() })
+        let fallback = settings.fallback_detector.map(MarkerDetector::new).transpose()?;
+        Ok(Self { detector: MarkerDetector::new(settings.detector)?, fallback, intrinsics, reference: layout.reference.clone(), board, settings, last_detections: Vec::new() })
     }
 
     pub fn intrinsics(&self) -> &CameraIntrinsics {
@@ -161,7 +166,17 @@ impl ObjectTracker {
         if frame.width != w || frame.height != h {
             return Err(VisionError::ImageSize { got_w: frame.width, got_h: frame.height, want_w: w, want_h: h });
         }
-        self.last_detections = self.detector.detect(frame)?;
+        let gray = frame.to_gray()?;
+        self.last_detections = self.detector.detect_gray(&gray)?;
+        if let Some(fallback) = &self.fallback {
+            let usable = |d: &[DetectedMarker]| d.iter().any(|m| m.id == self.reference.id) && d.iter().any(|m| self.board.markers.iter().any(|b| b.id == m.id));
+            if !usable(&self.last_detections) {
+                let second = fallback.detect_gray(&gray)?;
+                if usable(&second) {
+                    self.last_detections = second;
+                }
+            }
+        }
         let detections = self.last_detections.clone();
         self.observe_detections(&detections, timestamp_s)
     }
