@@ -102,7 +102,7 @@ fn every_name_the_code_drives_exists_in_the_scenes() {
         for a in actuators {
             id(&model, MjtObjBase::mjOBJ_ACTUATOR, a);
         }
-        for s in [FRAME_O_SITE, OBJECT_MARKER_SITE, REFERENCE_MARKER_SITE] {
+        for s in [FRAME_O_SITE, OBJECT_MARKER_SITE, OBJECT_MARKER_GEOM, REFERENCE_MARKER_SITE] {
             id(&model, MjtObjBase::mjOBJ_SITE, s);
         }
         for g in [PAD_GEOM, BALL_GEOM, OBJECT_COLLISION_GEOM, OBJECT_MARKER_GEOM, REFERENCE_MARKER_GEOM] {

@@ -4,14 +4,14 @@
 
 use rand::{Rng, SeedableRng};
 
-use vfm::twin::camera::{intrinsics_of, marker_layout, markers_visible, pose_kinematically, TwinCamera, CAMERA_RATE_HZ};
+use vfm::twin::camera::{intrinsics_of, marker_layout, markers_visible, pose_kinematically, visible_object_markers, TwinCamera, CAMERA_RATE_HZ};
 use vfm::twin::names::OVERHEAD_CAMERA;
-use vfm::twin::{Twin, TwinConfig};
+use vfm::twin::{ModelSource, ObjectKind, SceneKind, Twin, TwinConfig};
 use vfm::vision::calibrate::{synthetic_view, Calibrator, Chessboard};
 use vfm::vision::detector::DetectedMarker;
 use vfm::vision::markers::{label_file_name, label_image, GENERATED_IDS, OBJECT_MARKER_IDS, REFERENCE_MARKER_ID};
 use vfm::vision::tracker::{wrap_pi, TrackerSettings};
-use vfm::vision::{CameraIntrinsics, Degradation, Frame, NotTracked, ObjectTracker, Observation, VideoInput, VideoSource, VisionError};
+use vfm::vision::{CameraIntrinsics, Degradation, Frame, MarkerLayout, NotTracked, ObjectMarker, ObjectTracker, Observation, VideoInput, VideoSource, VisionError};
 
 struct Rig {
     twin: Twin,
@@ -31,7 +31,7 @@ fn temp_path(name: &str) -> std::path::PathBuf {
     std::env::temp_dir().join(format!("vfm-vision-{}-{name}", std::process::id()))
 }
 
-/// Poses (x, y, yaw) with both markers in clear view at `inclination_deg`, drawn from a fixed seed.
+/// Poses (x, y, yaw) with the reference and at least one object marker in clear view at `inclination_deg`, drawn from a fixed seed.
 fn visible_poses(rig: &mut Rig, inclination_deg: f64, n: usize, seed: u64) -> Vec<(f64, f64, f64)> {
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     let mut poses = Vec::new();
@@ -59,13 +59,16 @@ fn detected_pose_matches_ground_truth_level_and_inclined() {
             let error_mm = (t.pose_o.x_m - truth.x_m).hypot(t.pose_o.y_m - truth.y_m) * 1e3;
             let error_deg = wrap_pi(t.pose_o.yaw_rad - truth.yaw_rad).abs().to_degrees();
             assert!(error_mm < 1.0 && error_deg < 1.0, "{inclination_deg}° pose {i}: {error_mm:.3} mm, {error_deg:.3}°");
-            // the marker point the thesis drives is tracked as well
+            // the point the thesis drove (its single marker's centre) is tracked as well
             let marker = rig.twin.marker_pose_o();
-            let marker_mm = (t.marker_o.x_m - marker.x_m).hypot(t.marker_o.y_m - marker.y_m) * 1e3;
+            let thesis_point = t.pose_o.point(vfm::twin::scene::marker_offset_m(&ModelSource::Embedded, ObjectKind::Disk).unwrap());
+            let marker_mm = (thesis_point.x_m - marker.x_m).hypot(thesis_point.y_m - marker.y_m) * 1e3;
             assert!(marker_mm < 1.0, "{inclination_deg}° pose {i}: marker point off by {marker_mm:.3} mm");
-            // any point of the object follows from its pose: the marker's centre, from the object's origin
-            let via_pose = t.pose_o.point(rig.tracker.object_marker().offset_m);
+            // any point of the object follows from its pose: the first seen marker's centre, from the object's origin
+            let first = rig.tracker.board().markers.iter().find(|m| m.id == t.marker_id).expect("a board marker");
+            let via_pose = t.pose_o.point(first.offset_m);
             assert!((via_pose.x_m - t.marker_o.x_m).hypot(via_pose.y_m - t.marker_o.y_m) < 1e-9);
+            assert!(t.markers_used >= 1);
             assert_eq!(t.timestamp_s, i as f64);
             position_mm.push(error_mm);
         }
@@ -75,19 +78,39 @@ fn detected_pose_matches_ground_truth_level_and_inclined() {
 }
 
 #[test]
+fn the_fingers_hide_some_board_markers_and_the_others_track() {
+    let mut rig = rig();
+    // The disk's id-10 marker (33 mm from its centre) sits right under the passive fingertip, and the
+    // old single marker's place (24 mm) too: the rest of the board still gives the pose.
+    for (x, y, yaw) in [(0.0, 0.0, std::f64::consts::PI), (0.0, -0.024, std::f64::consts::FRAC_PI_2), (0.012, 0.016, 0.3)] {
+        pose_kinematically(&mut rig.twin, 0.0, x, y, yaw).unwrap();
+        let visible = visible_object_markers(&mut rig.twin, &rig.camera).unwrap();
+        assert!(visible >= 1 && visible < 10, "{visible} markers in view at ({x}, {y}, {yaw})");
+        let frame = rig.camera.render(&mut rig.twin).unwrap();
+        let Observation::Tracked(t) = rig.tracker.observe(&frame, 1.5).unwrap() else { panic!("({x}, {y}): not tracked") };
+        let truth = rig.twin.object_pose_o();
+        let error_mm = (t.pose_o.x_m - truth.x_m).hypot(t.pose_o.y_m - truth.y_m) * 1e3;
+        assert!(error_mm < 1.0 && (t.markers_used as usize) < 10, "({x}, {y}): {error_mm:.3} mm from {} markers", t.markers_used);
+    }
+}
+
+#[test]
 fn hidden_or_absent_markers_report_not_tracked() {
     let mut rig = rig();
-    // The object marker (24 mm from the disk's centre) right under the passive fingertip.
-    pose_kinematically(&mut rig.twin, 0.0, 0.0, -0.024, 0.0).unwrap();
-    assert!(!markers_visible(&mut rig.twin, &rig.camera).unwrap());
+    pose_kinematically(&mut rig.twin, 0.0, 0.01, 0.0, 0.0).unwrap();
     let frame = rig.camera.render(&mut rig.twin).unwrap();
-    match rig.tracker.observe(&frame, 1.5).unwrap() {
+    // Every object marker hidden (only the reference left): no pose.
+    let only_reference: Vec<DetectedMarker> = rig.tracker.detector().detect(&frame).unwrap().into_iter().filter(|d| d.id == REFERENCE_MARKER_ID).collect();
+    match rig.tracker.observe_detections(&only_reference, 1.5).unwrap() {
         Observation::NotTracked { timestamp_s, reason: NotTracked::ObjectMarkerMissing { seen_ids } } => {
             assert_eq!(timestamp_s, 1.5);
             assert_eq!(seen_ids, vec![REFERENCE_MARKER_ID]);
         }
-        other => panic!("hidden marker gave {other:?}"),
+        other => panic!("hidden markers gave {other:?}"),
     }
+    // The reference hidden: no pose either.
+    let no_reference: Vec<DetectedMarker> = rig.tracker.detector().detect(&frame).unwrap().into_iter().filter(|d| d.id != REFERENCE_MARKER_ID).collect();
+    assert!(matches!(rig.tracker.observe_detections(&no_reference, 1.5).unwrap(), Observation::NotTracked { reason: NotTracked::ReferenceMissing { .. }, .. }));
     // Nothing in view at all (a grey frame, as from a covered lens).
     let grey = Frame::new(640, 480, vec![128; 640 * 480 * 3]).unwrap();
     assert_eq!(rig.tracker.observe(&grey, 2.0).unwrap(), Observation::NotTracked { timestamp_s: 2.0, reason: NotTracked::NoMarker });
@@ -102,20 +125,29 @@ fn a_marker_with_another_id_is_ignored() {
     let (x, y, yaw) = visible_poses(&mut rig, 0.0, 1, 3)[0];
     pose_kinematically(&mut rig.twin, 0.0, x, y, yaw).unwrap();
     let frame = rig.camera.render(&mut rig.twin).unwrap();
-    // A tracker told the object carries id 9: the disk's id-1 marker must not be taken for it.
+    // A tracker told the object carries only id 9: the disk's markers must not be taken for it.
     let mut layout = marker_layout(&rig.twin).unwrap();
-    layout.objects[0].id = 9;
+    let first = layout.objects[0].markers[0].clone();
+    layout.objects[0].markers = vec![ObjectMarker { id: 9, ..first }];
     let mut tracker = ObjectTracker::new(rig.camera.intrinsics().clone(), &layout, "disk", TrackerSettings::default()).unwrap();
+    let detections = rig.tracker.detector().detect(&frame).unwrap();
+    let mut ids: Vec<i32> = detections.iter().map(|d| d.id).collect();
+    ids.sort_unstable();
     match tracker.observe(&frame, 0.0).unwrap() {
-        Observation::NotTracked { reason: NotTracked::ObjectMarkerMissing { seen_ids }, .. } => assert_eq!(seen_ids, vec![0, 1]),
+        Observation::NotTracked { reason: NotTracked::ObjectMarkerMissing { seen_ids }, .. } => assert_eq!(seen_ids, ids),
         other => panic!("{other:?}"),
     }
-    // Two markers with the object's id: ambiguous, not a pose.
-    let detections = tracker.detector().detect(&frame).unwrap();
-    let mut doubled: Vec<DetectedMarker> = detections.iter().filter(|d| d.id == 1).cloned().collect();
+    // A marker of an unknown id in view is ignored: the pose is the same with it.
+    let base = rig.tracker.observe_detections(&detections, 0.0).unwrap();
+    let mut stranger = detections.clone();
+    stranger.push(DetectedMarker { id: 9, ..detections.iter().find(|d| d.id != 0).unwrap().clone() });
+    assert_eq!(rig.tracker.observe_detections(&stranger, 0.0).unwrap(), base);
+    // Two markers with one of the object's ids: ambiguous, not a pose.
+    let id = detections.iter().find(|d| d.id != 0).unwrap().id;
+    let mut doubled: Vec<DetectedMarker> = detections.iter().filter(|d| d.id == id).cloned().collect();
     doubled.extend(detections.iter().cloned());
     let observation = rig.tracker.observe_detections(&doubled, 0.0).unwrap();
-    assert_eq!(observation, Observation::NotTracked { timestamp_s: 0.0, reason: NotTracked::DuplicateMarker { id: 1 } });
+    assert_eq!(observation, Observation::NotTracked { timestamp_s: 0.0, reason: NotTracked::DuplicateMarker { id } });
 }
 
 #[test]
@@ -125,13 +157,54 @@ fn marker_ids_and_sizes_come_from_the_model() {
     assert_eq!(layout.dictionary, "DICT_4X4_50");
     assert_eq!(layout.reference.id, REFERENCE_MARKER_ID);
     assert_eq!(layout.reference.size_mm, 20.0);
-    assert_eq!(layout.objects[0].id, OBJECT_MARKER_IDS.iter().find(|(o, _)| *o == "disk").unwrap().1);
+    let disk_ids: Vec<i32> = layout.objects[0].markers.iter().map(|m| m.id).collect();
+    assert_eq!(disk_ids, OBJECT_MARKER_IDS.iter().find(|(o, _)| *o == "disk").unwrap().1.clone().collect::<Vec<_>>());
+    assert!(layout.objects[0].markers.iter().all(|m| m.size_mm == 12.0 && (m.offset_m[0].hypot(m.offset_m[1]) - 0.033).abs() < 1e-6));
     // the flag sits beside the fingertip, flush with the roller-ball housing, 3.6 mm over the disk's top
     assert!((layout.reference.position_o_m[1] + 0.030).abs() < 1e-3, "{:?}", layout.reference);
     assert!((layout.reference.height_above_object_m - 0.0036).abs() < 3e-4, "{:?}", layout.reference);
     let intrinsics = intrinsics_of(rig.twin.model(), OVERHEAD_CAMERA, 640, 480).unwrap();
     let f = 0.5 * 480.0 / (21.5f64.to_radians()).tan();
     assert!((intrinsics.fx - f).abs() < 1e-9 && (intrinsics.cx - 319.5).abs() < 1e-12);
+}
+
+#[test]
+fn every_object_carries_its_board_and_layout_files_round_trip() {
+    let mut all_ids = vec![REFERENCE_MARKER_ID];
+    for object in ObjectKind::ALL {
+        let twin = Twin::new(TwinConfig { object, scene: SceneKind::Finger, ..TwinConfig::default() }).unwrap();
+        let layout = marker_layout(&twin).unwrap();
+        let ids: Vec<i32> = layout.objects[0].markers.iter().map(|m| m.id).collect();
+        let expected = OBJECT_MARKER_IDS.iter().find(|(o, _)| *o == object.file_stem()).unwrap().1.clone().collect::<Vec<_>>();
+        assert_eq!(ids, expected, "{object:?}");
+        assert!(ids.iter().all(|id| GENERATED_IDS.contains(id)));
+        all_ids.extend(ids);
+    }
+    let n = all_ids.len();
+    all_ids.sort_unstable();
+    all_ids.dedup();
+    assert_eq!(all_ids.len(), n, "an id is used twice");
+    // version 2 round trip; a version-1 file (one marker per object) still reads, as a one-marker board
+    let twin = Twin::new(TwinConfig { scene: SceneKind::Finger, ..TwinConfig::default() }).unwrap();
+    let layout = marker_layout(&twin).unwrap();
+    let path = temp_path("layout.json");
+    std::fs::write(&path, serde_json::to_string(&layout).unwrap()).unwrap();
+    let read = MarkerLayout::load(&path).unwrap();
+    assert_eq!(read.reference.id, layout.reference.id);
+    for (a, b) in read.objects[0].markers.iter().zip(&layout.objects[0].markers) {
+        assert!(a.id == b.id && a.size_mm == b.size_mm && (a.offset_m[0] - b.offset_m[0]).abs() < 1e-12 && (a.yaw_rad - b.yaw_rad).abs() < 1e-12);
+    }
+    assert_eq!(read.objects[0].markers.len(), layout.objects[0].markers.len());
+    let mut v1 = serde_json::to_value(&layout).unwrap();
+    v1["version"] = serde_json::json!(1);
+    v1["objects"] = serde_json::json!([{ "object": "disk", "id": 1, "size_mm": 20.0, "offset_m": [0.0, 0.024], "yaw_rad": 0.0 }]);
+    std::fs::write(&path, v1.to_string()).unwrap();
+    let old = MarkerLayout::load(&path).unwrap();
+    assert_eq!(old.objects[0].markers, vec![ObjectMarker { id: 1, size_mm: 20.0, offset_m: [0.0, 0.024], yaw_rad: 0.0 }]);
+    v1["objects"][0]["markers"] = serde_json::json!([]);
+    std::fs::write(&path, v1.to_string()).unwrap();
+    assert!(MarkerLayout::load(&path).is_err(), "unknown fields must be refused");
+    std::fs::remove_file(&path).ok();
 }
 
 #[test]
@@ -331,16 +404,20 @@ fn a_pose_flip_and_a_misdetected_corner_are_reported() {
     let frame = rig.camera.render(&mut rig.twin).unwrap();
     let detections = rig.tracker.detector().detect(&frame).unwrap();
     assert!(rig.tracker.observe_detections(&detections, 0.0).unwrap().tracked().is_some());
-    let object = detections.iter().position(|d| d.id == 1).unwrap();
+    // The reference and one object marker only (with several, the others outvote a bad one).
+    let object_id = detections.iter().find(|d| d.id != REFERENCE_MARKER_ID).unwrap().id;
+    let all = detections.clone();
+    let detections: Vec<DetectedMarker> = all.iter().filter(|d| d.id == REFERENCE_MARKER_ID || d.id == object_id).cloned().collect();
+    let object = detections.iter().position(|d| d.id == object_id).unwrap();
     let intrinsics = rig.camera.intrinsics().clone();
-    // The object marker's corners as a 20 mm square tilted 50° from the camera (the reference is
+    // The object marker's corners as a 12 mm square tilted 50° from the camera (the reference is
     // seen square-on): no solution of the one agrees with the other's plane.
     let c = detections[object].centre_px();
     let centre = [(f64::from(c[0]) - intrinsics.cx) / intrinsics.fx * 0.27, (f64::from(c[1]) - intrinsics.cy) / intrinsics.fy * 0.27, 0.27];
-    let (s, t) = (0.01 * 50f64.to_radians().cos(), 0.01 * 50f64.to_radians().sin());
+    let (s, t) = (0.006 * 50f64.to_radians().cos(), 0.006 * 50f64.to_radians().sin());
     let mut tilted = detections.clone();
     for (k, (a, b)) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)].into_iter().enumerate() {
-        let p = [centre[0] + a * 0.01, centre[1] + b * s, centre[2] + b * t];
+        let p = [centre[0] + a * 0.006, centre[1] + b * s, centre[2] + b * t];
         let uv = intrinsics.project(p);
         tilted[object].corners_px[k] = [uv[0] as f32, uv[1] as f32];
     }
@@ -350,12 +427,38 @@ fn a_pose_flip_and_a_misdetected_corner_are_reported() {
         }
         other => panic!("tilted object marker gave {other:?}"),
     }
-    // One corner 6 px off (~2.5 mm): no plane explains both markers.
+    // One corner 6 px off (~2.5 mm on a 12 mm marker): no plane explains both markers (or the bent
+    // marker's own pose no longer lies in the reference's plane).
     let mut bent = detections.clone();
     bent[object].corners_px[2][0] += 6.0;
     match rig.tracker.observe_detections(&bent, 0.0).unwrap() {
         Observation::NotTracked { reason: NotTracked::BadFit { residual_mm }, .. } => assert!(residual_mm > 1.0),
+        Observation::NotTracked { reason: NotTracked::PoseFlip { normal_disagreement_deg }, .. } => assert!(normal_disagreement_deg > 20.0),
         other => panic!("misdetected corner gave {other:?}"),
+    }
+    // The marker seen 30 % larger than printed: its plane still agrees, its square does not fit.
+    let mut bent = detections.clone();
+    let c = bent[object].centre_px();
+    for p in &mut bent[object].corners_px {
+        *p = [c[0] + 1.3 * (p[0] - c[0]), c[1] + 1.3 * (p[1] - c[1])];
+    }
+    match rig.tracker.observe_detections(&bent, 0.0).unwrap() {
+        Observation::NotTracked { reason: NotTracked::BadFit { residual_mm }, .. } => assert!(residual_mm > 1.0),
+        other => panic!("misdetected corners gave {other:?}"),
+    }
+    // With the rest of the board in view, the bent marker is dropped and the others give the pose.
+    let mut bent_all = all.clone();
+    let k = bent_all.iter().position(|d| d.id == object_id).unwrap();
+    bent_all[k].corners_px[2][0] += 6.0;
+    let seen = all.iter().filter(|d| d.id != REFERENCE_MARKER_ID).count() as u32;
+    match rig.tracker.observe_detections(&bent_all, 0.0).unwrap() {
+        Observation::Tracked(t) if seen > 1 => {
+            assert!(t.markers_used >= 1 && t.markers_used < seen, "{} of {seen}", t.markers_used);
+            let truth = rig.twin.object_pose_o();
+            assert!((t.pose_o.x_m - truth.x_m).hypot(t.pose_o.y_m - truth.y_m) < 1e-3);
+        }
+        other if seen > 1 => panic!("bent marker among {seen} gave {other:?}"),
+        _ => {}
     }
 }
 
@@ -412,4 +515,20 @@ fn the_twin_tracks_its_object_while_the_erm_drives_it() {
     assert!(moved_mm > 1.0, "the disk moved only {moved_mm:.2} mm");
     assert_eq!(frames, 8, "0.25 s at 30 Hz");
     assert!(tracked >= 6, "tracked {tracked} of {frames}");
+}
+
+#[test]
+fn a_closed_loop_through_the_camera_reaches_a_goal_the_fingers_used_to_hide() {
+    // (10, -5) mm: on the way, the single marker the disk used to carry slid under the passive
+    // fingertip and tracking was lost; the board keeps it tracked on webcam-like frames.
+    use vfm::control::{GoalController, GOAL_TOLERANCE_M};
+    use vfm::rig::{run_controller, PoseMode, RunSettings, SafeRig, TwinRig};
+    let twin = Twin::new(TwinConfig::default()).unwrap();
+    let mut rig = SafeRig::new(TwinRig::with_camera(twin, PoseMode::Camera, 30.0, [0.0, 0.0], Degradation::WEBCAM, 1).unwrap());
+    let goal = [10e-3, -5e-3];
+    let settings = RunSettings { timeout_s: 4.0, ..RunSettings::default() };
+    let report = run_controller(&mut rig, &mut GoalController::direct(goal, GOAL_TOLERANCE_M), goal, &settings, |_| {}).unwrap();
+    assert!(report.reached, "{:?}", rig.events());
+    assert!(report.final_true_error_mm.unwrap() < 3.0, "final error {:?} mm", report.final_true_error_mm);
+    assert!(rig.events().is_empty(), "safety events: {:?}", rig.events());
 }
