@@ -98,7 +98,8 @@ pub struct TrackerSettings {
     /// A pose solution is considered only if its reprojection error is within this factor of the
     /// marker's best solution (plus 0.5 px).
     pub solution_error_factor: f64,
-    /// Frames whose best plane leaves a larger residual (mm) are not tracked.
+    /// Frames whose best plane leaves a larger residual (mm), overall or on one marker's corners, are
+    /// not tracked (after dropping the worst markers while more than one is left).
     pub max_residual_mm: f64,
 }
 
@@ -241,7 +242,9 @@ impl ObjectTracker {
         // Fit with every seen marker; while the fit is bad, drop the marker that disagrees most.
         loop {
             let (fit, n) = self.best_plane(&r, reference, &seen, &normals);
-            if fit.residual_mm <= self.settings.max_residual_mm {
+            // every marker must fit on its own too: one bad marker among many barely moves the RMS
+            let worst_mm = fit.per_marker_m.iter().fold(0.0f64, |a, b| a.max(*b)) * 1e3;
+            if fit.residual_mm <= self.settings.max_residual_mm && worst_mm <= self.settings.max_residual_mm {
                 let angle = r.normal().angle(&n).to_degrees();
                 let (first, _) = seen[0];
                 let p = fit.pose_o.point(first.offset_m);
