@@ -85,6 +85,10 @@
     <material name="aruco_id40" texture="aruco_id40" specular="0" shininess="0" reflectance="0"/>
     <texture name="aruco_id41" type="2d" file="assets/aruco_4x4_50_id41.png"/>
     <material name="aruco_id41" texture="aruco_id41" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id42" type="2d" file="assets/aruco_4x4_50_id42.png"/>
+    <material name="aruco_id42" texture="aruco_id42" specular="0" shininess="0" reflectance="0"/>
+    <texture name="aruco_id43" type="2d" file="assets/aruco_4x4_50_id43.png"/>
+    <material name="aruco_id43" texture="aruco_id43" specular="0" shininess="0" reflectance="0"/>
     <material name="marker_plate" rgba="0.9 0.9 0.9 1" specular="0"/>
   </asset>
 </mujoco>

@@ -17,16 +17,16 @@
          Marker board: 4 ArUco DICT_4X4_50 markers, printed black square 12 mm (site user =
          "id size_mm"), each on a white label 8/6 of its side (one module of quiet zone), camera-facing side,
          placed so that one is in full view for (nearly) every pose in the workspace (COM within 20 mm of O, any
-         yaw, 0-30 deg inclination) although the passive fingertip covers the object around O: id 38 at (30, 30) mm, id 39 at (-30, 30) mm, id 40 at (-30, -30) mm, id 41 at (30, -30) mm.
+         yaw, 0-30 deg inclination) although the passive fingertip covers the object around O: id 40 at (30, 30) mm, id 41 at (-30, 30) mm, id 42 at (-30, -30) mm, id 43 at (30, -30) mm.
          The tracker fits the object's pose to every visible one. Labels: `vfm make-markers` (models/assets). -->
     <site name="object_marker" pos="0 0.022 0.0019" size="0.001" group="4"/>
-    <site name="object_marker_0" pos="0.03 0.03 0.0019" size="0.006 0.006 0.0001" type="box" group="4" user="38 12"/>
-    <geom name="object_marker_0" class="object_marker" size="0.008000 0.008000 0.00002" pos="0.03 0.03 0.00192" material="aruco_id38" mass="0"/>
-    <site name="object_marker_1" pos="-0.03 0.03 0.0019" size="0.006 0.006 0.0001" type="box" group="4" user="39 12"/>
-    <geom name="object_marker_1" class="object_marker" size="0.008000 0.008000 0.00002" pos="-0.03 0.03 0.00192" material="aruco_id39" mass="0"/>
-    <site name="object_marker_2" pos="-0.03 -0.03 0.0019" size="0.006 0.006 0.0001" type="box" group="4" user="40 12"/>
-    <geom name="object_marker_2" class="object_marker" size="0.008000 0.008000 0.00002" pos="-0.03 -0.03 0.00192" material="aruco_id40" mass="0"/>
-    <site name="object_marker_3" pos="0.03 -0.03 0.0019" size="0.006 0.006 0.0001" type="box" group="4" user="41 12"/>
-    <geom name="object_marker_3" class="object_marker" size="0.008000 0.008000 0.00002" pos="0.03 -0.03 0.00192" material="aruco_id41" mass="0"/>
+    <site name="object_marker_0" pos="0.03 0.03 0.0019" size="0.006 0.006 0.0001" type="box" group="4" user="40 12"/>
+    <geom name="object_marker_0" class="object_marker" size="0.008000 0.008000 0.00002" pos="0.03 0.03 0.00192" material="aruco_id40" mass="0"/>
+    <site name="object_marker_1" pos="-0.03 0.03 0.0019" size="0.006 0.006 0.0001" type="box" group="4" user="41 12"/>
+    <geom name="object_marker_1" class="object_marker" size="0.008000 0.008000 0.00002" pos="-0.03 0.03 0.00192" material="aruco_id41" mass="0"/>
+    <site name="object_marker_2" pos="-0.03 -0.03 0.0019" size="0.006 0.006 0.0001" type="box" group="4" user="42 12"/>
+    <geom name="object_marker_2" class="object_marker" size="0.008000 0.008000 0.00002" pos="-0.03 -0.03 0.00192" material="aruco_id42" mass="0"/>
+    <site name="object_marker_3" pos="0.03 -0.03 0.0019" size="0.006 0.006 0.0001" type="box" group="4" user="43 12"/>
+    <geom name="object_marker_3" class="object_marker" size="0.008000 0.008000 0.00002" pos="0.03 -0.03 0.00192" material="aruco_id43" mass="0"/>
   </body>
 </mujoco>

@@ -17,16 +17,16 @@
          Marker board: 4 ArUco DICT_4X4_50 markers, printed black square 12 mm (site user =
          "id size_mm"), each on a white label 8/6 of its side (one module of quiet zone), camera-facing side,
          placed so that one is in full view for (nearly) every pose in the workspace (COM within 20 mm of O, any
-         yaw, 0-30 deg inclination) although the passive fingertip covers the object around O: id 26 at (32, 18) mm, id 27 at (-32, 18) mm, id 28 at (-32, -18) mm, id 29 at (32, -18) mm.
+         yaw, 0-30 deg inclination) although the passive fingertip covers the object around O: id 28 at (32, 18) mm, id 29 at (-32, 18) mm, id 30 at (-32, -18) mm, id 31 at (32, -18) mm.
          The tracker fits the object's pose to every visible one. Labels: `vfm make-markers` (models/assets). -->
     <site name="object_marker" pos="0 0.015 0.0003" size="0.001" group="4"/>
-    <site name="object_marker_0" pos="0.032 0.018 0.0003" size="0.006 0.006 0.0001" type="box" group="4" user="26 12"/>
-    <geom name="object_marker_0" class="object_marker" size="0.008000 0.008000 0.00002" pos="0.032 0.018 0.00032" material="aruco_id26" mass="0"/>
-    <site name="object_marker_1" pos="-0.032 0.018 0.0003" size="0.006 0.006 0.0001" type="box" group="4" user="27 12"/>
-    <geom name="object_marker_1" class="object_marker" size="0.008000 0.008000 0.00002" pos="-0.032 0.018 0.00032" material="aruco_id27" mass="0"/>
-    <site name="object_marker_2" pos="-0.032 -0.018 0.0003" size="0.006 0.006 0.0001" type="box" group="4" user="28 12"/>
-    <geom name="object_marker_2" class="object_marker" size="0.008000 0.008000 0.00002" pos="-0.032 -0.018 0.00032" material="aruco_id28" mass="0"/>
-    <site name="object_marker_3" pos="0.032 -0.018 0.0003" size="0.006 0.006 0.0001" type="box" group="4" user="29 12"/>
-    <geom name="object_marker_3" class="object_marker" size="0.008000 0.008000 0.00002" pos="0.032 -0.018 0.00032" material="aruco_id29" mass="0"/>
+    <site name="object_marker_0" pos="0.032 0.018 0.0003" size="0.006 0.006 0.0001" type="box" group="4" user="28 12"/>
+    <geom name="object_marker_0" class="object_marker" size="0.008000 0.008000 0.00002" pos="0.032 0.018 0.00032" material="aruco_id28" mass="0"/>
+    <site name="object_marker_1" pos="-0.032 0.018 0.0003" size="0.006 0.006 0.0001" type="box" group="4" user="29 12"/>
+    <geom name="object_marker_1" class="object_marker" size="0.008000 0.008000 0.00002" pos="-0.032 0.018 0.00032" material="aruco_id29" mass="0"/>
+    <site name="object_marker_2" pos="-0.032 -0.018 0.0003" size="0.006 0.006 0.0001" type="box" group="4" user="30 12"/>
+    <geom name="object_marker_2" class="object_marker" size="0.008000 0.008000 0.00002" pos="-0.032 -0.018 0.00032" material="aruco_id30" mass="0"/>
+    <site name="object_marker_3" pos="0.032 -0.018 0.0003" size="0.006 0.006 0.0001" type="box" group="4" user="31 12"/>
+    <geom name="object_marker_3" class="object_marker" size="0.008000 0.008000 0.00002" pos="0.032 -0.018 0.00032" material="aruco_id31" mass="0"/>
   </body>
 </mujoco>

@@ -17,16 +17,16 @@
          Marker board: 4 ArUco DICT_4X4_50 markers, printed black square 16 mm (site user =
          "id size_mm"), each on a white label 8/6 of its side (one module of quiet zone), camera-facing side,
          placed so that one is in full view for (nearly) every pose in the workspace (COM within 20 mm of O, any
-         yaw, 0-30 deg inclination) although the passive fingertip covers the object around O: id 34 at (38, 33) mm, id 35 at (-38, 33) mm, id 36 at (-38, -33) mm, id 37 at (38, -33) mm.
+         yaw, 0-30 deg inclination) although the passive fingertip covers the object around O: id 36 at (38, 33) mm, id 37 at (-38, 33) mm, id 38 at (-38, -33) mm, id 39 at (38, -33) mm.
          The tracker fits the object's pose to every visible one. Labels: `vfm make-markers` (models/assets). -->
     <site name="object_marker" pos="0 0.025 5e-05" size="0.001" group="4"/>
-    <site name="object_marker_0" pos="0.038 0.033 5e-05" size="0.008 0.008 0.0001" type="box" group="4" user="34 16"/>
-    <geom name="object_marker_0" class="object_marker" size="0.010667 0.010667 0.00002" pos="0.038 0.033 7e-05" material="aruco_id34" mass="0"/>
-    <site name="object_marker_1" pos="-0.038 0.033 5e-05" size="0.008 0.008 0.0001" type="box" group="4" user="35 16"/>
-    <geom name="object_marker_1" class="object_marker" size="0.010667 0.010667 0.00002" pos="-0.038 0.033 7e-05" material="aruco_id35" mass="0"/>
-    <site name="object_marker_2" pos="-0.038 -0.033 5e-05" size="0.008 0.008 0.0001" type="box" group="4" user="36 16"/>
-    <geom name="object_marker_2" class="object_marker" size="0.010667 0.010667 0.00002" pos="-0.038 -0.033 7e-05" material="aruco_id36" mass="0"/>
-    <site name="object_marker_3" pos="0.038 -0.033 5e-05" size="0.008 0.008 0.0001" type="box" group="4" user="37 16"/>
-    <geom name="object_marker_3" class="object_marker" size="0.010667 0.010667 0.00002" pos="0.038 -0.033 7e-05" material="aruco_id37" mass="0"/>
+    <site name="object_marker_0" pos="0.038 0.033 5e-05" size="0.008 0.008 0.0001" type="box" group="4" user="36 16"/>
+    <geom name="object_marker_0" class="object_marker" size="0.010667 0.010667 0.00002" pos="0.038 0.033 7e-05" material="aruco_id36" mass="0"/>
+    <site name="object_marker_1" pos="-0.038 0.033 5e-05" size="0.008 0.008 0.0001" type="box" group="4" user="37 16"/>
+    <geom name="object_marker_1" class="object_marker" size="0.010667 0.010667 0.00002" pos="-0.038 0.033 7e-05" material="aruco_id37" mass="0"/>
+    <site name="object_marker_2" pos="-0.038 -0.033 5e-05" size="0.008 0.008 0.0001" type="box" group="4" user="38 16"/>
+    <geom name="object_marker_2" class="object_marker" size="0.010667 0.010667 0.00002" pos="-0.038 -0.033 7e-05" material="aruco_id38" mass="0"/>
+    <site name="object_marker_3" pos="0.038 -0.033 5e-05" size="0.008 0.008 0.0001" type="box" group="4" user="39 16"/>
+    <geom name="object_marker_3" class="object_marker" size="0.010667 0.010667 0.00002" pos="0.038 -0.033 7e-05" material="aruco_id39" mass="0"/>
   </body>
 </mujoco>

@@ -17,16 +17,16 @@
          Marker board: 4 ArUco DICT_4X4_50 markers, printed black square 16 mm (site user =
          "id size_mm"), each on a white label 8/6 of its side (one module of quiet zone), camera-facing side,
          placed so that one is in full view for (nearly) every pose in the workspace (COM within 20 mm of O, any
-         yaw, 0-30 deg inclination) although the passive fingertip covers the object around O: id 22 at (40, 0) mm, id 23 at (-40, 0) mm, id 24 at (62, 0) mm, id 25 at (-62, 0) mm.
+         yaw, 0-30 deg inclination) although the passive fingertip covers the object around O: id 24 at (40, 0) mm, id 25 at (-40, 0) mm, id 26 at (62, 0) mm, id 27 at (-62, 0) mm.
          The tracker fits the object's pose to every visible one. Labels: `vfm make-markers` (models/assets). -->
     <site name="object_marker" pos="0.03 0 0.0001" size="0.001" group="4"/>
-    <site name="object_marker_0" pos="0.04 0 0.0001" size="0.008 0.008 0.0001" type="box" group="4" user="22 16"/>
-    <geom name="object_marker_0" class="object_marker" size="0.010667 0.010667 0.00002" pos="0.04 0 0.00012" material="aruco_id22" mass="0"/>
-    <site name="object_marker_1" pos="-0.04 0 0.0001" size="0.008 0.008 0.0001" type="box" group="4" user="23 16"/>
-    <geom name="object_marker_1" class="object_marker" size="0.010667 0.010667 0.00002" pos="-0.04 0 0.00012" material="aruco_id23" mass="0"/>
-    <site name="object_marker_2" pos="0.062 0 0.0001" size="0.008 0.008 0.0001" type="box" group="4" user="24 16"/>
-    <geom name="object_marker_2" class="object_marker" size="0.010667 0.010667 0.00002" pos="0.062 0 0.00012" material="aruco_id24" mass="0"/>
-    <site name="object_marker_3" pos="-0.062 0 0.0001" size="0.008 0.008 0.0001" type="box" group="4" user="25 16"/>
-    <geom name="object_marker_3" class="object_marker" size="0.010667 0.010667 0.00002" pos="-0.062 0 0.00012" material="aruco_id25" mass="0"/>
+    <site name="object_marker_0" pos="0.04 0 0.0001" size="0.008 0.008 0.0001" type="box" group="4" user="24 16"/>
+    <geom name="object_marker_0" class="object_marker" size="0.010667 0.010667 0.00002" pos="0.04 0 0.00012" material="aruco_id24" mass="0"/>
+    <site name="object_marker_1" pos="-0.04 0 0.0001" size="0.008 0.008 0.0001" type="box" group="4" user="25 16"/>
+    <geom name="object_marker_1" class="object_marker" size="0.010667 0.010667 0.00002" pos="-0.04 0 0.00012" material="aruco_id25" mass="0"/>
+    <site name="object_marker_2" pos="0.062 0 0.0001" size="0.008 0.008 0.0001" type="box" group="4" user="26 16"/>
+    <geom name="object_marker_2" class="object_marker" size="0.010667 0.010667 0.00002" pos="0.062 0 0.00012" material="aruco_id26" mass="0"/>
+    <site name="object_marker_3" pos="-0.062 0 0.0001" size="0.008 0.008 0.0001" type="box" group="4" user="27 16"/>
+    <geom name="object_marker_3" class="object_marker" size="0.010667 0.010667 0.00002" pos="-0.062 0 0.00012" material="aruco_id27" mass="0"/>
   </body>
 </mujoco>

@@ -14,15 +14,19 @@
     <geom name="object_collision" class="object_collision" type="box" size="0.055 0.0135 0.0001" mass="0"/>
     <site name="object_com" size="0.001" group="4"/>
     <!-- The point the thesis tracked and drove (its single marker's centre; Table 5.3): kept as a site.
-         Marker board: 2 ArUco DICT_4X4_50 markers, printed black square 12 mm (site user =
+         Marker board: 4 ArUco DICT_4X4_50 markers, printed black square 12 mm (site user =
          "id size_mm"), each on a white label 8/6 of its side (one module of quiet zone), camera-facing side,
          placed so that one is in full view for (nearly) every pose in the workspace (COM within 20 mm of O, any
-         yaw, 0-30 deg inclination) although the passive fingertip covers the object around O: id 20 at (46, 0) mm, id 21 at (-46, 0) mm.
+         yaw, 0-30 deg inclination) although the passive fingertip covers the object around O: id 20 at (46, 0) mm, id 21 at (-46, 0) mm, id 22 at (30, 0) mm, id 23 at (-30, 0) mm (a second marker at each end: a small marker through webcam blur is sometimes missed).
          The tracker fits the object's pose to every visible one. Labels: `vfm make-markers` (models/assets). -->
     <site name="object_marker" pos="0.03 0 0.0001" size="0.001" group="4"/>
     <site name="object_marker_0" pos="0.046 0 0.0001" size="0.006 0.006 0.0001" type="box" group="4" user="20 12"/>
     <geom name="object_marker_0" class="object_marker" size="0.008000 0.008000 0.00002" pos="0.046 0 0.00012" material="aruco_id20" mass="0"/>
     <site name="object_marker_1" pos="-0.046 0 0.0001" size="0.006 0.006 0.0001" type="box" group="4" user="21 12"/>
     <geom name="object_marker_1" class="object_marker" size="0.008000 0.008000 0.00002" pos="-0.046 0 0.00012" material="aruco_id21" mass="0"/>
+    <site name="object_marker_2" pos="0.03 0 0.0001" size="0.006 0.006 0.0001" type="box" group="4" user="22 12"/>
+    <geom name="object_marker_2" class="object_marker" size="0.008000 0.008000 0.00002" pos="0.03 0 0.00012" material="aruco_id22" mass="0"/>
+    <site name="object_marker_3" pos="-0.03 0 0.0001" size="0.006 0.006 0.0001" type="box" group="4" user="23 12"/>
+    <geom name="object_marker_3" class="object_marker" size="0.008000 0.008000 0.00002" pos="-0.03 0 0.00012" material="aruco_id23" mass="0"/>
   </body>
 </mujoco>

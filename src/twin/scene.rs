@@ -68,6 +68,8 @@ pub const MODEL_ASSETS: &[(&str, &[u8])] = &[
     ("assets/aruco_4x4_50_id39.png", include_bytes!("../../models/assets/aruco_4x4_50_id39.png")),
     ("assets/aruco_4x4_50_id40.png", include_bytes!("../../models/assets/aruco_4x4_50_id40.png")),
     ("assets/aruco_4x4_50_id41.png", include_bytes!("../../models/assets/aruco_4x4_50_id41.png")),
+    ("assets/aruco_4x4_50_id42.png", include_bytes!("../../models/assets/aruco_4x4_50_id42.png")),
+    ("assets/aruco_4x4_50_id43.png", include_bytes!("../../models/assets/aruco_4x4_50_id43.png")),
 ];
 
 /// The Gen3 description, shipped as URDF too: the one source of truth for the arm's chain.

@@ -58,20 +58,27 @@ pub struct DetectorSettings {
     pub subpix_max_iterations: i32,
     /// Constant subtracted from the local mean in the adaptive threshold (OpenCV's default 7).
     pub adaptive_thresh_constant: f64,
+    /// Adaptive-threshold window sizes tried, largest and step (px; OpenCV's defaults 23 and 10).
+    pub adaptive_thresh_win_max_px: i32,
+    pub adaptive_thresh_win_step_px: i32,
 }
 
 impl Default for DetectorSettings {
     fn default() -> Self {
-        Self { subpix_window_px: 3, subpix_accuracy_px: 0.01, subpix_max_iterations: 50, adaptive_thresh_constant: 7.0 }
+        Self { subpix_window_px: 3, subpix_accuracy_px: 0.01, subpix_max_iterations: 50, adaptive_thresh_constant: 7.0, adaptive_thresh_win_max_px: 23, adaptive_thresh_win_step_px: 10 }
     }
 }
 
 impl DetectorSettings {
-    /// The second pass the tracker runs when the first misses a marker it needs: a lower threshold
-    /// constant segments low-contrast (dim, noisy, JPEG) borders that the default breaks up. On 400
-    /// webcam-like twin frames each setting alone missed the reference once, never on the same frame.
-    pub fn fallback() -> Self {
-        Self { adaptive_thresh_constant: 4.0, ..Self::default() }
+    /// The further passes the tracker runs when the first misses a marker it needs: a lower threshold
+    /// constant segments low-contrast (dim, noisy, JPEG) borders that the default breaks up (on 400
+    /// webcam-like twin frames each of the two missed the reference once, never on the same frame),
+    /// and more, larger threshold windows find 4 % more of the small board markers.
+    pub fn fallbacks() -> Vec<Self> {
+        vec![
+            Self { adaptive_thresh_constant: 4.0, ..Self::default() },
+            Self { adaptive_thresh_win_max_px: 33, adaptive_thresh_win_step_px: 5, ..Self::default() },
+        ]
     }
 }
 
@@ -91,6 +98,8 @@ impl MarkerDetector {
         parameters.set_corner_refinement_min_accuracy(settings.subpix_accuracy_px);
         parameters.set_corner_refinement_max_iterations(settings.subpix_max_iterations);
         parameters.set_adaptive_thresh_constant(settings.adaptive_thresh_constant);
+        parameters.set_adaptive_thresh_win_size_max(settings.adaptive_thresh_win_max_px);
+        parameters.set_adaptive_thresh_win_size_step(settings.adaptive_thresh_win_step_px);
         Ok(Self { dictionary: markers::dictionary()?, parameters })
     }
 

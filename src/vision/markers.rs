@@ -13,22 +13,22 @@ pub const DICTIONARY_NAME: &str = "DICT_4X4_50";
 /// Id 0: the reference marker on the passive finger's back, fixed relative to frame O.
 pub const REFERENCE_MARKER_ID: i32 = 0;
 /// Ids of each object's marker board (in the order of the thesis' objects; the boards' poses on the
-/// objects are in the models, `models/objects/*.xml`): disk 10-19, utility_knife 20-21, ruler 22-25,
-/// id_card 26-29, paper_sheet 30-33, paperboard 34-37, cardboard 38-41.
+/// objects are in the models, `models/objects/*.xml`): disk 10-19, utility_knife 20-23, ruler 24-27,
+/// id_card 28-31, paper_sheet 32-35, paperboard 36-39, cardboard 40-43.
 pub const OBJECT_MARKER_IDS: [(&str, std::ops::Range<i32>); 7] = [
     ("disk", 10..20),
-    ("utility_knife", 20..22),
-    ("ruler", 22..26),
-    ("id_card", 26..30),
-    ("paper_sheet", 30..34),
-    ("paperboard", 34..38),
-    ("cardboard", 38..42),
+    ("utility_knife", 20..24),
+    ("ruler", 24..28),
+    ("id_card", 28..32),
+    ("paper_sheet", 32..36),
+    ("paperboard", 36..40),
+    ("cardboard", 40..44),
 ];
 /// Id 9: a spare label, for wrong-id tests.
 pub const SPARE_MARKER_ID: i32 = 9;
 /// Ids with a generated label (reference, the spare, the objects' boards).
-pub const GENERATED_IDS: [i32; 34] =
-    [0, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41];
+pub const GENERATED_IDS: [i32; 36] =
+    [0, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, 42, 43];
 /// A 4×4 marker is 6 modules wide with its black border; the label adds this many white modules on
 /// each side (the quiet zone the detector needs around the border): label = 8/6 of the marker.
 pub const MARGIN_MODULES: i32 = 1;

@@ -90,9 +90,9 @@ impl Observation {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrackerSettings {
     pub detector: DetectorSettings,
-    /// A second detection pass for frames where the first finds no reference or no object marker
-    /// (`None`: one pass).
-    pub fallback_detector: Option<DetectorSettings>,
+    /// Further detection passes, in turn, for frames where the first finds no reference or no object
+    /// marker (empty: one pass).
+    pub fallback_detectors: [Option<DetectorSettings>; 2],
     /// The two markers' normals may disagree by up to this (deg) before the frame is a pose flip.
     pub max_normal_disagreement_deg: f64,
     /// A pose solution is considered only if its reprojection error is within this factor of the
@@ -109,14 +109,17 @@ impl Default for TrackerSettings {
         // 20 deg: the true normals are parallel, but a 20 mm marker seen square-on from 0.3 m has
         // its tilt only to ±5-7 deg (the perspective cue is tiny); a flipped solution of a marker
         // tilted by t from the line of sight lies 2t away.
-        Self { detector: DetectorSettings::default(), fallback_detector: Some(DetectorSettings::fallback()), max_normal_disagreement_deg: 20.0, solution_error_factor: 3.0, max_residual_mm: 1.0 }
+        Self { detector: DetectorSettings::default(), fallback_detectors: {
+                let f = DetectorSettings::fallbacks();
+                [Some(f[0]), Some(f[1])]
+            }, max_normal_disagreement_deg: 20.0, solution_error_factor: 3.0, max_residual_mm: 1.0 }
     }
 }
 
 /// Tracks one object against the reference marker.
 pub struct ObjectTracker {
     detector: MarkerDetector,
-    fallback: Option<MarkerDetector>,
+    fallbacks: Vec<MarkerDetector>,
     intrinsics: CameraIntrinsics,
     reference: ReferenceMarker,
     board: ObjectBoard,
@@ -133,8 +136,8 @@ impl ObjectTracker {
             .object(object)
             .cloned()
             .ok_or_else(|| VisionError::InvalidSetting(format!("the marker layout has no object `{object}`")))?;
-        let fallback = settings.fallback_detector.map(MarkerDetector::new).transpose()?;
-        Ok(Self { detector: MarkerDetector::new(settings.detector)?, fallback, intrinsics, reference: layout.reference.clone(), board, settings, last_detections: Vec::new() })
+        let fallbacks = settings.fallback_detectors.iter().flatten().map(|s| MarkerDetector::new(*s)).collect::<Result<Vec<_>, _>>()?;
+        Ok(Self { detector: MarkerDetector::new(settings.detector)?, fallbacks, intrinsics, reference: layout.reference.clone(), board, settings, last_detections: Vec::new() })
     }
 
     pub fn intrinsics(&self) -> &CameraIntrinsics {
@@ -169,13 +172,14 @@ impl ObjectTracker {
         }
         let gray = frame.to_gray()?;
         self.last_detections = self.detector.detect_gray(&gray)?;
-        if let Some(fallback) = &self.fallback {
-            let usable = |d: &[DetectedMarker]| d.iter().any(|m| m.id == self.reference.id) && d.iter().any(|m| self.board.markers.iter().any(|b| b.id == m.id));
-            if !usable(&self.last_detections) {
-                let second = fallback.detect_gray(&gray)?;
-                if usable(&second) {
-                    self.last_detections = second;
-                }
+        let usable = |d: &[DetectedMarker]| d.iter().any(|m| m.id == self.reference.id) && d.iter().any(|m| self.board.markers.iter().any(|b| b.id == m.id));
+        for fallback in &self.fallbacks {
+            if usable(&self.last_detections) {
+                break;
+            }
+            let again = fallback.detect_gray(&gray)?;
+            if usable(&again) {
+                self.last_detections = again;
             }
         }
         let detections = self.last_detections.clone();
