@@ -91,7 +91,7 @@ impl Observation {
 pub struct TrackerSettings {
     pub detector: DetectorSettings,
     /// Further detection passes, in turn, for frames where the first finds no reference or no object
-    /// marker (empty: one pass).
+    /// marker (`None`s are skipped; all `None`: one pass).
     pub fallback_detectors: [Option<DetectorSettings>; 2],
     /// The two markers' normals may disagree by up to this (deg) before the frame is a pose flip.
     pub max_normal_disagreement_deg: f64,
