@@ -57,7 +57,8 @@ fn goto_reports_the_fields_users_script_against() {
     // The ERM stops 2 mm from the goal as measured; through the webcam-like camera the final reading
     // carries ~0.5 mm of noise on top (this run: 2.29 mm measured, 1.61 mm true).
     assert!(json["final_error_mm"].as_f64().unwrap() < 3.0, "{}", json["final_error_mm"]);
-    assert!(json["final_true_error_mm"].as_f64().unwrap() < 2.5, "{}", json["final_true_error_mm"]);
+    // The object itself ends within the thesis' 2 mm.
+    assert!(json["final_true_error_mm"].as_f64().unwrap() < 2.0, "{}", json["final_true_error_mm"]);
     assert_eq!(json["safety_events"], serde_json::json!([]), "tracking must not be lost on the way");
     std::fs::remove_file(path).ok();
 }
