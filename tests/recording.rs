@@ -246,3 +246,36 @@ fn vfm_sim_save_writes_a_recording_the_tests_can_read() {
     let rows = rows_per_entity(&out.stdout).expect("stdout is a recording");
     assert_eq!(rows.temporal(paths::OBJECT_TRUTH), 3, "100 Hz over 20 ms, from the first sample");
 }
+
+/// The real run loop, logged, on the twin and on the hardware rig's serial path (virtual finger):
+/// the same entity paths carry one row per control frame on both.
+#[test]
+fn the_run_loop_logs_the_same_streams_on_the_twin_and_through_the_serial_finger() {
+    use vfm::control::{GoalController, GOAL_TOLERANCE_M};
+    use vfm::rig::{run_controller_logged, PoseMode, RunSettings, SafeRig, TwinRig, VirtualFingerRig};
+    let goal = [6e-3, 3e-3];
+    let settings = RunSettings { timeout_s: 5.0, ..RunSettings::default() };
+    let world = || TwinRig::new(Twin::new(TwinConfig::default()).unwrap(), PoseMode::Truth, 30.0, [0.0, 0.0]);
+    let mut counts = Vec::new();
+    for hardware in [false, true] {
+        let (mut recorder, storage) = Recorder::memory(if hardware { Clock::Wall } else { Clock::Sim }, Layout::RunLoop).unwrap();
+        let mut controller = GoalController::direct(goal, GOAL_TOLERANCE_M);
+        let report = if hardware {
+            let mut rig = SafeRig::new(VirtualFingerRig::spawn(world(), Default::default()).unwrap());
+            run_controller_logged(&mut rig, &mut controller, goal, &settings, &mut recorder, &[], |_| {}).unwrap()
+        } else {
+            let mut rig = SafeRig::new(world());
+            run_controller_logged(&mut rig, &mut controller, goal, &settings, &mut recorder, &[], |_| {}).unwrap()
+        };
+        assert!(report.reached);
+        vfm::log::log_run_end(&mut recorder, report.reached, &[]);
+        counts.push((report.frames.len(), decode(&mut recorder, &storage)));
+    }
+    for (frames, rows) in &counts {
+        for path in [paths::OBJECT_ESTIMATE, paths::OBJECT_TRUTH, paths::THETA, paths::THETA_COMMANDED_DEG] {
+            assert_eq!(rows.temporal(path), *frames, "{path}: one row per control frame");
+        }
+        assert!(rows.temporal(paths::EVENTS) >= 2, "start and goal-reached events");
+        assert!(rows.paths().iter().any(|p| p.ends_with("/vfm_shaft")), "the 3-D scene's bodies are logged");
+    }
+}

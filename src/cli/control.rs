@@ -7,7 +7,8 @@ use serde::Serialize;
 
 use vfm::control::{GoalController, Path, GOAL_TOLERANCE_M};
 use vfm::experiment::paths::track_path;
-use vfm::rig::{run_controller, RunReport};
+use vfm::log::{Clock, Layout, Recorder, RerunFlags};
+use vfm::rig::{run_controller_logged, RunReport};
 
 use super::rig_args::{interrupt_flag, AnyRig, RigArgs};
 
@@ -25,6 +26,8 @@ pub struct GotoArgs {
     pub rig: RigArgs,
     #[arg(long)]
     pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub rerun: RerunFlags,
 }
 
 #[derive(Debug, Args)]
@@ -36,6 +39,8 @@ pub struct TrackArgs {
     pub rig: RigArgs,
     #[arg(long)]
     pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub rerun: RerunFlags,
 }
 
 #[derive(Debug, Serialize)]
@@ -58,7 +63,9 @@ pub fn goto(args: GotoArgs) -> anyhow::Result<()> {
     let mut rig = AnyRig::build(&args.rig)?;
     let mut controller =
         if args.via_origin { GoalController::via_origin(goal, GOAL_TOLERANCE_M) } else { GoalController::direct(goal, GOAL_TOLERANCE_M) };
-    let report = run_controller(rig.as_rig(), &mut controller, goal, &settings, |_| {})?;
+    let mut recorder = recorder_for(&args.rerun, &args.rig)?;
+    let report = run_controller_logged(rig.as_rig(), &mut controller, goal, &settings, &mut recorder, &[], |_| {})?;
+    vfm::log::log_run_end(&mut recorder, report.reached, &rig.safety_events());
     let output = GotoOutput {
         goal_mm: [args.x_mm, args.y_mm],
         via_origin: args.via_origin,
@@ -101,7 +108,9 @@ pub fn track(args: TrackArgs) -> anyhow::Result<()> {
     let path = Path::parse(&args.path)?;
     let settings = args.rig.settings(Some(interrupt_flag()))?;
     let mut rig = AnyRig::build(&args.rig)?;
-    let result = track_path(rig.as_rig(), &path, &settings)?;
+    let mut recorder = recorder_for(&args.rerun, &args.rig)?;
+    let result = track_path(rig.as_rig(), &path, &settings, &mut recorder)?;
+    vfm::log::log_run_end(&mut recorder, result.completed, &rig.safety_events());
     let (report, rmse_mm) = (&result.report, result.rmse_mm);
     println!("rig               {}", report.rig);
     println!("path              {} ({} points)", path.name, path.points_m.len());
@@ -124,6 +133,12 @@ pub fn track(args: TrackArgs) -> anyhow::Result<()> {
         super::write_json_atomically(json, &output)?;
     }
     Ok(())
+}
+
+/// The Rerun recorder the flags ask for: simulated time on the twin, wall time on hardware.
+fn recorder_for(flags: &RerunFlags, rig: &RigArgs) -> anyhow::Result<Recorder> {
+    let clock = if rig.rig == super::rig_args::RigKind::Hardware { Clock::Wall } else { Clock::Sim };
+    Ok(Recorder::from_flags(flags, clock, Layout::RunLoop)?)
 }
 
 fn truth_note(truth: Option<f64>) -> String {

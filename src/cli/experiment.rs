@@ -201,7 +201,7 @@ fn paths(args: PathsArgs) -> anyhow::Result<()> {
         .par_iter()
         .map(|&(shape, _run)| {
             let mut rig = AnyRig::build(&args.rig)?;
-            let result = track_path(rig.as_rig(), &shapes[shape], &settings)?;
+            let result = track_path(rig.as_rig(), &shapes[shape], &settings, &mut vfm::log::Recorder::disabled())?;
             bar.inc(1);
             Ok((shape, result.rmse_mm, result.orientation_change_deg, result.completed))
         })

@@ -3,7 +3,8 @@
 use serde::Serialize;
 
 use crate::control::{CarrotController, GoalController, Path, GOAL_TOLERANCE_M};
-use crate::rig::{run_controller, RigError, Rig, RunReport, RunSettings};
+use crate::log::Recorder;
+use crate::rig::{run_controller_logged, RigError, Rig, RunReport, RunSettings};
 
 /// RMS distance (mm) of the measured trajectory from the path.
 pub fn tracking_rmse_mm(path: &Path, report: &RunReport) -> f64 {
@@ -29,9 +30,10 @@ pub struct TrackResult {
 }
 
 /// Moves onto the path's first point, then tracks it: the RMSE measures the tracking, not the approach.
-pub fn track_path(rig: &mut dyn Rig, path: &Path, settings: &RunSettings) -> Result<TrackResult, RigError> {
+pub fn track_path(rig: &mut dyn Rig, path: &Path, settings: &RunSettings, recorder: &mut Recorder) -> Result<TrackResult, RigError> {
     let start = path.points_m[0];
-    let approach = run_controller(rig, &mut GoalController::direct(start, GOAL_TOLERANCE_M), start, settings, |_| {})?;
+    let approach =
+        run_controller_logged(rig, &mut GoalController::direct(start, GOAL_TOLERANCE_M), start, settings, recorder, &path.points_m, |_| {})?;
     if !approach.reached {
         return Err(RigError::Setup(format!(
             "could not reach the path's start ({:.1}, {:.1}) mm within {} s",
@@ -42,7 +44,7 @@ pub fn track_path(rig: &mut dyn Rig, path: &Path, settings: &RunSettings) -> Res
     }
     let mut controller = CarrotController::new(path, GOAL_TOLERANCE_M);
     let end = if path.closed { path.points_m[0] } else { *path.points_m.last().expect("a path has points") };
-    let report = run_controller(rig, &mut controller, end, settings, |_| {})?;
+    let report = run_controller_logged(rig, &mut controller, end, settings, recorder, &path.points_m, |_| {})?;
     Ok(TrackResult {
         path: path.name.clone(),
         completed: report.reached,

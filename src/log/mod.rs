@@ -43,6 +43,7 @@ mod args;
 mod blueprint;
 mod inspect;
 mod recorder;
+mod run_loop;
 mod scene;
 mod signal;
 mod twin_logger;
@@ -53,6 +54,7 @@ pub use inspect::{rows_per_entity, RowCounts};
 pub use recorder::{
     CameraView, Clock, ControlView, EventLevel, LinkStats, MarkerDetection, Pose3, Recorder, Signals, APPLICATION_ID,
 };
+pub use run_loop::{log_run_end, log_run_frame, log_run_start};
 pub use scene::{body_entity_paths, geom_entity_paths, moving_body_paths};
 pub use signal::{Decimator, LowPass};
 pub use twin_logger::{TwinLogRates, TwinLogger};

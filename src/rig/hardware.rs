@@ -241,4 +241,7 @@ impl Rig for VirtualFingerRig {
     fn true_pose(&self) -> Option<PlanarPose> {
         self.world.true_pose()
     }
+    fn twin(&self) -> Option<&crate::twin::Twin> {
+        Some(self.world.twin())
+    }
 }

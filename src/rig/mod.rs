@@ -10,7 +10,7 @@ mod webcam;
 
 pub use hardware::{HardwareRig, SerialFinger, VirtualFingerRig};
 pub use reduced_rig::ReducedRig;
-pub use run::{run_controller, FrameRecord, RunReport, RunSettings};
+pub use run::{run_controller, run_controller_logged, FrameRecord, RunReport, RunSettings};
 pub use safety::{SafeRig, SafetyEvent};
 pub use twin_rig::{PoseMode, TwinRig};
 pub use webcam::WebcamPoses;
@@ -70,6 +70,10 @@ pub trait Rig: Finger + PoseSource + Clock {
     fn name(&self) -> &'static str;
     /// Ground truth of the object's pose, where the rig knows it (the twin).
     fn true_pose(&self) -> Option<PlanarPose> {
+        None
+    }
+    /// The MuJoCo twin behind the rig, if any (for logging its 3-D scene).
+    fn twin(&self) -> Option<&crate::twin::Twin> {
         None
     }
 }

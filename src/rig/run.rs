@@ -76,8 +76,24 @@ pub fn run_controller(
     controller: &mut dyn Controller,
     final_goal_m: [f64; 2],
     settings: &RunSettings,
+    on_frame: impl FnMut(&FrameRecord),
+) -> Result<RunReport, RigError> {
+    run_controller_logged(rig, controller, final_goal_m, settings, &mut crate::log::Recorder::disabled(), &[], on_frame)
+}
+
+/// [`run_controller`], logging every frame to `recorder` (a disabled one costs nothing); `path_m` is
+/// the path being tracked, if any, for the viewer.
+pub fn run_controller_logged(
+    rig: &mut dyn Rig,
+    controller: &mut dyn Controller,
+    final_goal_m: [f64; 2],
+    settings: &RunSettings,
+    recorder: &mut crate::log::Recorder,
+    path_m: &[[f64; 2]],
     mut on_frame: impl FnMut(&FrameRecord),
 ) -> Result<RunReport, RigError> {
+    crate::log::log_run_start(recorder, rig);
+    let mut frame_index = 0i64;
     let start_s = rig.now_s();
     let period_s = 1.0 / rig.frame_hz();
     let mut frames = Vec::new();
@@ -107,6 +123,8 @@ pub fn run_controller(
             steer_deg: command.steer_rad.to_degrees(),
             erm_on: command.erm_on,
         };
+        crate::log::log_run_frame(recorder, frame_index, &record, rig, path_m, settings.freq_hz);
+        frame_index += 1;
         on_frame(&record);
         frames.push(record);
         if controller.finished() {

@@ -147,6 +147,10 @@ impl<R: Rig> Rig for SafeRig<R> {
     fn true_pose(&self) -> Option<PlanarPose> {
         self.inner.true_pose()
     }
+
+    fn twin(&self) -> Option<&crate::twin::Twin> {
+        self.inner.twin()
+    }
 }
 
 impl<R: Rig> Drop for SafeRig<R> {

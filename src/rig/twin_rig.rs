@@ -159,4 +159,8 @@ impl Rig for TwinRig {
     fn true_pose(&self) -> Option<PlanarPose> {
         Some(self.twin.object_point_o(self.point_local_m))
     }
+
+    fn twin(&self) -> Option<&Twin> {
+        Some(&self.twin)
+    }
 }
