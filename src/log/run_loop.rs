@@ -4,7 +4,7 @@
 use crate::rig::{FrameRecord, Rig};
 use crate::twin::sim::PlanarPose;
 
-use super::{ControlView, EventLevel, Recorder, Signals};
+use super::{CameraView, ControlView, EventLevel, MarkerDetection, Recorder, Signals};
 
 /// Logs the static scene once at the start of a run (the twin's model; the hardware rig has none yet).
 pub fn log_run_start(recorder: &mut Recorder, rig: &dyn Rig) {
@@ -31,6 +31,25 @@ pub fn log_run_frame(recorder: &mut Recorder, frame: i64, record: &FrameRecord, 
     let estimate = pose(record.measured_mm, record.measured_yaw_deg);
     let truth = pose(record.true_mm, record.true_yaw_deg);
     recorder.log_object_pose(truth, estimate);
+    if let Some(view) = rig.camera_view() {
+        // Detected again here, only when logging: the tracker keeps no corners.
+        let detections: Vec<MarkerDetection> = crate::vision::MarkerDetector::new(Default::default())
+            .and_then(|d| d.detect(view.frame))
+            .map(|found| found.into_iter().map(|m| MarkerDetection { id: m.id, corners_px: m.corners_px }).collect())
+            .unwrap_or_default();
+        let k = view.intrinsics;
+        recorder.log_camera(&CameraView {
+            width: view.frame.width,
+            height: view.frame.height,
+            rgb8: Some(&view.frame.rgb),
+            fx: k.fx,
+            fy: k.fy,
+            cx: k.cx,
+            cy: k.cy,
+            detections: &detections,
+            pose_world: view.pose_world.into(),
+        });
+    }
     let goal_m = record.goal_mm.map(|g| [g[0] * 1e-3, g[1] * 1e-3]);
     recorder.log_control(&ControlView {
         goal_m,

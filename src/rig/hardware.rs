@@ -136,6 +136,9 @@ impl<P: PoseSource> Rig for HardwareRig<P> {
 /// as the physical world: the finger's simulated shaft angle and ERM drive set the twin's actuators.
 pub struct VirtualFingerRig {
     finger: SerialFinger,
+    /// Wall time of the last frame sent: a slow (loaded) simulation must still feed the firmware's
+    /// 500 ms host-silence watchdog, as a host streaming telemetry does.
+    last_sent: Instant,
     device: Option<VirtualFinger>,
     world: TwinRig,
     wall_start: Instant,
@@ -149,7 +152,7 @@ impl VirtualFingerRig {
         let link = device.connect(link_config)?;
         let finger = SerialFinger::start(link)?;
         let sim_start_s = world.now_s();
-        Ok(Self { finger, device: Some(device), world, wall_start: Instant::now(), sim_start_s })
+        Ok(Self { finger, last_sent: Instant::now(), device: Some(device), world, wall_start: Instant::now(), sim_start_s })
     }
 
     pub fn world(&self) -> &TwinRig {
@@ -189,15 +192,19 @@ impl VirtualFingerRig {
 
 impl Finger for VirtualFingerRig {
     fn steer(&mut self, theta_rad: f64) -> Result<(), RigError> {
+        self.last_sent = Instant::now();
         self.finger.steer(theta_rad).map_err(|e| self.lost_link(e))
     }
     fn set_erm(&mut self, freq_hz: f64, spin: Spin) -> Result<(), RigError> {
+        self.last_sent = Instant::now();
         self.finger.set_erm(freq_hz, spin).map_err(|e| self.lost_link(e))
     }
     fn stop_erm(&mut self) -> Result<(), RigError> {
+        self.last_sent = Instant::now();
         self.finger.stop_erm().map_err(|e| self.lost_link(e))
     }
     fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
+        self.last_sent = Instant::now();
         self.finger.telemetry().map_err(|e| self.lost_link(e))
     }
 }
@@ -222,6 +229,9 @@ impl Clock for VirtualFingerRig {
         // Same half-step tolerance as the twin's own stepping, or a sub-step remainder never finishes.
         let half_step = 0.5 * self.world.twin().timestep_s();
         while self.world.now_s() + half_step < t_s {
+            if self.device.is_some() && self.last_sent.elapsed() > Duration::from_millis(150) {
+                self.telemetry()?;
+            }
             self.sync_actuators();
             let next = (self.world.now_s() + 1e-3).min(t_s);
             self.world.wait_until(next)?;
@@ -240,6 +250,9 @@ impl Rig for VirtualFingerRig {
     }
     fn true_pose(&self) -> Option<PlanarPose> {
         self.world.true_pose()
+    }
+    fn camera_view(&self) -> Option<super::CameraSnapshot<'_>> {
+        self.world.camera_view()
     }
     fn twin(&self) -> Option<&crate::twin::Twin> {
         Some(self.world.twin())

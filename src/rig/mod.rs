@@ -18,6 +18,13 @@ pub use webcam::WebcamPoses;
 use crate::twin::sim::PlanarPose;
 use crate::twin::Spin;
 
+/// A camera frame and where it was taken from, for logging.
+pub struct CameraSnapshot<'a> {
+    pub frame: &'a crate::vision::Frame,
+    pub intrinsics: &'a crate::vision::CameraIntrinsics,
+    pub pose_world: (nalgebra::Vector3<f64>, nalgebra::Matrix3<f64>),
+}
+
 /// What the finger reports.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FingerTelemetry {
@@ -74,6 +81,11 @@ pub trait Rig: Finger + PoseSource + Clock {
     }
     /// The MuJoCo twin behind the rig, if any (for logging its 3-D scene).
     fn twin(&self) -> Option<&crate::twin::Twin> {
+        None
+    }
+    /// The last camera frame the pose source tracked, its intrinsics and the camera's world pose
+    /// (OpenCV axes), where the rig has them (for the viewer).
+    fn camera_view(&self) -> Option<CameraSnapshot<'_>> {
         None
     }
 }

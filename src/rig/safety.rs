@@ -148,6 +148,9 @@ impl<R: Rig> Rig for SafeRig<R> {
         self.inner.true_pose()
     }
 
+    fn camera_view(&self) -> Option<super::CameraSnapshot<'_>> {
+        self.inner.camera_view()
+    }
     fn twin(&self) -> Option<&crate::twin::Twin> {
         self.inner.twin()
     }

@@ -163,4 +163,13 @@ impl Rig for TwinRig {
     fn twin(&self) -> Option<&Twin> {
         Some(&self.twin)
     }
+
+    fn camera_view(&self) -> Option<super::CameraSnapshot<'_>> {
+        let tracking = self.tracking.as_ref()?;
+        Some(super::CameraSnapshot {
+            frame: tracking.last_frame()?,
+            intrinsics: tracking.camera().intrinsics(),
+            pose_world: tracking.camera().pose_world(&self.twin),
+        })
+    }
 }

@@ -284,6 +284,8 @@ pub struct TwinTracking {
     degradation: Degradation,
     seed: u64,
     frames: u64,
+    /// The last frame the tracker saw (after the realism knobs), for the viewer.
+    last_frame: Option<Frame>,
 }
 
 impl TwinTracking {
@@ -294,7 +296,7 @@ impl TwinTracking {
         let layout = marker_layout(twin)?;
         let object = twin.config().object.file_stem();
         let tracker = ObjectTracker::new(camera.intrinsics().clone(), &layout, object, TrackerSettings::default())?;
-        Ok(Self { camera, tracker, degradation, seed, frames: 0 })
+        Ok(Self { camera, tracker, degradation, seed, frames: 0, last_frame: None })
     }
 
     /// Call after every stepping chunk: an observation when a 30 Hz frame was due, `None` otherwise.
@@ -302,7 +304,14 @@ impl TwinTracking {
         let Some((frame, t)) = self.camera.render_if_due(twin)? else { return Ok(None) };
         self.frames += 1;
         let frame = self.degradation.apply(&frame, self.seed.wrapping_mul(1_000_003).wrapping_add(self.frames))?;
-        Ok(Some(self.tracker.observe(&frame, t)?))
+        let observation = self.tracker.observe(&frame, t)?;
+        self.last_frame = Some(frame);
+        Ok(Some(observation))
+    }
+
+    /// The last frame the tracker saw, if any.
+    pub fn last_frame(&self) -> Option<&Frame> {
+        self.last_frame.as_ref()
     }
 
     pub fn camera(&self) -> &TwinCamera {
