@@ -199,8 +199,10 @@ fn paths(args: PathsArgs) -> anyhow::Result<()> {
     let bar = super::progress_bar(jobs.len() as u64, "paths");
     let results: Vec<anyhow::Result<(usize, f64, f64, bool)>> = jobs
         .par_iter()
-        .map(|&(shape, _run)| {
-            let mut rig = AnyRig::build(&args.rig)?;
+        .map(|&(shape, run)| {
+            // Each run sees its own camera noise, as repeated runs on the rig do.
+            let rig_args = RigArgs { camera_seed: args.rig.camera_seed + run as u64, ..args.rig.clone() };
+            let mut rig = AnyRig::build(&rig_args)?;
             let result = track_path(rig.as_rig(), &shapes[shape], &settings, &mut vfm::log::Recorder::disabled())?;
             bar.inc(1);
             Ok((shape, result.rmse_mm, result.orientation_change_deg, result.completed))

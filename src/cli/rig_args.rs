@@ -84,6 +84,9 @@ pub struct RigArgs {
     /// Give up after this long (s).
     #[arg(long, default_value_t = 30.0)]
     pub timeout_s: f64,
+    /// Seed of the twin camera's sensor noise (repeated runs differ by it).
+    #[arg(long, default_value_t = 1)]
+    pub camera_seed: u64,
     /// Twin parameter file to use instead of the embedded models/vfm/params.json (e.g. `vfm calibrate`'s).
     #[arg(long)]
     pub params: Option<std::path::PathBuf>,
@@ -150,7 +153,7 @@ impl RigArgs {
             super::camera_check::Realism::Clean => vfm::vision::Degradation::CLEAN,
             super::camera_check::Realism::Webcam => vfm::vision::Degradation::WEBCAM,
         };
-        Ok(TwinRig::with_camera(twin, self.pose, self.frame_hz, self.point_local_m(), degradation, 1)?)
+        Ok(TwinRig::with_camera(twin, self.pose, self.frame_hz, self.point_local_m(), degradation, self.camera_seed)?)
     }
 
     pub fn reduced_rig(&self) -> anyhow::Result<ReducedRig> {
