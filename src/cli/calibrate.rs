@@ -8,7 +8,9 @@ use clap::Args;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use vfm::experiment::calibrate::{calibrated_params, fit_friction, read_targets_csv, reduced_speed, thesis_targets, FrictionFit, OperatingPoint};
+use vfm::experiment::calibrate::{
+    calibrated_params, fit_friction, protocol_within_grasp, read_targets_csv, reduced_speed, thesis_targets, FrictionFit, OperatingPoint,
+};
 use vfm::experiment::mechanism::{random_step_velocity, StepProtocol};
 
 use super::rig_args::{AnyRig, PhysicsModel, RigArgs};
@@ -81,7 +83,8 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
                 let rig_args = RigArgs::for_object(fit.object, PhysicsModel::Mujoco, args.freq_hz, args.grip_n, Some(params_path.clone()));
                 let settings = rig_args.settings(None)?;
                 let mut rig = AnyRig::build(&rig_args)?;
-                let v = random_step_velocity(rig.as_rig(), &confirm, &settings, None)?;
+                let protocol = protocol_within_grasp(&rig_args.model_source()?, fit.object, &confirm)?;
+                let v = random_step_velocity(rig.as_rig(), &protocol, &settings, None)?;
                 bar.inc(1);
                 Ok(v.velocity_mm_s.mean)
             })

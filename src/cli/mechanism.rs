@@ -95,9 +95,7 @@ pub struct ObjectsArgs {
 
 fn measure(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<VelocityResult> {
     let settings = rig_args.settings(None)?;
-    // Random steps stay well inside this object's grasp (a narrow ruler leaves it past ±8 mm).
-    let reach = vfm::twin::scene::grasp_reach_m(&rig_args.model_source()?, rig_args.object.parse()?)?;
-    let protocol = &StepProtocol { recentre_m: protocol.recentre_m.min(0.6 * reach), ..*protocol };
+    let protocol = &vfm::experiment::calibrate::protocol_within_grasp(&rig_args.model_source()?, rig_args.object.parse()?, protocol)?;
     let mut rig = AnyRig::build(rig_args)?;
     let downhill = rig.downhill_dir();
     Ok(random_step_velocity(rig.as_rig(), protocol, &settings, downhill)?)

@@ -85,7 +85,14 @@ pub fn reduced_speed(source: &ModelSource, object: ObjectKind, friction: f64, op
     let model = ReducedModel::new(params, op.grip_n, 0.0);
     let mut rig = SafeRig::new(ReducedRig::new(model, 30.0, [0.0, 0.0]));
     let settings = crate::rig::RunSettings { freq_hz: op.freq_hz, ..Default::default() };
-    Ok(random_step_velocity(&mut rig, &op.protocol, &settings, None)?.velocity_mm_s.mean)
+    let protocol = protocol_within_grasp(source, object, &op.protocol)?;
+    Ok(random_step_velocity(&mut rig, &protocol, &settings, None)?.velocity_mm_s.mean)
+}
+
+/// The protocol with its random walk kept inside `object`'s grasp (a narrow ruler leaves it past ±8 mm).
+pub fn protocol_within_grasp(source: &ModelSource, object: ObjectKind, protocol: &StepProtocol) -> Result<StepProtocol, CalibrationError> {
+    let reach = crate::twin::scene::grasp_reach_m(source, object)?;
+    Ok(StepProtocol { recentre_m: protocol.recentre_m.min(0.6 * reach), ..*protocol })
 }
 
 /// One object's fit.
