@@ -278,4 +278,14 @@ fn the_run_loop_logs_the_same_streams_on_the_twin_and_through_the_serial_finger(
         assert!(rows.temporal(paths::EVENTS) >= 2, "start and goal-reached events");
         assert!(rows.paths().iter().any(|p| p.ends_with("/vfm_shaft")), "the 3-D scene's bodies are logged");
     }
+    // Only the serial path has a link to report on: one row of counters per frame.
+    let (twin_frames, twin_rows) = &counts[0];
+    let (hw_frames, hw_rows) = &counts[1];
+    let link_paths: Vec<String> = hw_rows.paths().into_iter().filter(|p| p.starts_with("plots/link")).collect();
+    assert!(!link_paths.is_empty(), "hardware logs the link's counters");
+    for path in &link_paths {
+        assert_eq!(hw_rows.temporal(path), *hw_frames, "{path}");
+        assert_eq!(twin_rows.temporal(path), 0, "the twin has no link: {path}");
+    }
+    let _ = twin_frames;
 }

@@ -4,7 +4,7 @@
 use crate::rig::{FrameRecord, Rig};
 use crate::twin::sim::PlanarPose;
 
-use super::{CameraView, ControlView, EventLevel, MarkerDetection, Recorder, Signals};
+use super::{CameraView, ControlView, EventLevel, LinkStats, MarkerDetection, Recorder, Signals};
 
 /// Logs the static scene once at the start of a run (the twin's model; the hardware rig has none yet).
 pub fn log_run_start(recorder: &mut Recorder, rig: &dyn Rig) {
@@ -75,6 +75,14 @@ pub fn log_run_frame(recorder: &mut Recorder, frame: i64, record: &FrameRecord, 
         pad_normal_force_n: None,
         object_velocity_mm_s: None,
     });
+    if let Some(link) = rig.link_stats() {
+        recorder.log_link_stats(&LinkStats {
+            round_trip_ms: link.last_round_trip_ms,
+            crc_errors: link.crc_errors,
+            retries: link.retries,
+            faults: link.naks,
+        });
+    }
 }
 
 /// Logs the end of a run and what the safety wrapper did.

@@ -45,6 +45,10 @@ impl SerialFinger {
     pub fn link_mut(&mut self) -> &mut Link {
         &mut self.link
     }
+
+    pub fn link_stats(&self) -> vfm_link::LinkStats {
+        self.link.stats()
+    }
 }
 
 impl Finger for SerialFinger {
@@ -129,6 +133,9 @@ impl<P: PoseSource> Clock for HardwareRig<P> {
 impl<P: PoseSource> Rig for HardwareRig<P> {
     fn name(&self) -> &'static str {
         "hardware"
+    }
+    fn link_stats(&self) -> Option<vfm_link::LinkStats> {
+        Some(self.finger.link_stats())
     }
 }
 
@@ -247,6 +254,9 @@ impl Clock for VirtualFingerRig {
 impl Rig for VirtualFingerRig {
     fn name(&self) -> &'static str {
         "hardware"
+    }
+    fn link_stats(&self) -> Option<vfm_link::LinkStats> {
+        Some(self.finger.link_stats())
     }
     fn true_pose(&self) -> Option<PlanarPose> {
         self.world.true_pose()

@@ -83,6 +83,10 @@ pub trait Rig: Finger + PoseSource + Clock {
     fn twin(&self) -> Option<&crate::twin::Twin> {
         None
     }
+    /// The serial link's counters, where the rig has a link (hardware, virtual finger).
+    fn link_stats(&self) -> Option<vfm_link::LinkStats> {
+        None
+    }
     /// The last camera frame the pose source tracked, its intrinsics and the camera's world pose
     /// (OpenCV axes), where the rig has them (for the viewer).
     fn camera_view(&self) -> Option<CameraSnapshot<'_>> {

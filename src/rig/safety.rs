@@ -148,6 +148,9 @@ impl<R: Rig> Rig for SafeRig<R> {
         self.inner.true_pose()
     }
 
+    fn link_stats(&self) -> Option<vfm_link::LinkStats> {
+        self.inner.link_stats()
+    }
     fn camera_view(&self) -> Option<super::CameraSnapshot<'_>> {
         self.inner.camera_view()
     }

@@ -20,7 +20,7 @@ mod link;
 pub mod virtual_finger;
 
 pub use error::LinkError;
-pub use link::{FirmwareInfo, Link, LinkConfig};
+pub use link::{FirmwareInfo, Link, LinkConfig, LinkStats};
 pub use vfm_proto::{
     Faults, FirmwareVersion, HomingState, NakReason, Reply, Request, Spin, Telemetry,
     PROTOCOL_VERSION,

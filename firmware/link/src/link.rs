@@ -53,6 +53,21 @@ pub struct FirmwareInfo {
 /// Granularity of blocking reads: short so a reply deadline is kept to within a few ms.
 const READ_POLL: Duration = Duration::from_millis(5);
 
+/// Counters of a link since it was opened, for monitoring (cumulative).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct LinkStats {
+    /// Requests answered.
+    pub replies: u64,
+    /// Round trip of the last answered request, ms.
+    pub last_round_trip_ms: f64,
+    /// Frames from the finger that failed their checksum or framing, plus NAKs for a bad CRC.
+    pub crc_errors: u64,
+    /// Attempts repeated after a timeout or a corrupted frame.
+    pub retries: u64,
+    /// Requests the finger refused (NAK).
+    pub naks: u64,
+}
+
 /// A connection to one finger.
 pub struct Link {
     port: Box<dyn SerialPort>,
@@ -61,6 +76,7 @@ pub struct Link {
     config: LinkConfig,
     next_seq: u16,
     decoder: FrameDecoder<Reply>,
+    stats: LinkStats,
 }
 
 impl std::fmt::Debug for Link {
@@ -149,6 +165,7 @@ impl Link {
             config,
             next_seq: 0,
             decoder: FrameDecoder::new(),
+            stats: LinkStats::default(),
         })
     }
 
@@ -163,6 +180,7 @@ impl Link {
             config,
             next_seq: 0,
             decoder: FrameDecoder::new(),
+            stats: LinkStats::default(),
         }
     }
 
@@ -188,10 +206,25 @@ impl Link {
         } else {
             1
         };
-        for _ in 0..attempts {
+        for attempt in 0..attempts {
+            if attempt > 0 {
+                self.stats.retries += 1;
+            }
+            let sent = Instant::now();
             match self.attempt(request)? {
-                Attempt::Replied(reply) => return Ok(reply),
-                Attempt::TimedOut | Attempt::CorruptedOnTheWay => continue,
+                Attempt::Replied(reply) => {
+                    self.stats.replies += 1;
+                    self.stats.last_round_trip_ms = sent.elapsed().as_secs_f64() * 1e3;
+                    if matches!(reply, Reply::Nak(_)) {
+                        self.stats.naks += 1;
+                    }
+                    return Ok(reply);
+                }
+                Attempt::CorruptedOnTheWay => {
+                    self.stats.crc_errors += 1;
+                    continue;
+                }
+                Attempt::TimedOut => continue,
             }
         }
         Err(LinkError::Timeout {
@@ -251,7 +284,8 @@ impl Link {
                             firmware: version,
                         });
                     }
-                    // Stale replies and line noise: the sequence number and CRC protect us.
+                    Some(Err(_)) => self.stats.crc_errors += 1,
+                    // Stale replies: the sequence number protects us.
                     _ => {}
                 }
             }
@@ -286,6 +320,11 @@ impl Link {
             path,
             source: error,
         })
+    }
+
+    /// Counters since the link was opened.
+    pub fn stats(&self) -> LinkStats {
+        self.stats
     }
 
     /// Send a command that is answered with `Ack`; a NAK becomes [`LinkError::Refused`].
