@@ -138,7 +138,9 @@ impl DriftObserver for Bench<'_> {
 }
 
 fn one_run(duration_s: f64, save: Option<&std::path::Path>, with_images: bool) -> anyhow::Result<RunTimes> {
-    let run = DriftRun { freq_hz: 200.0, spin: Spin::Ccw, steer_rad: 0.0, duration_s, sample_hz: SCALAR_HZ };
+    // 150 Hz (~4 mm/s) from 10 mm behind O keeps the disk in the grasp for runs of several seconds;
+    // what logging costs does not depend on the speed.
+    let run = DriftRun { freq_hz: 150.0, spin: Spin::Ccw, steer_rad: 0.0, duration_s, sample_hz: SCALAR_HZ };
     let mut recorder = match save {
         Some(path) => Recorder::from_flags(&RerunFlags::parse_from(["--save".as_ref(), path.as_os_str()])?, Clock::Sim, Layout::RunLoop)?,
         None => Recorder::disabled(),
@@ -157,7 +159,8 @@ fn one_run(duration_s: f64, save: Option<&std::path::Path>, with_images: bool) -
         cpu_s: 0.0,
         thread_cpu_s: 0.0,
     };
-    run_drift_observed(TwinConfig::default(), run, |_| {}, &mut bench)?;
+    let config = TwinConfig { object_start_m: [-0.010, 0.0], ..TwinConfig::default() };
+    run_drift_observed(config, run, |_| {}, &mut bench)?;
     Ok(RunTimes { wall_s: bench.elapsed_s, cpu_s: bench.cpu_s, thread_cpu_s: bench.thread_cpu_s, images: bench.images })
 }
 
