@@ -11,7 +11,7 @@ use vfm::twin::{SceneKind, Spin, Twin, TwinConfig};
 
 #[derive(Debug, Args)]
 pub struct BenchArgs {
-    /// Simulated seconds per measurement.
+    /// Simulated seconds per measurement (at most 1.5: the ERM drives the disk out of the grasp beyond).
     #[arg(long, default_value_t = 0.5)]
     pub duration_s: f64,
     /// Measurements per loop (the fastest counts: least disturbed by the rest of the machine).
@@ -39,6 +39,9 @@ struct SceneBench {
 }
 
 pub fn run(args: BenchArgs) -> anyhow::Result<()> {
+    if !(args.duration_s > 0.0 && args.duration_s <= 1.5) {
+        anyhow::bail!("--duration-s must be in (0, 1.5] s (got {}): longer drives the disk out of the grasp", args.duration_s);
+    }
     if args.rerun {
         return super::bench_rerun::run(&args);
     }
@@ -51,6 +54,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         let (mut best_loop, mut best_raw) = (f64::INFINITY, f64::INFINITY);
         // Alternate which loop goes first, keep the fastest of each: the least disturbed by the machine.
         for round in 0..args.repeats.max(1) * 2 {
+            // Reverse the spin every round so the disk drifts back and forth inside the grasp.
+            twin.set_erm(200.0, if round % 2 == 0 { Spin::Ccw } else { Spin::Cw });
             let ours_first = round % 2 == 0;
             for ours in [ours_first, !ours_first] {
                 let t = Instant::now();
