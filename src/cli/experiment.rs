@@ -161,12 +161,7 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
     report += &row("via origin", &results.via_origin, &THESIS_VIA_ORIGIN);
     let _ = writeln!(report, "\nVia the origin cuts the mean orientation change by {:.0} % (thesis: 62 %).", results.orientation_reduction * 100.0);
 
-    super::write_atomically(&args.out.join("trials.csv"), csv.as_bytes())?;
-    super::write_json_atomically(&args.out.join("results.json"), &results)?;
-    super::write_atomically(&args.out.join("report.md"), report.as_bytes())?;
-    if let Some(json) = &args.json {
-        super::write_json_atomically(json, &results)?;
-    }
+    super::write_report_set(&args.out, "trials.csv", &csv, &results, &report, args.json.as_ref())?;
     print!("{report}");
     println!("\nwrote {}/{{trials.csv,results.json,report.md}}", args.out.display());
     Ok(())
@@ -236,12 +231,7 @@ fn paths(args: PathsArgs) -> anyhow::Result<()> {
         args.runs, out.rig, out.pose, out.rectangle.rmse_mm, out.rectangle.completed, out.rectangle.runs,
         out.circle.rmse_mm, out.circle.completed, out.circle.runs
     );
-    super::write_atomically(&args.out.join("runs.csv"), csv.as_bytes())?;
-    super::write_json_atomically(&args.out.join("results.json"), &out)?;
-    super::write_atomically(&args.out.join("report.md"), report.as_bytes())?;
-    if let Some(json) = &args.json {
-        super::write_json_atomically(json, &out)?;
-    }
+    super::write_report_set(&args.out, "runs.csv", &csv, &out, &report, args.json.as_ref())?;
     print!("{report}");
     Ok(())
 }

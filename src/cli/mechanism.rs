@@ -101,16 +101,6 @@ fn measure(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<Veloci
     Ok(random_step_velocity(rig.as_rig(), protocol, &settings, downhill)?)
 }
 
-fn write_outputs(out: &FsPath, json_copy: Option<&PathBuf>, csv: &str, json: &impl Serialize, report: &str) -> anyhow::Result<()> {
-    super::write_atomically(&out.join("points.csv"), csv.as_bytes())?;
-    super::write_json_atomically(&out.join("results.json"), json)?;
-    super::write_atomically(&out.join("report.md"), report.as_bytes())?;
-    if let Some(path) = json_copy {
-        super::write_json_atomically(path, json)?;
-    }
-    Ok(())
-}
-
 fn plot_or_warn(path: &FsPath, title: &str, x: &str, y: &str, series: &[Series]) {
     if let Err(e) = plot_with_error_bars(path, title, x, y, series) {
         eprintln!("warning: no plot {}: {e}", path.display());
@@ -172,7 +162,7 @@ pub fn frequency(args: FrequencyArgs) -> anyhow::Result<()> {
     );
     let series = [Series { name: "twin", points: results.points.iter().map(|p| (p.freq_hz, p.velocity_mm_s.mean, p.velocity_mm_s.std)).collect() }];
     plot_or_warn(&args.out.join("velocity_vs_frequency.png"), "Velocity vs ERM frequency", "frequency (Hz)", "velocity (mm/s)", &series);
-    write_outputs(&args.out, args.json.as_ref(), &csv, &results, &report)?;
+    super::write_report_set(&args.out, "points.csv", &csv, &results, &report, args.json.as_ref())?;
     print!("{report}");
     Ok(())
 }
@@ -257,7 +247,7 @@ pub fn inclination(args: InclinationArgs) -> anyhow::Result<()> {
     );
     let series = [Series { name: "twin", points: results.points.iter().map(|p| (p.inclination_deg, p.velocity_mm_s.mean, p.velocity_mm_s.std)).collect() }];
     plot_or_warn(&args.out.join("velocity_vs_inclination.png"), "Velocity vs gripper inclination", "inclination (deg)", "velocity (mm/s)", &series);
-    write_outputs(&args.out, args.json.as_ref(), &csv, &results, &report)?;
+    super::write_report_set(&args.out, "points.csv", &csv, &results, &report, args.json.as_ref())?;
     print!("{report}");
     Ok(())
 }
@@ -359,7 +349,7 @@ pub fn objects(args: ObjectsArgs) -> anyhow::Result<()> {
         },
     ];
     plot_or_warn(&args.out.join("velocity_by_object.png"), "Velocity by object (x: order of the table)", "object", "velocity (mm/s)", &series);
-    write_outputs(&args.out, args.json.as_ref(), &csv, &results, &report)?;
+    super::write_report_set(&args.out, "points.csv", &csv, &results, &report, args.json.as_ref())?;
     print!("{report}");
     Ok(())
 }

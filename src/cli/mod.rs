@@ -69,6 +69,25 @@ pub fn write_json_atomically(path: &Path, value: &impl serde::Serialize) -> anyh
     write_atomically(path, text.as_bytes())
 }
 
+/// Writes an experiment's outputs into `out`: the table as `csv_name`, `results.json`, `report.md`,
+/// and a copy of the JSON where `--json` asked for one.
+pub fn write_report_set(
+    out: &Path,
+    csv_name: &str,
+    csv: &str,
+    json: &impl serde::Serialize,
+    report: &str,
+    json_copy: Option<&std::path::PathBuf>,
+) -> anyhow::Result<()> {
+    write_atomically(&out.join(csv_name), csv.as_bytes())?;
+    write_json_atomically(&out.join("results.json"), json)?;
+    write_atomically(&out.join("report.md"), report.as_bytes())?;
+    if let Some(path) = json_copy {
+        write_json_atomically(path, json)?;
+    }
+    Ok(())
+}
+
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;

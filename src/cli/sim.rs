@@ -60,9 +60,6 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
     if !(args.freq_hz.is_finite() && args.freq_hz >= 0.0) {
         anyhow::bail!("--freq-hz must be >= 0 (got {}); reverse the drift with --spin cw", args.freq_hz);
     }
-    if !(args.sample_hz > 0.0) {
-        anyhow::bail!("--sample-hz must be > 0");
-    }
     let grip = match args.gripper_command {
         Some(command) => Grip::GripperCommand { command },
         None => Grip::Force { newtons: args.grip_n },

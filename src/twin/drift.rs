@@ -18,6 +18,22 @@ pub struct DriftRun {
     pub sample_hz: f64,
 }
 
+impl DriftRun {
+    /// The checks both backends make before running.
+    pub fn validate(&self) -> Result<(), TwinError> {
+        if !(self.freq_hz.is_finite() && self.freq_hz >= 0.0) {
+            return Err(TwinError::InvalidSetting(format!("ERM frequency {} Hz must be >= 0", self.freq_hz)));
+        }
+        if !(self.duration_s.is_finite() && self.duration_s > 0.0) {
+            return Err(TwinError::InvalidSetting(format!("duration {} s must be > 0", self.duration_s)));
+        }
+        if !(self.sample_hz.is_finite() && self.sample_hz > 0.0) {
+            return Err(TwinError::InvalidSetting(format!("sample rate {} Hz must be > 0", self.sample_hz)));
+        }
+        Ok(())
+    }
+}
+
 /// One trajectory sample, in frame O.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 pub struct TrajectorySample {
@@ -119,12 +135,7 @@ pub fn run_drift_observed(
     mut on_progress: impl FnMut(f64),
     observer: &mut dyn DriftObserver,
 ) -> Result<DriftSummary, TwinError> {
-    if !(run.freq_hz.is_finite() && run.freq_hz >= 0.0) {
-        return Err(TwinError::InvalidSetting(format!("ERM frequency {} Hz must be >= 0", run.freq_hz)));
-    }
-    if !(run.duration_s.is_finite() && run.duration_s > 0.0) {
-        return Err(TwinError::InvalidSetting(format!("duration {} s must be > 0", run.duration_s)));
-    }
+    run.validate()?;
     let started = Instant::now();
     config.steer_start_rad = run.steer_rad;
     let mut twin = Twin::new(config)?;
@@ -192,9 +203,7 @@ pub fn run_drift_observed(
 pub fn run_drift_reduced(config: TwinConfig, run: DriftRun) -> Result<DriftSummary, TwinError> {
     use super::reduced::{ReducedModel, ReducedParams};
     use super::sim::Grip;
-    if !(run.freq_hz.is_finite() && run.freq_hz >= 0.0) {
-        return Err(TwinError::InvalidSetting(format!("ERM frequency {} Hz must be >= 0", run.freq_hz)));
-    }
+    run.validate()?;
     let Grip::Force { newtons } = config.grip else {
         return Err(TwinError::InvalidSetting("the reduced model takes the grip force in newtons".into()));
     };
