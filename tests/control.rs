@@ -100,7 +100,130 @@ fn via_origin_turns_the_object_less_than_going_direct() {
         report.orientation_change_deg
     };
     let (direct, via) = (run(false), run(true));
+    eprintln!("orientation change: direct {direct:.3}°, via origin {via:.3}°");
     assert!(via < 0.8 * direct, "via origin {via:.2}° vs direct {direct:.2}°");
+}
+
+/// A finger whose shaft turns at 600°/s towards the command (about the real one's speed), with the
+/// object seen at rest at (10, 5) mm; it records how far the shaft was from the command whenever the
+/// ERM was switched on.
+struct SlowShaft {
+    now: f64,
+    shaft_rad: f64,
+    command_rad: f64,
+    worst_erm_on_error_deg: f64,
+}
+impl Finger for SlowShaft {
+    fn steer(&mut self, theta_rad: f64) -> Result<(), RigError> {
+        self.command_rad = theta_rad;
+        Ok(())
+    }
+    fn set_erm(&mut self, _: f64, _: Spin) -> Result<(), RigError> {
+        self.worst_erm_on_error_deg = self.worst_erm_on_error_deg.max((self.shaft_rad - self.command_rad).abs().to_degrees());
+        Ok(())
+    }
+    fn stop_erm(&mut self) -> Result<(), RigError> {
+        Ok(())
+    }
+    fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
+        Ok(FingerTelemetry { steer_rad: self.shaft_rad, ..FingerTelemetry::default() })
+    }
+}
+impl PoseSource for SlowShaft {
+    fn latest_pose(&mut self) -> Result<PoseReading, RigError> {
+        Ok(PoseReading::Tracked { pose: PlanarPose { x_m: 10e-3, y_m: 5e-3, yaw_rad: 0.0 }, stamp_s: self.now })
+    }
+    fn frame_hz(&self) -> f64 {
+        30.0
+    }
+}
+impl Clock for SlowShaft {
+    fn now_s(&self) -> f64 {
+        self.now
+    }
+    fn wait_until(&mut self, t_s: f64) -> Result<(), RigError> {
+        let max_turn = 600f64.to_radians() * (t_s - self.now).max(0.0);
+        self.shaft_rad += (self.command_rad - self.shaft_rad).clamp(-max_turn, max_turn);
+        self.now = t_s;
+        Ok(())
+    }
+}
+impl Rig for SlowShaft {
+    fn name(&self) -> &'static str {
+        "fake"
+    }
+}
+
+#[test]
+fn the_erm_waits_until_the_shaft_points_where_commanded() {
+    // The goal lies at -153° from the object and the shaft starts at 0°: vibrating during the swing
+    // would push the object sideways, off the line through its COM, and turn it.
+    let worst_error_deg = |tolerance: Option<f64>| {
+        let mut rig = SlowShaft { now: 0.0, shaft_rad: 0.0, command_rad: 0.0, worst_erm_on_error_deg: 0.0 };
+        let settings = RunSettings { erm_steer_tolerance_deg: tolerance, ..settings(0.5) };
+        run_controller(&mut rig, &mut GoalController::direct([0.0, 0.0], GOAL_TOLERANCE_M), [0.0, 0.0], &settings, |_| {}).unwrap();
+        rig.worst_erm_on_error_deg
+    };
+    let waiting = worst_error_deg(Some(10.0));
+    assert!(waiting <= 10.0, "the ERM ran with the shaft {waiting:.1}° from the command");
+    assert!(worst_error_deg(None) > 150.0, "without the wait the ERM starts at once");
+}
+
+/// A camera that sees a still object with ±1° of yaw noise, alternating frame by frame.
+struct NoisyYaw {
+    now: f64,
+    frame: u32,
+}
+impl Finger for NoisyYaw {
+    fn steer(&mut self, _: f64) -> Result<(), RigError> {
+        Ok(())
+    }
+    fn set_erm(&mut self, _: f64, _: Spin) -> Result<(), RigError> {
+        Ok(())
+    }
+    fn stop_erm(&mut self) -> Result<(), RigError> {
+        Ok(())
+    }
+    fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
+        Ok(FingerTelemetry::default())
+    }
+}
+impl PoseSource for NoisyYaw {
+    fn latest_pose(&mut self) -> Result<PoseReading, RigError> {
+        let yaw_rad = if self.frame % 2 == 0 { 1f64.to_radians() } else { -1f64.to_radians() };
+        Ok(PoseReading::Tracked { pose: PlanarPose { x_m: 0.0, y_m: 0.0, yaw_rad }, stamp_s: self.now })
+    }
+    fn frame_hz(&self) -> f64 {
+        30.0
+    }
+}
+impl Clock for NoisyYaw {
+    fn now_s(&self) -> f64 {
+        self.now
+    }
+    fn wait_until(&mut self, t_s: f64) -> Result<(), RigError> {
+        self.frame += ((t_s - self.now) * 30.0).round() as u32;
+        self.now = t_s;
+        Ok(())
+    }
+}
+impl Rig for NoisyYaw {
+    fn name(&self) -> &'static str {
+        "fake"
+    }
+}
+
+#[test]
+fn orientation_change_is_measured_on_frames_averaged_at_rest() {
+    let change = |rest_frames: usize| {
+        let mut rig = NoisyYaw { now: 0.0, frame: 0 };
+        let settings = RunSettings { rest_frames, settle_s: 1.0 / 30.0, ..settings(1.0) };
+        run_controller(&mut rig, &mut GoalController::direct([0.0, 0.0], GOAL_TOLERANCE_M), [0.0, 0.0], &settings, |_| {})
+            .unwrap()
+            .orientation_change_deg
+    };
+    assert!(change(4) < 0.01, "a still object measured as turning {:.3}°", change(4));
+    assert!(change(1) > 1.0, "one frame at each end sees the noise: {:.3}°", change(1));
 }
 
 #[test]

@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use vfm::control::Path;
-use vfm::experiment::goals::{random_goals, run_goal_trials, GoalTrial, Strategy, StrategySummary, GOAL_RADIUS_M};
+use vfm::experiment::goals::{random_goals, run_goal_trials, GoalTrial, Strategy, StrategySummary, DEFAULT_GOAL_RADIUS_M};
 use vfm::experiment::paths::track_path;
 use vfm::experiment::MeanStd;
 
@@ -36,6 +36,9 @@ pub struct GoalsArgs {
     pub trials: usize,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Goals are uniform within this radius of O (mm); the thesis does not state its workspace.
+    #[arg(long, default_value_t = DEFAULT_GOAL_RADIUS_M * 1e3)]
+    pub goal_radius_mm: f64,
     /// Directory for trials.csv, results.json and report.md.
     #[arg(long, default_value = "out/experiment-goals")]
     pub out: PathBuf,
@@ -91,8 +94,15 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
         anyhow::bail!("--trials must be at least 1");
     }
     let settings = args.rig.settings(Some(interrupt_flag()))?;
-    args.rig.twin_config()?; // fail on a bad object before any work
-    let goals = random_goals(args.trials, args.seed);
+    let object = args.rig.twin_config()?.object; // fails on a bad object before any work
+    let reach_mm = vfm::twin::scene::grasp_reach_m(&args.rig.model_source()?, object)? * 1e3;
+    if !(args.goal_radius_mm.is_finite() && args.goal_radius_mm > 0.0 && args.goal_radius_mm <= reach_mm) {
+        anyhow::bail!(
+            "--goal-radius-mm {} is outside 0..{reach_mm:.1} mm: further out the pad would leave the {object}'s contact face",
+            args.goal_radius_mm
+        );
+    }
+    let goals = random_goals(args.trials, args.seed, args.goal_radius_mm * 1e-3);
     let bar = super::progress_bar(2 * args.trials as u64, "goals");
     // The two strategies are independent chains: one rig each, in parallel.
     let chains: Vec<anyhow::Result<Vec<GoalTrial>>> = [Strategy::Direct, Strategy::ViaOrigin]
@@ -112,7 +122,7 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
         orientation_reduction: 0.0,
         trials: args.trials,
         seed: args.seed,
-        goal_radius_mm: GOAL_RADIUS_M * 1e3,
+        goal_radius_mm: args.goal_radius_mm,
         rig: format!("{:?}", args.rig.rig).to_lowercase(),
         pose: format!("{:?}", args.rig.pose).to_lowercase(),
     };
@@ -121,11 +131,11 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
         ..results
     };
 
-    let mut csv = String::from("trial,strategy,goal_x_mm,goal_y_mm,reached,error_mm,true_error_mm,orientation_change_deg,path_length_mm,time_s\n");
+    let mut csv = String::from("trial,strategy,goal_x_mm,goal_y_mm,reached,error_mm,true_error_mm,orientation_change_deg,true_orientation_change_deg,path_length_mm,time_s\n");
     for t in direct.iter().chain(&via) {
         let _ = writeln!(
             csv,
-            "{},{:?},{:.3},{:.3},{},{:.3},{},{:.3},{:.3},{:.3}",
+            "{},{:?},{:.3},{:.3},{},{:.3},{},{:.3},{},{:.3},{:.3}",
             t.trial,
             t.strategy,
             t.goal_mm[0],
@@ -134,6 +144,7 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
             t.error_mm,
             t.true_error_mm.map(|e| format!("{e:.3}")).unwrap_or_default(),
             t.orientation_change_deg,
+            t.true_orientation_change_deg.map(|e| format!("{e:.3}")).unwrap_or_default(),
             t.path_length_mm,
             t.time_s
         );
@@ -155,11 +166,19 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
         "# Table 5.1 in the twin\n\n{} trials, seed {}, goals uniform within {:.0} mm of O, rig `{}`, pose `{}`.\n\n\
          | strategy | error (mm) | thesis | orientation change (deg) | thesis | path length (mm) | thesis | reached |\n\
          |---|---|---|---|---|---|---|---|\n",
-        args.trials, args.seed, GOAL_RADIUS_M * 1e3, results.rig, results.pose
+        args.trials, args.seed, args.goal_radius_mm, results.rig, results.pose
     );
     report += &row("direct", &results.direct, &THESIS_DIRECT);
     report += &row("via origin", &results.via_origin, &THESIS_VIA_ORIGIN);
     let _ = writeln!(report, "\nVia the origin cuts the mean orientation change by {:.0} % (thesis: 62 %).", results.orientation_reduction * 100.0);
+    if let (Some(d), Some(v)) = (&results.direct.true_orientation_change_deg, &results.via_origin.true_orientation_change_deg) {
+        let _ = writeln!(
+            report,
+            "Ground truth: {d} direct, {v} via the origin, a {:.0} % cut. Start and end orientation are each the mean of {} frames at rest.",
+            (1.0 - v.mean / d.mean) * 100.0,
+            settings.rest_frames
+        );
+    }
 
     super::write_report_set(&args.out, "trials.csv", &csv, &results, &report, args.json.as_ref())?;
     print!("{report}");

@@ -298,9 +298,9 @@ pub fn objects(args: ObjectsArgs) -> anyhow::Result<()> {
             let marker = vfm::twin::scene::marker_offset_m(&rig_args.model_source()?, object)?;
             // Goals for the marker point around where it sits at rest, inside this object's grasp.
             let reach = vfm::twin::scene::grasp_reach_m(&rig_args.model_source()?, object)?;
-            let scale = (0.75 * reach).min(0.015) / vfm::experiment::goals::GOAL_RADIUS_M;
+            let radius_m = (0.75 * reach).min(0.015);
             let goals: Vec<[f64; 2]> =
-                random_goals(args.goals, protocol.seed).into_iter().map(|g| [marker[0] + g[0] * scale, marker[1] + g[1] * scale]).collect();
+                random_goals(args.goals, protocol.seed, 1.0).into_iter().map(|g| [marker[0] + g[0] * radius_m, marker[1] + g[1] * radius_m]).collect();
             let v = measure(&rig_args, &protocol)?;
             // Accuracy: drive the marker point, as the thesis did, to the goals in a row.
             let point_args = RigArgs { point_mm: vec![marker[0] * 1e3, marker[1] * 1e3], ..rig_args };

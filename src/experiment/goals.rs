@@ -8,9 +8,11 @@ use crate::rig::{run_controller, Rig, RigError, RunSettings};
 
 use super::MeanStd;
 
-/// Goals are drawn uniformly in a disk of this radius around O (m): the thesis does not state its
-/// workspace; 20 mm keeps the pad on the disk's contact area from any goal to any other.
-pub const GOAL_RADIUS_M: f64 = 0.020;
+/// Goals are drawn uniformly in a disk of this radius around O (m) unless told otherwise. The thesis
+/// does not state its workspace, but its mean path (64 mm per goal) says the disk was moved over most
+/// of its area; 25 mm is as far as the twin's disk goes while the pad stays 5 mm inside its contact
+/// face (±30.3 mm) and a marker stays in the camera's view.
+pub const DEFAULT_GOAL_RADIUS_M: f64 = 0.025;
 
 /// The thesis' strategies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -20,12 +22,13 @@ pub enum Strategy {
     ViaOrigin,
 }
 
-/// The same goal sequence for both strategies (a paired comparison), from a seed.
-pub fn random_goals(trials: usize, seed: u64) -> Vec<[f64; 2]> {
+/// The same goal sequence for both strategies (a paired comparison), from a seed: uniform in a disk
+/// of `radius_m` around O.
+pub fn random_goals(trials: usize, seed: u64, radius_m: f64) -> Vec<[f64; 2]> {
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     (0..trials)
         .map(|_| {
-            let r = GOAL_RADIUS_M * rng.gen::<f64>().sqrt();
+            let r = radius_m * rng.gen::<f64>().sqrt();
             let a = rng.gen_range(0.0..std::f64::consts::TAU);
             [r * a.cos(), r * a.sin()]
         })
@@ -41,6 +44,7 @@ pub struct GoalTrial {
     pub error_mm: f64,
     pub true_error_mm: Option<f64>,
     pub orientation_change_deg: f64,
+    pub true_orientation_change_deg: Option<f64>,
     pub path_length_mm: f64,
     pub time_s: f64,
 }
@@ -68,6 +72,7 @@ pub fn run_goal_trials(
             error_mm: report.final_error_mm,
             true_error_mm: report.final_true_error_mm,
             orientation_change_deg: report.orientation_change_deg,
+            true_orientation_change_deg: report.true_orientation_change_deg,
             path_length_mm: report.path_length_mm,
             time_s: report.time_s,
         };
@@ -82,6 +87,8 @@ pub fn run_goal_trials(
 pub struct StrategySummary {
     pub error_mm: MeanStd,
     pub orientation_change_deg: MeanStd,
+    /// The orientation change from ground truth, where the rig knows it (the twin).
+    pub true_orientation_change_deg: Option<MeanStd>,
     pub path_length_mm: MeanStd,
     pub trials: usize,
     pub reached: usize,
@@ -93,6 +100,11 @@ impl StrategySummary {
         Self {
             error_mm: MeanStd::of(&pick(|t| t.error_mm)),
             orientation_change_deg: MeanStd::of(&pick(|t| t.orientation_change_deg)),
+            true_orientation_change_deg: trials
+                .iter()
+                .map(|t| t.true_orientation_change_deg)
+                .collect::<Option<Vec<f64>>>()
+                .map(|v| MeanStd::of(&v)),
             path_length_mm: MeanStd::of(&pick(|t| t.path_length_mm)),
             trials: trials.len(),
             reached: trials.iter().filter(|t| t.reached).count(),

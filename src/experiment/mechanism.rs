@@ -45,7 +45,13 @@ pub fn random_step_velocity(
     downhill_dir: Option<[f64; 2]>,
 ) -> Result<VelocityResult, RigError> {
     let mut controller = RandomStepController::new(protocol.steps, protocol.step_s, protocol.recentre_m, protocol.seed);
-    let settings = RunSettings { timeout_s: protocol.steps as f64 * protocol.step_s * 2.0 + 1.0, ..settings.clone() };
+    // The thesis vibrated through its random steps without pausing for the shaft; a 0.2 s step would
+    // be mostly spent waiting for a large swing, so the ERM does not wait here.
+    let settings = RunSettings {
+        timeout_s: protocol.steps as f64 * protocol.step_s * 2.0 + 1.0,
+        erm_steer_tolerance_deg: None,
+        ..settings.clone()
+    };
     let report = run_controller(rig, &mut controller, [0.0, 0.0], &settings, |_| {})?;
     let samples: Vec<(f64, Option<[f64; 2]>)> = report.frames.iter().map(|f| (f.t_s, f.measured_mm)).collect();
     let velocities = backward_difference_velocities(&samples);

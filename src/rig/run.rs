@@ -11,6 +11,9 @@ use crate::twin::Spin;
 
 use super::{PoseReading, Rig, RigError};
 
+/// The shaft must be this close to the commanded θ before the ERM runs (deg).
+pub const DEFAULT_ERM_STEER_TOLERANCE_DEG: f64 = 10.0;
+
 /// How to run a controller.
 #[derive(Debug, Clone)]
 pub struct RunSettings {
@@ -20,13 +23,20 @@ pub struct RunSettings {
     pub timeout_s: f64,
     /// After the controller finishes, wait this long with the ERM off before the final measurement (s).
     pub settle_s: f64,
+    /// The start and the final pose are each the mean of this many camera frames of the object at
+    /// rest (ERM off): one frame's noise (webcam: ~0.5°) is as large as a via-origin move's rotation.
+    pub rest_frames: usize,
     /// Set by a Ctrl-C handler: the loop stops the ERM and returns `Interrupted`.
     pub interrupt: Option<Arc<AtomicBool>>,
+    /// The ERM waits while the shaft is further than this from the commanded θ (deg; None: it runs
+    /// at once). Vibrating while the shaft swings drives the object sideways, off the line through its
+    /// COM, and turns it: most of the orientation change of a via-origin move came from those swings.
+    pub erm_steer_tolerance_deg: Option<f64>,
 }
 
 impl Default for RunSettings {
     fn default() -> Self {
-        Self { freq_hz: 200.0, spin: Spin::Ccw, timeout_s: 30.0, settle_s: 0.1, interrupt: None }
+        Self { freq_hz: 200.0, spin: Spin::Ccw, timeout_s: 30.0, settle_s: 0.1, rest_frames: 5, interrupt: None, erm_steer_tolerance_deg: Some(DEFAULT_ERM_STEER_TOLERANCE_DEG) }
     }
 }
 
@@ -58,8 +68,35 @@ pub struct RunReport {
     pub path_length_mm: f64,
     /// |yaw change| of the object over the run, as measured (deg).
     pub orientation_change_deg: f64,
+    /// The same from ground truth, where known (deg).
+    pub true_orientation_change_deg: Option<f64>,
     pub time_s: f64,
     pub frames: Vec<FrameRecord>,
+}
+
+/// |a − b| on the circle (rad, 0..π).
+fn angle_between_rad(a: f64, b: f64) -> f64 {
+    (a - b + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+}
+
+/// The mean pose over `frames` camera frames with the ERM off (circular mean of the yaw), or None
+/// if none was tracked. The first is the latest frame now; each next one is a frame period later.
+fn read_at_rest(rig: &mut dyn Rig, frames: usize, period_s: f64) -> Result<Option<(f64, f64, f64)>, RigError> {
+    let (mut sx, mut sy, mut ss, mut sc, mut n) = (0.0, 0.0, 0.0, 0.0, 0usize);
+    for i in 0..frames.max(1) {
+        if i > 0 {
+            let next = rig.now_s() + period_s;
+            rig.wait_until(next)?;
+        }
+        if let Some((x, y, yaw)) = point_of(&rig.latest_pose()?) {
+            sx += x;
+            sy += y;
+            ss += yaw.sin();
+            sc += yaw.cos();
+            n += 1;
+        }
+    }
+    Ok((n > 0).then(|| (sx / n as f64, sy / n as f64, ss.atan2(sc))))
 }
 
 fn point_of(reading: &PoseReading) -> Option<(f64, f64, f64)> {
@@ -94,8 +131,11 @@ pub fn run_controller_logged(
 ) -> Result<RunReport, RigError> {
     crate::log::log_run_start(recorder, rig);
     let mut frame_index = 0i64;
-    let start_s = rig.now_s();
     let period_s = 1.0 / rig.frame_hz();
+    rig.stop_erm()?;
+    let start_rest = read_at_rest(rig, settings.rest_frames, period_s)?;
+    let start_s = rig.now_s();
+    let start_true_yaw = rig.true_pose().map(|p| p.yaw_rad);
     let mut frames = Vec::new();
     let mut t = start_s;
     let outcome = loop {
@@ -107,7 +147,15 @@ pub fn run_controller_logged(
         let observation = Observation { time_s: reading.stamp_s(), point_m: measured.map(|(x, y, _)| [x, y]) };
         let command = controller.step(&observation);
         rig.steer(command.steer_rad)?;
-        if command.erm_on {
+        let steering_settled = match settings.erm_steer_tolerance_deg {
+            Some(tolerance_deg) if command.erm_on => {
+                let shaft_rad = rig.telemetry()?.steer_rad;
+                angle_between_rad(shaft_rad, command.steer_rad).to_degrees() <= tolerance_deg
+            }
+            _ => true,
+        };
+        let erm_on = command.erm_on && steering_settled;
+        if erm_on {
             rig.set_erm(settings.freq_hz, settings.spin)?;
         } else {
             rig.stop_erm()?;
@@ -121,7 +169,7 @@ pub fn run_controller_logged(
             true_yaw_deg: truth.map(|p| p.yaw_rad.to_degrees()),
             goal_mm: controller.current_goal_m().map(|g| [g[0] * 1e3, g[1] * 1e3]),
             steer_deg: command.steer_rad.to_degrees(),
-            erm_on: command.erm_on,
+            erm_on,
         };
         crate::log::log_run_frame(recorder, frame_index, &record, rig, path_m, settings.freq_hz);
         frame_index += 1;
@@ -141,17 +189,16 @@ pub fn run_controller_logged(
     let reached = outcome?;
     stopped?;
     rig.wait_until(t + settings.settle_s)?;
-    let final_reading = rig.latest_pose()?;
-    let final_point = point_of(&final_reading)
-        .or_else(|| frames.iter().rev().find_map(|f| f.measured_mm.map(|p| (p[0] * 1e-3, p[1] * 1e-3, 0.0))));
+    let final_rest = read_at_rest(rig, settings.rest_frames, period_s)?;
+    let final_point = final_rest
+        .or_else(|| frames.iter().rev().find_map(|f| f.measured_mm.map(|p| (p[0] * 1e-3, p[1] * 1e-3, f.measured_yaw_deg.unwrap_or(0.0).to_radians()))));
     let final_error_mm = final_point.map(|(x, y, _)| distance_m([x, y], final_goal_m) * 1e3).unwrap_or(f64::NAN);
     let final_true_error_mm = rig.true_pose().map(|p| distance_m([p.x_m, p.y_m], final_goal_m) * 1e3);
     let measured: Vec<[f64; 2]> = frames.iter().filter_map(|f| f.measured_mm).collect();
     let path_length_mm = measured.windows(2).map(|w| distance_m(w[0], w[1])).sum();
-    let yaws: Vec<f64> = frames.iter().filter_map(|f| f.measured_yaw_deg).collect();
-    let final_yaw = point_of(&final_reading).map(|(_, _, yaw)| yaw.to_degrees()).or(yaws.last().copied());
-    let orientation_change_deg = match (yaws.first(), final_yaw) {
-        (Some(a), Some(b)) => (b - a).abs(),
+    let start_yaw = start_rest.map(|(_, _, yaw)| yaw).or_else(|| frames.iter().find_map(|f| f.measured_yaw_deg.map(f64::to_radians)));
+    let orientation_change_deg = match (start_yaw, final_point) {
+        (Some(a), Some((_, _, b))) => angle_between_rad(b, a).abs().to_degrees(),
         _ => 0.0,
     };
     Ok(RunReport {
@@ -161,6 +208,9 @@ pub fn run_controller_logged(
         final_true_error_mm,
         path_length_mm,
         orientation_change_deg,
+        true_orientation_change_deg: start_true_yaw
+            .zip(rig.true_pose())
+            .map(|(a, end)| angle_between_rad(end.yaw_rad, a).abs().to_degrees()),
         time_s: rig.now_s() - start_s,
         frames,
     })
