@@ -7,8 +7,9 @@ use rand::{Rng, SeedableRng};
 
 use vfm::twin::arm::ArmChain;
 use vfm::twin::names::*;
+use vfm::twin::reduced::ReducedParams;
 use vfm::twin::scene::{load_scene, ModelSource, SceneKind};
-use vfm::twin::{ObjectKind, TwinError};
+use vfm::twin::{Grip, ObjectKind, ParamsFile, Spin, Twin, TwinConfig, TwinError};
 
 fn id(model: &MjModel, kind: MjtObjBase, name: &str) -> usize {
     model.name_to_id(kind, name).unwrap_or_else(|| panic!("model has no {kind:?} `{name}`"))
@@ -174,11 +175,128 @@ fn malformed_mjcf_is_reported_with_the_file_that_failed() {
 fn params_file_of_another_version_is_refused() {
     let dir = tempdir();
     copy_models(&dir);
-    let text = std::fs::read_to_string(dir.join("vfm/params.json")).unwrap().replace("\"version\": 1", "\"version\": 99");
+    let text = std::fs::read_to_string(dir.join("vfm/params.json")).unwrap().replace("\"version\": 2", "\"version\": 99");
     std::fs::write(dir.join("vfm/params.json"), text).unwrap();
     let error = load_scene(&ModelSource::Dir(dir.clone()), SceneKind::Finger, ObjectKind::Disk).err().expect("refused");
     assert!(error.to_string().contains("version 99"), "{error}");
     std::fs::remove_dir_all(dir).ok();
+}
+
+/// A version-1 file (friction only) is refused, not read with the mechanism missing.
+#[test]
+fn version_1_params_file_is_refused() {
+    let mut v1 = shipped_params();
+    v1["version"] = 1.into();
+    v1.as_object_mut().unwrap().remove("mechanism");
+    let error = load_scene(&with_params(&v1), SceneKind::Finger, ObjectKind::Disk).err().expect("refused").to_string();
+    assert!(error.contains("version 1") && error.contains("reads version 2"), "{error}");
+}
+
+/// The values the MJCF carried before they moved to params.json (models/CHANGELOG.md, params.json v2).
+#[test]
+fn shipped_params_file_carries_the_mjcf_era_mechanism_into_the_model() {
+    let file = ParamsFile::embedded();
+    let m = &file.mechanism;
+    let expected = [
+        ("erm_eccentric_mass_kg", 0.0003),
+        ("erm_arm_m", 0.00075),
+        ("plate_stiffness_n_m", 2e4),
+        ("plate_damping_n_s_m", 0.5),
+        ("sleeve_shear_stiffness_n_m", 2e4),
+        ("sleeve_shear_damping_n_s_m", 0.5),
+        ("sleeve_normal_stiffness_n_m", 1000.0),
+        ("sleeve_normal_damping_n_s_m", 0.3),
+        ("grip_preload_n", 0.5),
+    ];
+    assert_eq!(m.named_values(), expected);
+    for (name, value) in [("erm_eccentric_mass_kg", &m.erm_eccentric_mass_kg), ("grip_preload_n", &m.grip_preload_n)] {
+        assert!(!value.source.trim().is_empty(), "{name} has no source");
+    }
+
+    for scene in [SceneKind::Finger, SceneKind::Full] {
+        let model = load_scene(&ModelSource::Embedded, scene, ObjectKind::Disk).unwrap().model;
+        let rotor = id(&model, MjtObjBase::mjOBJ_BODY, ERM_ROTOR_BODY);
+        assert_eq!(model.body_mass()[rotor], 0.0003, "{scene:?}");
+        assert_eq!(model.body_ipos()[rotor], [0.00075, 0.0, 0.0], "{scene:?}");
+        for (joint, k, c) in [(PAD_JOINTS[0], 2e4, 0.5), (PAD_JOINTS[1], 2e4, 0.5)] {
+            let j = id(&model, MjtObjBase::mjOBJ_JOINT, joint);
+            assert_eq!(model.jnt_stiffness()[j], k, "{joint}");
+            assert_eq!(model.dof_damping()[model.jnt_dofadr()[j] as usize], c, "{joint}");
+        }
+        let sleeve = id(&model, MjtObjBase::mjOBJ_ACTUATOR, SLEEVE_ACTUATOR);
+        assert_eq!(model.actuator_gainprm()[sleeve][0], 1000.0);
+        assert_eq!(model.actuator_biasprm()[sleeve][..3], [0.0, -1000.0, -0.3]);
+    }
+
+    let reduced = ReducedParams::from_model(&ModelSource::Embedded, ObjectKind::Disk).unwrap();
+    assert_eq!(reduced.erm_mass_kg, 0.0003);
+    assert_eq!(reduced.erm_arm_m, 0.00075);
+    assert_eq!((reduced.plate_stiffness_n_m, reduced.plate_damping_n_s_m), (2e4, 0.5));
+    assert_eq!((reduced.sleeve_stiffness_n_m, reduced.sleeve_damping_n_s_m), (1000.0, 0.3));
+    assert_eq!(TwinConfig::default().grip, Grip::Force { newtons: 0.5 });
+}
+
+/// The ERM's force is m l ω²: doubling the eccentric mass in the file must raise the swing of the pad's
+/// normal force accordingly. The pad still leaves the object each cycle (the force peaks are impacts,
+/// not a sine), so the swing is not exactly proportional: x2.2 at 1.5 N of grip.
+#[test]
+fn doubling_the_erm_mass_in_the_params_file_raises_the_pad_force_swing() {
+    let swing = |source: ModelSource| {
+        let config = TwinConfig { scene: SceneKind::Finger, grip: Grip::Force { newtons: 1.5 }, models: source, ..TwinConfig::default() };
+        let mut twin = Twin::new(config).unwrap();
+        twin.set_erm(200.0, Spin::Ccw);
+        let spin_up = twin.steps_for(0.15);
+        twin.step_n(spin_up).unwrap();
+        let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
+        let window = twin.steps_for(0.03);
+        twin.step_n_observed(window, |t| {
+            let f = t.pad_normal_force_n();
+            low = low.min(f);
+            high = high.max(f);
+        })
+        .unwrap();
+        high - low
+    };
+    let shipped = swing(ModelSource::Embedded);
+    let mut doubled = shipped_params();
+    let mass = &mut doubled["mechanism"]["erm_eccentric_mass_kg"]["value"];
+    *mass = (mass.as_f64().unwrap() * 2.0).into();
+    let heavier = swing(with_params(&doubled));
+    let ratio = heavier / shipped;
+    assert!((1.6..3.0).contains(&ratio), "pad force swing {shipped:.3} N -> {heavier:.3} N (x{ratio:.2}) with twice the ERM mass");
+}
+
+#[test]
+fn invalid_mechanism_values_are_refused_naming_the_field() {
+    let cases: [(&str, serde_json::Value, &str); 4] = [
+        ("plate_stiffness_n_m", serde_json::json!(-2e4), "mechanism.plate_stiffness_n_m must be finite and > 0"),
+        ("erm_arm_m", serde_json::json!(0.0), "mechanism.erm_arm_m must be finite and > 0"),
+        ("sleeve_normal_damping_n_s_m", serde_json::json!("0.3"), "mechanism.sleeve_normal_damping_n_s_m"),
+        ("grip_preload_n", serde_json::json!(null), "mechanism.grip_preload_n"),
+    ];
+    for (field, value, message) in cases {
+        let mut params = shipped_params();
+        params["mechanism"][field]["value"] = value;
+        let error = load_scene(&with_params(&params), SceneKind::Finger, ObjectKind::Disk).err().expect("refused").to_string();
+        assert!(error.contains(message), "{field}: {error}");
+    }
+    let mut missing = shipped_params();
+    missing["mechanism"].as_object_mut().unwrap().remove("erm_eccentric_mass_kg");
+    let error = ParamsFile::parse(&missing.to_string()).unwrap_err().to_string();
+    assert!(error.contains("erm_eccentric_mass_kg"), "{error}");
+    let mut unknown = shipped_params();
+    unknown["mechanism"]["erm_mass_g"] = serde_json::json!({"value": 0.3, "source": "a typo"});
+    let error = ParamsFile::parse(&unknown.to_string()).unwrap_err().to_string();
+    assert!(error.contains("erm_mass_g"), "{error}");
+}
+
+/// The parameter file the binary ships, as JSON to edit.
+fn shipped_params() -> serde_json::Value {
+    serde_json::from_str(&ModelSource::Embedded.read("vfm/params.json").unwrap()).unwrap()
+}
+
+fn with_params(params: &serde_json::Value) -> ModelSource {
+    ModelSource::WithParams { base: Box::new(ModelSource::Embedded), params_json: params.to_string() }
 }
 
 #[test]

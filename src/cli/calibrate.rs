@@ -23,8 +23,9 @@ pub struct CalibrateArgs {
     /// ERM frequency (Hz) and grip (N) the targets were measured at.
     #[arg(long, default_value_t = 200.0)]
     pub freq_hz: f64,
-    #[arg(long, default_value_t = 0.5)]
-    pub grip_n: f64,
+    /// Grip f_b (N) the targets were measured at [default: the embedded parameter file's mechanism.grip_preload_n, 0.5 N].
+    #[arg(long)]
+    pub grip_n: Option<f64>,
     /// Random steps per evaluation on the reduced model, and for the MuJoCo confirmation.
     #[arg(long, default_value_t = 60)]
     pub steps: usize,
@@ -52,12 +53,16 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         Some(path) => (read_targets_csv(path)?, format!("the speeds in {}", path.display())),
         None => (thesis_targets(), "the thesis' Table 5.3".to_string()),
     };
+    let source = vfm::twin::ModelSource::Embedded;
+    let grip_n = match args.grip_n {
+        Some(newtons) => newtons,
+        None => vfm::twin::default_grip_n(&source)?,
+    };
     let op = OperatingPoint {
         freq_hz: args.freq_hz,
-        grip_n: args.grip_n,
+        grip_n,
         protocol: StepProtocol { steps: args.steps, seed: args.seed, ..StepProtocol::default() },
     };
-    let source = vfm::twin::ModelSource::Embedded;
     let bar = super::progress_bar(targets.len() as u64, "fitting");
     let fits: Vec<anyhow::Result<FrictionFit>> = targets
         .par_iter()
@@ -80,7 +85,7 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         let speeds: Vec<anyhow::Result<f64>> = fits
             .par_iter()
             .map(|fit| {
-                let rig_args = RigArgs::for_object(fit.object, PhysicsModel::Mujoco, args.freq_hz, args.grip_n, Some(params_path.clone()));
+                let rig_args = RigArgs::for_object(fit.object, PhysicsModel::Mujoco, args.freq_hz, grip_n, Some(params_path.clone()));
                 let settings = rig_args.settings(None)?;
                 let mut rig = AnyRig::build(&rig_args)?;
                 let protocol = protocol_within_grasp(&rig_args.model_source()?, fit.object, &confirm)?;
@@ -118,7 +123,7 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
          | object | fitted μ | target (mm/s) | reduced model | MuJoCo twin |\n|---|---|---|---|---|\n{table}\n\
          Not fitted: the fig. 5.5 thresholds and the cardboard (it dents under the clamp and turns about the contact in the thesis; \
          the twin's objects are rigid plates). The written file: `{}` (use it with `--params`).\n",
-        args.freq_hz, args.grip_n, args.steps, if args.no_confirm { "not confirmed".to_string() } else { format!("{} random steps", args.confirm_steps) },
+        args.freq_hz, grip_n, args.steps, if args.no_confirm { "not confirmed".to_string() } else { format!("{} random steps", args.confirm_steps) },
         params_path.display()
     );
     super::write_atomically(&args.out.join("residuals.csv"), csv.as_bytes())?;

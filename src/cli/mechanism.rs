@@ -143,7 +143,7 @@ pub fn frequency(args: FrequencyArgs) -> anyhow::Result<()> {
         points,
         model: format!("{:?}", args.rig.model).to_lowercase(),
         object: args.rig.object.clone(),
-        grip_n: args.rig.grip_n,
+        grip_n: args.rig.grip_preload_n()?,
         protocol,
     };
     let mut csv = String::from("freq_hz,velocity_mean_mm_s,velocity_std_mm_s,frames\n");
@@ -200,13 +200,13 @@ pub fn inclination(args: InclinationArgs) -> anyhow::Result<()> {
         .angles
         .par_iter()
         .map(|&a| {
-            let low = measure(&RigArgs { inclination_deg: a, grip_n: args.low_grip_n, ..args.rig.clone() }, &protocol)?;
+            let low = measure(&RigArgs { inclination_deg: a, grip_n: Some(args.low_grip_n), ..args.rig.clone() }, &protocol)?;
             bar.inc(1);
             let grip_n = if a <= args.switch_deg { args.low_grip_n } else { args.high_grip_n };
             let at_grip = if grip_n == args.low_grip_n {
                 low.clone()
             } else {
-                measure(&RigArgs { inclination_deg: a, grip_n, ..args.rig.clone() }, &protocol)?
+                measure(&RigArgs { inclination_deg: a, grip_n: Some(grip_n), ..args.rig.clone() }, &protocol)?
             };
             bar.inc(1);
             let downhill = low.downhill_mm_s.unwrap_or(0.0);
@@ -324,7 +324,7 @@ pub fn objects(args: ObjectsArgs) -> anyhow::Result<()> {
     let results = ObjectsResults {
         objects: results.into_iter().collect::<anyhow::Result<_>>()?,
         model: format!("{:?}", args.rig.model).to_lowercase(),
-        grip_n: args.rig.grip_n,
+        grip_n: args.rig.grip_preload_n()?,
         protocol,
     };
     let mut csv = String::from("object,velocity_mean_mm_s,velocity_std_mm_s,accuracy_mean_mm,accuracy_std_mm,reached,goals\n");

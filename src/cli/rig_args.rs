@@ -61,9 +61,9 @@ pub struct RigArgs {
     /// Twin scene.
     #[arg(long, value_enum, default_value_t = SceneKind::Full)]
     pub scene: SceneKind,
-    /// Grip preload f_b (N).
-    #[arg(long, default_value_t = 0.5)]
-    pub grip_n: f64,
+    /// Grip preload f_b (N) [default: the parameter file's mechanism.grip_preload_n, 0.5 N shipped].
+    #[arg(long)]
+    pub grip_n: Option<f64>,
     /// Gripper inclination (deg): set through the arm on the twin; given by the user on hardware.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub inclination_deg: f64,
@@ -105,7 +105,7 @@ impl RigArgs {
         rig.object = object.to_string();
         rig.model = model;
         rig.freq_hz = freq_hz;
-        rig.grip_n = grip_n;
+        rig.grip_n = Some(grip_n);
         rig.params = params;
         rig.pose = PoseMode::Truth;
         rig
@@ -117,7 +117,7 @@ impl RigArgs {
             scene: self.scene,
             object,
             inclination_deg: self.inclination_deg,
-            grip: Grip::Force { newtons: self.grip_n },
+            grip: Grip::Force { newtons: self.grip_preload_n()? },
             object_start_m: [self.start_mm[0] * 1e-3, self.start_mm[1] * 1e-3],
             models: self.model_source()?,
             ..TwinConfig::default()
@@ -130,6 +130,14 @@ impl RigArgs {
             Some(path) => source.with_params_file(path)?,
             None => source,
         })
+    }
+
+    /// f_b (N): `--grip-n`, else the parameter file's (`--params` or the embedded one).
+    pub fn grip_preload_n(&self) -> anyhow::Result<f64> {
+        match self.grip_n {
+            Some(newtons) => Ok(newtons),
+            None => Ok(vfm::twin::default_grip_n(&self.model_source()?)?),
+        }
     }
 
     pub fn point_local_m(&self) -> [f64; 2] {
@@ -159,7 +167,7 @@ impl RigArgs {
     pub fn reduced_rig(&self) -> anyhow::Result<ReducedRig> {
         let config = self.twin_config()?;
         let params = ReducedParams::from_model(&config.models, config.object)?;
-        let mut model = ReducedModel::new(params, self.grip_n, self.inclination_deg);
+        let mut model = ReducedModel::new(params, self.grip_preload_n()?, self.inclination_deg);
         model.place(config.object_start_m, 0.0);
         Ok(ReducedRig::new(model, self.frame_hz, self.point_local_m()))
     }

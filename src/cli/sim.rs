@@ -20,9 +20,9 @@ pub struct SimArgs {
     /// Steering angle θ in frame O (deg).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub steer_deg: f64,
-    /// Grip preload f_b set directly (N).
-    #[arg(long, default_value_t = 0.5, conflicts_with = "gripper_command", allow_negative_numbers = true)]
-    pub grip_n: f64,
+    /// Grip preload f_b set directly (N) [default: the parameter file's mechanism.grip_preload_n, 0.5 N shipped].
+    #[arg(long, conflicts_with = "gripper_command", allow_negative_numbers = true)]
+    pub grip_n: Option<f64>,
     /// Grip by the 2F-85 position command instead (0 open .. 255 closed; the disk is touched near 199).
     #[arg(long)]
     pub gripper_command: Option<u8>,
@@ -60,9 +60,11 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
     if !(args.freq_hz.is_finite() && args.freq_hz >= 0.0) {
         anyhow::bail!("--freq-hz must be >= 0 (got {}); reverse the drift with --spin cw", args.freq_hz);
     }
-    let grip = match args.gripper_command {
-        Some(command) => Grip::GripperCommand { command },
-        None => Grip::Force { newtons: args.grip_n },
+    let models = args.models.clone().map(ModelSource::Dir).unwrap_or_default();
+    let grip = match (args.gripper_command, args.grip_n) {
+        (Some(command), _) => Grip::GripperCommand { command },
+        (None, Some(newtons)) => Grip::Force { newtons },
+        (None, None) => Grip::Force { newtons: vfm::twin::default_grip_n(&models)? },
     };
     let config = TwinConfig {
         scene: args.scene,
@@ -70,7 +72,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
         inclination_deg: args.inclination_deg,
         grip,
         object_start_m: [args.start_mm[0] * 1e-3, args.start_mm[1] * 1e-3],
-        models: args.models.clone().map(ModelSource::Dir).unwrap_or_default(),
+        models,
         ..TwinConfig::default()
     };
     let run = DriftRun {

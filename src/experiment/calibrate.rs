@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::rig::{ReducedRig, SafeRig};
-use crate::twin::objects::ParamsFile;
+use crate::twin::params::ParamsFile;
 use crate::twin::reduced::{ReducedModel, ReducedParams};
 use crate::twin::{ModelSource, ObjectKind};
 

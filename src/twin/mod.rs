@@ -6,6 +6,7 @@ pub mod camera_check;
 pub mod drift;
 pub mod names;
 pub mod objects;
+pub mod params;
 pub mod reduced;
 pub mod scene;
 pub mod sim;
@@ -13,6 +14,7 @@ pub mod sim;
 use std::path::PathBuf;
 
 pub use objects::ObjectKind;
+pub use params::{default_grip_n, MechanismParams, ParamsFile};
 pub use scene::{ModelSource, SceneKind};
 pub use sim::{Grip, Spin, Twin, TwinConfig};
 

@@ -18,6 +18,8 @@ pub const ERM_JOINT: &str = "vfm_erm";
 pub const ERM_ACTUATOR: &str = "vfm_erm";
 pub const SLEEVE_ACTUATOR: &str = "vfm_sleeve_preload";
 pub const PAD_JOINTS: [&str; 3] = ["vfm_pad_xi", "vfm_pad_eta", "vfm_pad_zeta"];
+/// The ERM rotor: its inertial is the eccentric mass (set from params.json's `mechanism`).
+pub const ERM_ROTOR_BODY: &str = "vfm_erm_rotor";
 
 pub const OBJECT_JOINTS: [&str; 4] = ["object_x", "object_y", "object_z", "object_yaw"];
 pub const OBJECT_BODY: &str = "object";

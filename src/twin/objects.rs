@@ -1,12 +1,12 @@
 //! The thesis' objects (the PLA disk of §5.3 and the six everyday objects of Table 5.3) and their contact
-//! parameters from `models/vfm/params.json`.
+//! contact parameters from `models/vfm/params.json` (`super::params`).
 
-use std::collections::BTreeMap;
 use std::fmt;
 use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
+use super::params::ParamsFile;
 use super::scene::ModelSource;
 use super::TwinError;
 
@@ -97,30 +97,6 @@ pub struct ContactParams {
     pub source: String,
 }
 
-/// `models/vfm/params.json`.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ParamsFile {
-    pub version: u32,
-    pub about: String,
-    pub objects: BTreeMap<String, ContactParams>,
-}
-
-impl ParamsFile {
-    pub fn parse(text: &str) -> Result<Self, TwinError> {
-        let file: ParamsFile = serde_json::from_str(text).map_err(|e| TwinError::Params { reason: format!("vfm/params.json: {e}") })?;
-        if file.version != PARAMS_VERSION {
-            return Err(TwinError::Params {
-                reason: format!("vfm/params.json is version {}, this build reads version {PARAMS_VERSION}", file.version),
-            });
-        }
-        Ok(file)
-    }
-}
-
-/// Supported version of `models/vfm/params.json`.
-pub const PARAMS_VERSION: u32 = 1;
-
 /// An object with its contact parameters.
 #[derive(Debug, Clone)]
 pub struct ObjectParams {
@@ -130,14 +106,7 @@ pub struct ObjectParams {
 
 impl ObjectParams {
     pub fn load(source: &ModelSource, kind: ObjectKind) -> Result<Self, TwinError> {
-        let file = ParamsFile::parse(&source.read("vfm/params.json")?)?;
-        let contact = file.objects.get(kind.file_stem()).cloned().ok_or_else(|| TwinError::Params {
-            reason: format!("vfm/params.json has no entry for object `{kind}`"),
-        })?;
-        if !(contact.tangential > 0.0 && contact.torsional_m >= 0.0) {
-            return Err(TwinError::Params { reason: format!("vfm/params.json: `{kind}` needs tangential > 0 and torsional_m >= 0") });
-        }
-        Ok(Self { kind, contact })
+        Ok(Self { kind, contact: ParamsFile::load(source)?.contact(kind)? })
     }
 
     /// The explicit contact pairs: stiff pad contact with torsional friction (condim 4: without it the

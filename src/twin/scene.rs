@@ -1,12 +1,14 @@
 //! Loading the MJCF scenes: the embedded model files (or a user's copy of `models/`) go into MuJoCo's
 //! virtual file system together with the generated `object.xml` and `object_contacts.xml` for the chosen
-//! object, so one set of files serves every object without copies.
+//! object, so one set of files serves every object without copies. The mechanism's values from
+//! `vfm/params.json` are then written into the compiled model (`super::params`).
 
 use std::path::{Path, PathBuf};
 use mujoco_rs::prelude::*;
 use mujoco_rs::wrappers::mj_auxiliary::MjVfs;
 
 use super::objects::{ObjectKind, ObjectParams};
+use super::params::{MechanismParams, ParamsFile};
 use super::TwinError;
 
 /// The model files the scenes are built from, relative to `models/`.
@@ -155,11 +157,14 @@ pub struct LoadedScene {
     pub model: Box<MjModel>,
     pub kind: SceneKind,
     pub object: ObjectParams,
+    /// The mechanism written into `model` from the parameter file.
+    pub mechanism: MechanismParams,
 }
 
 /// Compiles a scene for one object.
 pub fn load_scene(source: &ModelSource, kind: SceneKind, object: ObjectKind) -> Result<LoadedScene, TwinError> {
-    let params = ObjectParams::load(source, object)?;
+    let params_file = ParamsFile::load(source)?;
+    let params = ObjectParams { kind: object, contact: params_file.contact(object)? };
     let mut vfs = MjVfs::new();
     // Where MuJoCo reads from disk it wants real paths; in the VFS it resolves includes relative to the root file.
     let root = Path::new("models");
@@ -178,9 +183,13 @@ pub fn load_scene(source: &ModelSource, kind: SceneKind, object: ObjectKind) -> 
     add_file(&mut vfs, &root.join("object.xml"), object_xml.as_bytes())?;
     add_file(&mut vfs, &root.join("object_contacts.xml"), params.contacts_xml().as_bytes())?;
     let root_file = root.join(kind.root_file());
-    let model = MjModel::from_xml_vfs(&root_file, &vfs)
-        .map_err(|e| TwinError::ModelCompile { scene: kind.root_file().to_string(), reason: format!("{e:?}") })?;
-    Ok(LoadedScene { model: Box::new(model), kind, object: params })
+    let mut model = Box::new(
+        MjModel::from_xml_vfs(&root_file, &vfs)
+            .map_err(|e| TwinError::ModelCompile { scene: kind.root_file().to_string(), reason: format!("{e:?}") })?,
+    );
+    // The MJCF leaves the mechanism's values to the parameter file: write them into the compiled model.
+    params_file.mechanism.apply(&mut model)?;
+    Ok(LoadedScene { model, kind, object: params, mechanism: params_file.mechanism })
 }
 
 fn add_file(vfs: &mut MjVfs, path: &Path, bytes: &[u8]) -> Result<(), TwinError> {

@@ -63,7 +63,8 @@ impl Default for TwinConfig {
             scene: SceneKind::Full,
             object: ObjectKind::Disk,
             inclination_deg: 0.0,
-            grip: Grip::Force { newtons: 0.5 },
+            // f_b from the embedded parameter file: one source of truth for the default grip
+            grip: Grip::Force { newtons: super::params::ParamsFile::embedded().mechanism.grip_preload_n.value },
             object_start_m: [0.0, 0.0],
             object_start_yaw_rad: 0.0,
             steer_start_rad: 0.0,
