@@ -78,3 +78,57 @@ fn rig_commands_fail_clearly_on_bad_input() {
         assert!(stderr.contains(message), "{args:?}: {stderr}");
     }
 }
+
+/// Without `--grip-n` the grip is the parameter file's `mechanism.grip_preload_n`: the models
+/// directory's for `vfm sim`, the `--params` file's for the rig commands.
+#[test]
+fn the_default_grip_comes_from_the_parameter_file() {
+    let dir = std::env::temp_dir().join(format!("vfm-grip-{}", std::process::id()));
+    copy_tree(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models"), &dir);
+    let params_path = dir.join("vfm/params.json");
+    let mut params: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&params_path).unwrap()).unwrap();
+    params["mechanism"]["grip_preload_n"]["value"] = 0.8.into();
+    std::fs::write(&params_path, params.to_string()).unwrap();
+    let json_path = dir.join("sim.json");
+    let out = vfm()
+        .args(["sim", "--scene", "finger", "--freq-hz", "0", "--duration-s", "0.02", "--models"])
+        .arg(&dir)
+        .arg("--json")
+        .arg(&json_path)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
+    let grip = json["grip_n"].as_f64().unwrap();
+    assert!((grip - 0.8).abs() < 0.02, "grip {grip} N, the file says 0.8 N");
+
+    // A preload the twin refuses shows that `--params` is where the rig commands take it from.
+    params["mechanism"]["grip_preload_n"]["value"] = 25.0.into();
+    std::fs::write(&params_path, params.to_string()).unwrap();
+    let out = vfm().args(["goto", "--x-mm", "1", "--y-mm", "0", "--scene", "finger", "--params"]).arg(&params_path).output().unwrap();
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("grip force 25 N"), "{stderr}");
+
+    // A bad mechanism value in a `--params` file names the field.
+    params["mechanism"]["erm_arm_m"]["value"] = "long".into();
+    std::fs::write(&params_path, params.to_string()).unwrap();
+    let out = vfm().args(["goto", "--x-mm", "1", "--y-mm", "0", "--params"]).arg(&params_path).output().unwrap();
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("mechanism.erm_arm_m"), "{stderr}");
+    std::fs::remove_dir_all(dir).ok();
+}
+
+fn copy_tree(from: &std::path::Path, to: &std::path::Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_tree(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), target).unwrap();
+        }
+    }
+}

@@ -180,7 +180,7 @@ fn describe_parse_error(text: &str, error: serde_json::Error) -> String {
     let mechanism = entry_error("mechanism", &|v| serde_json::from_value::<Sourced>(v).err().map(|e| e.to_string()));
     let objects = entry_error("objects", &|v| serde_json::from_value::<ContactParams>(v).err().map(|e| e.to_string()));
     match mechanism.or(objects) {
-        Some(entry) => format!("vfm/params.json: {entry} ({error})"),
+        Some(entry) => format!("vfm/params.json: {entry} (line {}, column {})", error.line(), error.column()),
         None => format!("vfm/params.json: {error}"),
     }
 }
