@@ -3,7 +3,7 @@
 
 use std::process::Command;
 
-use vfm::experiment::calibrate::{fit_friction, read_targets_csv, reduced_speed, OperatingPoint, SpeedTarget};
+use vfm::experiment::calibrate::{fit_friction, read_targets_csv, reduced_speed, refine_friction_in_mujoco, OperatingPoint, SpeedTarget};
 use vfm::experiment::mechanism::StepProtocol;
 use vfm::twin::drift::{run_drift, run_drift_reduced, DriftRun};
 use vfm::twin::{Grip, ModelSource, ObjectKind, SceneKind, Spin, TwinConfig};
@@ -54,6 +54,22 @@ fn calibration_recovers_a_known_friction_from_speeds_it_generated() {
     let fit = fit_friction(target, |mu| reduced_speed(&source, ObjectKind::UtilityKnife, mu, &op)).unwrap();
     assert!((fit.friction - known).abs() < 0.03, "recovered μ = {:.3} (generated with {known}), residual {:.3}", fit.friction, fit.relative_residual);
     assert!(fit.relative_residual.abs() < 0.02);
+}
+
+#[test]
+fn the_search_in_mujoco_finds_the_friction_from_a_wrong_start_or_says_it_is_out_of_reach() {
+    // A speed that falls with friction, as MuJoCo's does above its low-friction peak: 9.7 mm/s at μ = 0.241.
+    let speed = |mu: f64| Ok(20.0 * (-3.0 * mu).exp());
+    for start in [0.6, 0.1] {
+        let (best, probes) = refine_friction_in_mujoco(9.7, start, 0.05, 7, speed).unwrap();
+        assert!((best.speed_mm_s / 9.7 - 1.0).abs() <= 0.05, "from {start}: {best:?} after {probes:?}");
+        assert!((best.friction - 0.241).abs() < 0.02, "from {start}: μ {}", best.friction);
+        assert!(probes.len() <= 7);
+    }
+    // A speed the friction does not move (the twin's ruler): the search gives up at the range's end.
+    let (best, probes) = refine_friction_in_mujoco(1.95, 0.3, 0.05, 7, |_| Ok(17.0)).unwrap();
+    assert!((best.speed_mm_s - 17.0).abs() < 1e-9 && probes.len() <= 7);
+    assert!(probes.iter().any(|p| p.friction >= 1.0), "it tried high friction before giving up: {probes:?}");
 }
 
 #[test]

@@ -9,7 +9,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use vfm::experiment::calibrate::{
-    calibrated_params, fit_friction, protocol_within_grasp, read_targets_csv, reduced_speed, thesis_targets, FrictionFit, OperatingPoint,
+    calibrated_params, fit_friction, protocol_within_grasp, read_targets_csv, reduced_speed, refine_friction_in_mujoco, thesis_targets, FrictionFit,
+    OperatingPoint,
 };
 use vfm::experiment::mechanism::{random_step_velocity, StepProtocol};
 
@@ -26,12 +27,18 @@ pub struct CalibrateArgs {
     /// Grip f_b (N) the targets were measured at [default: the embedded parameter file's mechanism.grip_preload_n, 0.5 N].
     #[arg(long)]
     pub grip_n: Option<f64>,
-    /// Random steps per evaluation on the reduced model, and for the MuJoCo confirmation.
+    /// Random steps per evaluation on the reduced model, and per evaluation of the search in MuJoCo.
     #[arg(long, default_value_t = 60)]
     pub steps: usize,
     #[arg(long, default_value_t = 30)]
     pub confirm_steps: usize,
-    /// Skip the MuJoCo confirmation.
+    /// MuJoCo evaluations per object when searching from the reduced model's fit (1: confirm only).
+    #[arg(long, default_value_t = 7)]
+    pub mujoco_evaluations: usize,
+    /// Stop the MuJoCo search within this fraction of the target.
+    #[arg(long, default_value_t = 0.05)]
+    pub tolerance: f64,
+    /// Skip MuJoCo: the reduced model's fit only.
     #[arg(long)]
     pub no_confirm: bool,
     #[arg(long, default_value_t = 1)]
@@ -75,55 +82,80 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     bar.finish_and_clear();
     let mut fits: Vec<FrictionFit> = fits.into_iter().collect::<anyhow::Result<_>>()?;
     let base = source.read("vfm/params.json")?;
+
+    if !args.no_confirm {
+        let bar = super::progress_bar((fits.len() * args.mujoco_evaluations.max(1)) as u64, "searching in MuJoCo");
+        let confirm = StepProtocol { steps: args.confirm_steps, seed: args.seed, ..StepProtocol::default() };
+        let searches: Vec<anyhow::Result<_>> = fits
+            .par_iter()
+            .map(|fit| {
+                let speed_at = |mu: f64| -> Result<f64, vfm::experiment::calibrate::CalibrationError> {
+                    let trial = FrictionFit { friction: mu, mujoco_friction: None, ..fit.clone() };
+                    let mut rig_args = RigArgs::for_object(fit.object, PhysicsModel::Mujoco, args.freq_hz, grip_n, None);
+                    rig_args.params_json = Some(calibrated_params(&base, &[trial], &what)?);
+                    let speed = (|| -> anyhow::Result<f64> {
+                        let settings = rig_args.settings(None)?;
+                        let mut rig = AnyRig::build(&rig_args)?;
+                        let protocol = protocol_within_grasp(&rig_args.model_source()?, fit.object, &confirm)?;
+                        Ok(random_step_velocity(rig.as_rig(), &protocol, &settings, None)?.velocity_mm_s.mean)
+                    })()
+                    .map_err(|e| vfm::experiment::calibrate::CalibrationError::Unreadable { path: "MuJoCo evaluation".into(), reason: format!("{e:#}") })?;
+                    bar.inc(1);
+                    Ok(speed)
+                };
+                Ok(refine_friction_in_mujoco(fit.target_mm_s, fit.friction, args.tolerance, args.mujoco_evaluations.max(1), speed_at)?)
+            })
+            .collect();
+        bar.finish_and_clear();
+        for (fit, search) in fits.iter_mut().zip(searches) {
+            let (best, probes) = search?;
+            fit.mujoco_friction = Some(best.friction);
+            fit.mujoco_mm_s = Some(best.speed_mm_s);
+            fit.mujoco_probes = probes;
+        }
+    }
     let params = calibrated_params(&base, &fits, &what)?;
     let params_path = args.out.join("params.json");
     super::write_atomically(&params_path, params.as_bytes())?;
 
-    if !args.no_confirm {
-        let bar = super::progress_bar(fits.len() as u64, "confirming");
-        let confirm = StepProtocol { steps: args.confirm_steps, seed: args.seed, ..StepProtocol::default() };
-        let speeds: Vec<anyhow::Result<f64>> = fits
-            .par_iter()
-            .map(|fit| {
-                let rig_args = RigArgs::for_object(fit.object, PhysicsModel::Mujoco, args.freq_hz, grip_n, Some(params_path.clone()));
-                let settings = rig_args.settings(None)?;
-                let mut rig = AnyRig::build(&rig_args)?;
-                let protocol = protocol_within_grasp(&rig_args.model_source()?, fit.object, &confirm)?;
-                let v = random_step_velocity(rig.as_rig(), &protocol, &settings, None)?;
-                bar.inc(1);
-                Ok(v.velocity_mm_s.mean)
-            })
-            .collect();
-        bar.finish_and_clear();
-        for (fit, speed) in fits.iter_mut().zip(speeds) {
-            fit.mujoco_mm_s = Some(speed?);
-        }
-    }
-
-    let mut csv = String::from("object,friction,target_mm_s,reduced_mm_s,relative_residual,mujoco_mm_s\n");
+    let mut csv = String::from("object,reduced_friction,target_mm_s,reduced_mm_s,relative_residual,mujoco_friction,mujoco_mm_s\n");
     let mut table = String::new();
+    let mut out_of_reach = Vec::new();
     for f in &fits {
         let mujoco = f.mujoco_mm_s.map(|v| format!("{v:.2}")).unwrap_or_default();
-        let _ = writeln!(csv, "{},{:.3},{:.3},{:.3},{:.4},{}", f.object, f.friction, f.target_mm_s, f.predicted_mm_s, f.relative_residual, mujoco);
-        let mujoco_residual = f.mujoco_mm_s.map(|v| format!("{:+.0} %", (v / f.target_mm_s - 1.0) * 100.0)).unwrap_or_else(|| "—".into());
+        let mujoco_mu = f.mujoco_friction.map(|v| format!("{v:.3}")).unwrap_or_default();
+        let _ = writeln!(csv, "{},{:.3},{:.3},{:.3},{:.4},{mujoco_mu},{mujoco}", f.object, f.friction, f.target_mm_s, f.predicted_mm_s, f.relative_residual);
+        let mujoco_residual = f.mujoco_mm_s.map(|v| v / f.target_mm_s - 1.0);
+        if mujoco_residual.is_some_and(|r| r.abs() > 0.25) {
+            let (lo, hi) = f.mujoco_probes.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| (lo.min(p.speed_mm_s), hi.max(p.speed_mm_s)));
+            let (mu_lo, mu_hi) = f.mujoco_probes.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| (lo.min(p.friction), hi.max(p.friction)));
+            out_of_reach.push(format!("{} ({lo:.1}–{hi:.1} mm/s for μ {mu_lo:.2}–{mu_hi:.2}, target {:.2})", f.object, f.target_mm_s));
+        }
         let _ = writeln!(
             table,
-            "| {} | {:.3} | {:.2} | {:.2} ({:+.0} %) | {} ({}) |",
+            "| {} | {:.2} | {:.3} | {:.2} ({:+.0} %) | {} | {} ({}) |",
             f.object,
-            f.friction,
             f.target_mm_s,
+            f.friction,
             f.predicted_mm_s,
             f.relative_residual * 100.0,
+            if mujoco_mu.is_empty() { "—".into() } else { mujoco_mu },
             if mujoco.is_empty() { "—".into() } else { mujoco },
-            mujoco_residual
+            mujoco_residual.map(|r| format!("{:+.0} %", r * 100.0)).unwrap_or_else(|| "—".into())
         );
     }
+    let reach_note = if out_of_reach.is_empty() {
+        String::new()
+    } else {
+        format!("\nOut of reach of the friction (beyond ±25 % at every value searched): {}.\n", out_of_reach.join("; "))
+    };
     let report = format!(
-        "# Calibration of the pad friction\n\nTargets: {what}; {} Hz, f_b = {} N, {} random steps (reduced model), {} (MuJoCo).\n\n\
-         | object | fitted μ | target (mm/s) | reduced model | MuJoCo twin |\n|---|---|---|---|---|\n{table}\n\
+        "# Calibration of the pad friction\n\nTargets: {what}; {} Hz, f_b = {} N, {} random steps (reduced model), {} (MuJoCo). \
+         The friction is fitted on the reduced model, then searched again in MuJoCo from there (the reference; the file gets MuJoCo's value).\n\n\
+         | object | target (mm/s) | reduced-model μ | reduced model (mm/s) | MuJoCo μ | MuJoCo twin (mm/s) |\n|---|---|---|---|---|---|\n{table}{reach_note}\n\
          Not fitted: the fig. 5.5 thresholds and the cardboard (it dents under the clamp and turns about the contact in the thesis; \
          the twin's objects are rigid plates). The written file: `{}` (use it with `--params`).\n",
-        args.freq_hz, grip_n, args.steps, if args.no_confirm { "not confirmed".to_string() } else { format!("{} random steps", args.confirm_steps) },
+        args.freq_hz, grip_n, args.steps, if args.no_confirm { "not searched".to_string() } else { format!("up to {} evaluations of {} random steps", args.mujoco_evaluations, args.confirm_steps) },
         params_path.display()
     );
     super::write_atomically(&args.out.join("residuals.csv"), csv.as_bytes())?;

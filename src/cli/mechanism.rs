@@ -93,6 +93,19 @@ pub struct ObjectsArgs {
     pub rig: RigArgs,
 }
 
+/// Uphill drive (mm/s, + = up) on a fresh rig; None where the rig does not know gravity's direction.
+fn measure_uphill(rig_args: &RigArgs) -> anyhow::Result<Option<f64>> {
+    let settings = rig_args.settings(None)?;
+    let mut rig = AnyRig::build(rig_args)?;
+    let Some(down) = rig.downhill_dir() else { return Ok(None) };
+    Ok(vfm::experiment::mechanism::uphill_velocity_mm_s(rig.as_rig(), down, UPHILL_DRIVE_S, &settings)?)
+}
+
+/// How long the uphill drive runs (s): 15 camera frames, several mm at the twin's speeds.
+const UPHILL_DRIVE_S: f64 = 0.5;
+/// Uphill speed above which the object counts as driven against gravity (mm/s): "continuous motion".
+const CONTINUOUS_MOTION_MM_S: f64 = 1.0;
+
 fn measure(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<VelocityResult> {
     let settings = rig_args.settings(None)?;
     let protocol = &vfm::experiment::calibrate::protocol_within_grasp(&rig_args.model_source()?, rig_args.object.parse()?, protocol)?;
@@ -175,6 +188,11 @@ struct InclinationPoint {
     /// Mean downhill velocity while vibrating at the low grip (mm/s).
     downhill_at_low_grip_mm_s: f64,
     slides_at_low_grip: bool,
+    /// Driving straight up the slope at the low grip and at the grip used (mm/s, + = up).
+    uphill_at_low_grip_mm_s: Option<f64>,
+    uphill_mm_s: Option<f64>,
+    /// The ERM drives the object up the slope at the grip used (thesis: lost above 60°).
+    continuous_motion: bool,
 }
 
 #[derive(Debug, Serialize)]
@@ -195,7 +213,7 @@ const SLIDE_THRESHOLD_MM_S: f64 = 2.0;
 pub fn inclination(args: InclinationArgs) -> anyhow::Result<()> {
     let protocol = args.protocol.protocol()?;
     args.rig.twin_config()?;
-    let bar = super::progress_bar(2 * args.angles.len() as u64, "inclination");
+    let bar = super::progress_bar(4 * args.angles.len() as u64, "inclination");
     let points: Vec<anyhow::Result<InclinationPoint>> = args
         .angles
         .par_iter()
@@ -209,13 +227,26 @@ pub fn inclination(args: InclinationArgs) -> anyhow::Result<()> {
                 measure(&RigArgs { inclination_deg: a, grip_n: Some(grip_n), ..args.rig.clone() }, &protocol)?
             };
             bar.inc(1);
+            let uphill_low = measure_uphill(&RigArgs { inclination_deg: a, grip_n: Some(args.low_grip_n), ..args.rig.clone() })?;
+            bar.inc(1);
+            let uphill = if grip_n == args.low_grip_n {
+                uphill_low
+            } else {
+                measure_uphill(&RigArgs { inclination_deg: a, grip_n: Some(grip_n), ..args.rig.clone() })?
+            };
+            bar.inc(1);
             let downhill = low.downhill_mm_s.unwrap_or(0.0);
+            // Level, there is no uphill: any drive is continuous motion.
+            let continuous_motion = if a.abs() < 1e-9 { at_grip.velocity_mm_s.mean > CONTINUOUS_MOTION_MM_S } else { uphill.is_some_and(|v| v > CONTINUOUS_MOTION_MM_S) };
             Ok(InclinationPoint {
                 inclination_deg: a,
                 grip_n,
                 velocity_mm_s: at_grip.velocity_mm_s,
                 downhill_at_low_grip_mm_s: downhill,
-                slides_at_low_grip: downhill > SLIDE_THRESHOLD_MM_S,
+                slides_at_low_grip: downhill > SLIDE_THRESHOLD_MM_S || uphill_low.is_some_and(|v| v <= CONTINUOUS_MOTION_MM_S && a.abs() > 1e-9),
+                uphill_at_low_grip_mm_s: uphill_low,
+                uphill_mm_s: uphill,
+                continuous_motion,
             })
         })
         .collect();
@@ -230,20 +261,51 @@ pub fn inclination(args: InclinationArgs) -> anyhow::Result<()> {
         switch_deg: args.switch_deg,
         protocol,
     };
-    let mut csv = String::from("inclination_deg,grip_n,velocity_mean_mm_s,velocity_std_mm_s,downhill_at_low_grip_mm_s,slides_at_low_grip\n");
+    let mut csv = String::from(
+        "inclination_deg,grip_n,velocity_mean_mm_s,velocity_std_mm_s,downhill_at_low_grip_mm_s,slides_at_low_grip,uphill_at_low_grip_mm_s,uphill_mm_s,continuous_motion\n",
+    );
     let mut table = String::new();
+    let opt = |v: Option<f64>| v.map(|v| format!("{v:.2}")).unwrap_or_default();
     for p in &results.points {
-        let _ = writeln!(csv, "{},{},{:.4},{:.4},{:.4},{}", p.inclination_deg, p.grip_n, p.velocity_mm_s.mean, p.velocity_mm_s.std, p.downhill_at_low_grip_mm_s, p.slides_at_low_grip);
-        let _ = writeln!(table, "| {:.0} | {:.2} | {} | {:.2} | {} |", p.inclination_deg, p.grip_n, p.velocity_mm_s, p.downhill_at_low_grip_mm_s, if p.slides_at_low_grip { "slides" } else { "holds" });
+        let _ = writeln!(
+            csv,
+            "{},{},{:.4},{:.4},{:.4},{},{},{},{}",
+            p.inclination_deg,
+            p.grip_n,
+            p.velocity_mm_s.mean,
+            p.velocity_mm_s.std,
+            p.downhill_at_low_grip_mm_s,
+            p.slides_at_low_grip,
+            opt(p.uphill_at_low_grip_mm_s),
+            opt(p.uphill_mm_s),
+            p.continuous_motion
+        );
+        let _ = writeln!(
+            table,
+            "| {:.0} | {:.2} | {} | {:.2} | {} | {} | {} | {} |",
+            p.inclination_deg,
+            p.grip_n,
+            p.velocity_mm_s,
+            p.downhill_at_low_grip_mm_s,
+            if p.slides_at_low_grip { "slides" } else { "holds" },
+            opt(p.uphill_at_low_grip_mm_s),
+            opt(p.uphill_mm_s),
+            if p.continuous_motion { "yes" } else { "no" }
+        );
     }
     let first_slide = results.points.iter().find(|p| p.slides_at_low_grip).map(|p| p.inclination_deg);
+    let first_stuck = results.points.iter().find(|p| !p.continuous_motion).map(|p| p.inclination_deg);
     let report = format!(
         "# Fig. 5.5 in the twin: velocity against gripper inclination\n\nModel `{}`, object `{}`, grip {} N up to {}°, {} N above; {} random steps of {} s.\n\n\
-         | inclination (deg) | grip (N) | velocity (mm/s) | downhill at low grip (mm/s) | low grip |\n|---|---|---|---|---|\n{table}\n\
+         | inclination (deg) | grip (N) | velocity (mm/s) | downhill at low grip (mm/s) | low grip | uphill at low grip (mm/s) | uphill at the grip (mm/s) | continuous motion |\n\
+         |---|---|---|---|---|---|---|---|\n{table}\n\
+         Uphill: the ERM drives straight up the slope for {UPHILL_DRIVE_S} s; above {CONTINUOUS_MOTION_MM_S} mm/s the object is driven against gravity \
+         (continuous motion), otherwise gravity wins (the low grip: slides). \
          The thesis: the low grip holds up to 25°, above it the object slides under gravity; above 60° no continuous motion. \
-         Here the low grip first slides at {}.\n\n![plot](velocity_vs_inclination.png)\n",
+         Here the low grip first slides at {}; continuous motion is first lost at {}.\n\n![plot](velocity_vs_inclination.png)\n",
         results.model, results.object, args.low_grip_n, args.switch_deg, args.high_grip_n, protocol.steps, protocol.step_s,
-        first_slide.map(|a| format!("{a:.0}°")).unwrap_or_else(|| "no angle of the sweep".into())
+        first_slide.map(|a| format!("{a:.0}°")).unwrap_or_else(|| "no angle of the sweep".into()),
+        first_stuck.map(|a| format!("{a:.0}°")).unwrap_or_else(|| "no angle of the sweep".into())
     );
     let series = [Series { name: "twin", points: results.points.iter().map(|p| (p.inclination_deg, p.velocity_mm_s.mean, p.velocity_mm_s.std)).collect() }];
     plot_or_warn(&args.out.join("velocity_vs_inclination.png"), "Velocity vs gripper inclination", "inclination (deg)", "velocity (mm/s)", &series);

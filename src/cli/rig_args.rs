@@ -90,6 +90,9 @@ pub struct RigArgs {
     /// Twin parameter file to use instead of the embedded models/vfm/params.json (e.g. `vfm calibrate`'s).
     #[arg(long)]
     pub params: Option<std::path::PathBuf>,
+    /// A parameter file's text, in place of `--params` (the calibration's trial values; no flag).
+    #[arg(skip)]
+    pub params_json: Option<String>,
 }
 
 impl RigArgs {
@@ -126,9 +129,10 @@ impl RigArgs {
 
     pub fn model_source(&self) -> anyhow::Result<vfm::twin::ModelSource> {
         let source = vfm::twin::ModelSource::Embedded;
-        Ok(match &self.params {
-            Some(path) => source.with_params_file(path)?,
-            None => source,
+        Ok(match (&self.params_json, &self.params) {
+            (Some(json), _) => vfm::twin::ModelSource::WithParams { base: Box::new(source), params_json: json.clone() },
+            (None, Some(path)) => source.with_params_file(path)?,
+            (None, None) => source,
         })
     }
 

@@ -104,8 +104,73 @@ pub struct FrictionFit {
     pub predicted_mm_s: f64,
     /// (predicted - target) / target.
     pub relative_residual: f64,
-    /// The MuJoCo twin's speed with the fitted value, when confirmed.
+    /// The MuJoCo twin's speed with the friction it ends with, when confirmed.
     pub mujoco_mm_s: Option<f64>,
+    /// The friction after the search in MuJoCo (the value written), when confirmed.
+    pub mujoco_friction: Option<f64>,
+    /// Every MuJoCo evaluation of that search.
+    pub mujoco_probes: Vec<FrictionProbe>,
+}
+
+impl FrictionFit {
+    /// The value the calibrated file gets: MuJoCo's where it was searched, else the reduced model's.
+    pub fn final_friction(&self) -> f64 {
+        self.mujoco_friction.unwrap_or(self.friction)
+    }
+}
+
+/// One evaluation of the search in MuJoCo.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FrictionProbe {
+    pub friction: f64,
+    pub speed_mm_s: f64,
+}
+
+/// Friction range searched in MuJoCo (TPU on steel, plastics and paper, generously).
+pub const MUJOCO_FRICTION_RANGE: (f64, f64) = (0.05, 1.5);
+
+/// Searches the friction again with MuJoCo's speed, from the reduced model's fit: the two agree on the
+/// disk but not on every object (the pad lifts off for part of each cycle and the reduced model has no
+/// impacts), and MuJoCo is the reference. Above the speed's peak at very low friction, more friction
+/// means more stick and less drift, so the search steps ×1.4 from the start until the target is
+/// bracketed, then bisects in log μ. Returns the probe nearest the target and all probes.
+pub fn refine_friction_in_mujoco(
+    target_mm_s: f64,
+    start: f64,
+    tolerance: f64,
+    max_evaluations: usize,
+    mut speed_at: impl FnMut(f64) -> Result<f64, CalibrationError>,
+) -> Result<(FrictionProbe, Vec<FrictionProbe>), CalibrationError> {
+    let (min, max) = MUJOCO_FRICTION_RANGE;
+    let mut probes: Vec<FrictionProbe> = Vec::new();
+    let mut probe = |mu: f64, probes: &mut Vec<FrictionProbe>| -> Result<FrictionProbe, CalibrationError> {
+        let p = FrictionProbe { friction: mu, speed_mm_s: speed_at(mu)? };
+        probes.push(p);
+        Ok(p)
+    };
+    let close_enough = |p: &FrictionProbe| (p.speed_mm_s / target_mm_s - 1.0).abs() <= tolerance;
+    let first = probe(start.clamp(min, max), &mut probes)?;
+    // too fast: below the target's friction; too slow: above it
+    let (mut too_fast, mut too_slow) = if first.speed_mm_s > target_mm_s { (Some(first), None) } else { (None, Some(first)) };
+    while !close_enough(probes.last().unwrap()) && probes.len() < max_evaluations {
+        let next_mu = match (too_fast, too_slow) {
+            (Some(a), Some(b)) => (a.friction * b.friction).sqrt(),
+            (Some(a), None) if a.friction < max => (a.friction * 1.4).min(max),
+            (None, Some(b)) if b.friction > min => (b.friction / 1.4).max(min),
+            _ => break, // the range's end without a bracket: the target is out of reach
+        };
+        let p = probe(next_mu, &mut probes)?;
+        if p.speed_mm_s > target_mm_s {
+            too_fast = Some(p);
+        } else {
+            too_slow = Some(p);
+        }
+    }
+    let best = *probes
+        .iter()
+        .min_by(|a, b| (a.speed_mm_s - target_mm_s).abs().total_cmp(&(b.speed_mm_s - target_mm_s).abs()))
+        .expect("one probe at least");
+    Ok((best, probes))
 }
 
 /// Coarse grid then two finer passes around the best value: the speed is not monotonic in the
@@ -141,6 +206,8 @@ pub fn fit_friction(target: SpeedTarget, mut speed_at: impl FnMut(f64) -> Result
         predicted_mm_s: predicted,
         relative_residual: (predicted - target.velocity_mm_s) / target.velocity_mm_s.max(1e-9),
         mujoco_mm_s: None,
+        mujoco_friction: None,
+        mujoco_probes: Vec::new(),
     })
 }
 
@@ -149,8 +216,14 @@ pub fn calibrated_params(base: &str, fits: &[FrictionFit], what: &str) -> Result
     let mut file = ParamsFile::parse(base)?;
     for fit in fits {
         if let Some(entry) = file.objects.get_mut(fit.object.file_stem()) {
-            entry.tangential = (fit.friction * 1000.0).round() / 1000.0;
-            entry.source = format!("calibrated by `vfm calibrate` on the reduced model to {what}: {:.2} mm/s", fit.target_mm_s);
+            entry.tangential = (fit.final_friction() * 1000.0).round() / 1000.0;
+            entry.source = match (fit.mujoco_friction, fit.mujoco_mm_s) {
+                (Some(_), Some(v)) => format!(
+                    "calibrated by `vfm calibrate` to {what}: {:.2} mm/s (reduced-model fit {:.3}, then searched in MuJoCo: {v:.2} mm/s)",
+                    fit.target_mm_s, fit.friction
+                ),
+                _ => format!("calibrated by `vfm calibrate` on the reduced model to {what}: {:.2} mm/s", fit.target_mm_s),
+            };
         }
     }
     Ok(serde_json::to_string_pretty(&file).expect("params serialize") + "\n")

@@ -5,7 +5,7 @@
 use serde::Serialize;
 
 use crate::control::{GoalController, RandomStepController, GOAL_TOLERANCE_M};
-use crate::rig::{run_controller, Rig, RigError, RunSettings};
+use crate::rig::{run_controller, PoseReading, Rig, RigError, RunSettings};
 
 use super::velocity::backward_difference_velocities;
 use super::MeanStd;
@@ -76,6 +76,31 @@ pub fn random_step_velocity(
         velocity_mm_s: MeanStd::of(&speeds),
         downhill_mm_s: downhill_dir.map(|_| MeanStd::of(&downhill).mean),
         frames: speeds.len(),
+    })
+}
+
+/// Driving straight uphill at an inclination (fig. 5.5's "continuous motion"): the shaft turns to
+/// point up the slope with the ERM off, then the ERM runs for `drive_s`; returns the mean velocity
+/// along the uphill direction (mm/s, + = up; negative: gravity carries the object down despite the
+/// ERM), from the pose 0.1 s after the ERM started (its spin-up) to the end. `downhill_dir` is the unit
+/// in-plane direction of gravity's pull (frame O). None if the object was not tracked at both ends.
+pub fn uphill_velocity_mm_s(rig: &mut dyn Rig, downhill_dir: [f64; 2], drive_s: f64, settings: &RunSettings) -> Result<Option<f64>, RigError> {
+    let up = [-downhill_dir[0], -downhill_dir[1]];
+    rig.stop_erm()?;
+    rig.steer(up[1].atan2(up[0]))?;
+    let t0 = rig.now_s();
+    rig.wait_until(t0 + 0.3)?; // the shaft's swing, at most half a turn
+    rig.set_erm(settings.freq_hz, settings.spin)?;
+    rig.wait_until(t0 + 0.4)?;
+    let start = (rig.now_s(), rig.latest_pose()?);
+    rig.wait_until(t0 + 0.4 + drive_s)?;
+    let end = (rig.now_s(), rig.latest_pose()?);
+    rig.stop_erm()?;
+    Ok(match (start.1, end.1) {
+        (PoseReading::Tracked { pose: a, stamp_s: ta }, PoseReading::Tracked { pose: b, stamp_s: tb }) if tb > ta => {
+            Some(((b.x_m - a.x_m) * up[0] + (b.y_m - a.y_m) * up[1]) / (tb - ta) * 1e3)
+        }
+        _ => None,
     })
 }
 
