@@ -97,3 +97,35 @@ fn objects_experiment_rejects_an_unknown_object() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("unknown object `spoon`"));
 }
+
+/// The clamp's dent (params.json `objects.cardboard`): grasped at its marker, the cardboard's contact
+/// point does not translate under random steps, while a smooth rigid card does; the JSON says so.
+#[test]
+fn objects_experiment_cardboard_does_not_translate_but_the_id_card_does() {
+    let out = std::env::temp_dir().join(format!("vfm-exp-objects-{}", std::process::id()));
+    let status = Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args(["experiment", "objects", "--objects", "cardboard,id_card", "--steps", "20", "--goals", "1", "--scene", "finger", "--pose", "truth", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let objects = json["objects"].as_array().unwrap();
+    let get = |name: &str| objects.iter().find(|o| o["name"] == name).unwrap().clone();
+    for o in objects {
+        for field in ["velocity_mm_s", "accuracy_mm", "rotation_deg_s", "net_velocity_mm_s", "net_rotation_deg_s"] {
+            assert!(o[field]["mean"].is_number() && o[field]["std"].is_number(), "{field} in {o}");
+        }
+        assert!(["translates", "rotates", "holds"].contains(&o["motion"].as_str().unwrap()), "{o}");
+    }
+    let (cardboard, card) = (get("cardboard"), get("id_card"));
+    assert_ne!(cardboard["motion"], "translates", "{cardboard}");
+    assert!(cardboard["net_velocity_mm_s"]["mean"].as_f64().unwrap() < 0.5, "{cardboard}");
+    assert!(cardboard["goal_timeout_s"].as_f64().unwrap() <= 3.0, "no 20-30 s per unreachable goal: {cardboard}");
+    assert_eq!(card["motion"], "translates", "{card}");
+    assert!(card["net_velocity_mm_s"]["mean"].as_f64().unwrap() > 2.0, "{card}");
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("The cardboard in the twin"), "{report}");
+    assert!(std::fs::read_to_string(out.join("points.csv")).unwrap().lines().next().unwrap().contains("rotation_mean_deg_s"));
+    std::fs::remove_dir_all(out).ok();
+}

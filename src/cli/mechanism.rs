@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use vfm::experiment::goals::random_goals;
-use vfm::experiment::mechanism::{goal_accuracy, random_step_velocity, StepProtocol, VelocityResult};
+use vfm::experiment::mechanism::{goal_accuracy, random_step_velocity, Motion, StepProtocol, VelocityResult, ROTATES_ABOVE_DEG_S, TRANSLATES_ABOVE_MM_S};
 use vfm::experiment::plot::{plot_with_error_bars, Series};
 use vfm::experiment::MeanStd;
 use vfm::twin::ObjectKind;
@@ -255,12 +255,42 @@ pub fn inclination(args: InclinationArgs) -> anyhow::Result<()> {
 #[derive(Debug, Serialize)]
 struct ObjectResult {
     name: String,
+    /// Speed of the grasped (marker) point under the random steps.
     velocity_mm_s: MeanStd,
+    /// |yaw rate| over the same frames (deg/s).
+    rotation_deg_s: MeanStd,
+    /// Per-step net speed of the grasped point and |yaw rate| (what `motion` is decided on).
+    net_velocity_mm_s: MeanStd,
+    net_rotation_deg_s: MeanStd,
+    /// "translates" | "rotates" | "holds" (`vfm::experiment::mechanism::Motion`).
+    motion: String,
     accuracy_mm: MeanStd,
     reached: usize,
     goals: usize,
+    /// Per goal (s): shorter for an object that does not translate.
+    goal_timeout_s: f64,
+    /// Where the pad grasps the object, in the object's frame (mm): its marker.
+    grasp_mm: [f64; 2],
     thesis_velocity_mm_s: Option<MeanStd>,
     thesis_accuracy_mm: Option<MeanStd>,
+    thesis_motion: String,
+}
+
+/// Per goal for an object whose grasped point does not translate (s): enough to show it does not
+/// move (0.1 mm/s would cover 0.3 mm), not the 20-30 s a reachable goal may take.
+const NOT_TRANSLATING_GOAL_TIMEOUT_S: f64 = 3.0;
+
+/// Grasp at the marker only where it lies within this fraction of the grasp reach from the COM
+/// (cardboard: 22 of 36 mm). Only the cardboard is: the ID card grasped at its marker slid out of the
+/// grasp within 3 s of random steps, and the other objects' friction was calibrated grasped at the COM.
+const MARKER_GRASP_WITHIN: f64 = 0.65;
+
+/// What Table 5.3 / §5.3.3 say each object did.
+fn thesis_motion(object: ObjectKind) -> &'static str {
+    match object {
+        ObjectKind::Cardboard => "rotates",
+        _ => "translates",
+    }
 }
 
 #[derive(Debug, Serialize)]
@@ -296,14 +326,29 @@ pub fn objects(args: ObjectsArgs) -> anyhow::Result<()> {
         .map(|&object| {
             let rig_args = RigArgs { object: object.to_string(), ..args.rig.clone() };
             let marker = vfm::twin::scene::marker_offset_m(&rig_args.model_source()?, object)?;
-            // Goals for the marker point around where it sits at rest, inside this object's grasp.
+            // The thesis grasped the object and drove its marker (not the COM): grasp it at the marker
+            // (the marker at O, the COM `marker` away: the lever gravity and the pad's push act on)
+            // and track that point, so the speed is the contact point's and the yaw is about it.
+            // Where the marker is too far out (a narrow object: the random steps would carry the COM past
+            // the pad's edge), it is grasped at the COM as before.
             let reach = vfm::twin::scene::grasp_reach_m(&rig_args.model_source()?, object)?;
+            let marker = if object == ObjectKind::Cardboard && marker[0].hypot(marker[1]) <= MARKER_GRASP_WITHIN * reach { marker } else { [0.0, 0.0] };
+            let grasp = RigArgs {
+                start_mm: vec![-marker[0] * 1e3, -marker[1] * 1e3],
+                point_mm: vec![marker[0] * 1e3, marker[1] * 1e3],
+                ..rig_args
+            };
             let radius_m = (0.75 * reach).min(0.015);
-            let goals: Vec<[f64; 2]> =
-                random_goals(args.goals, protocol.seed, 1.0).into_iter().map(|g| [marker[0] + g[0] * radius_m, marker[1] + g[1] * radius_m]).collect();
-            let v = measure(&rig_args, &protocol)?;
-            // Accuracy: drive the marker point, as the thesis did, to the goals in a row.
-            let point_args = RigArgs { point_mm: vec![marker[0] * 1e3, marker[1] * 1e3], ..rig_args };
+            let goals: Vec<[f64; 2]> = random_goals(args.goals, protocol.seed, 1.0).into_iter().map(|g| [g[0] * radius_m, g[1] * radius_m]).collect();
+            let v = measure(&grasp, &protocol)?;
+            let motion = v.motion();
+            // Accuracy: drive the marker point, as the thesis did, to the goals in a row. An object whose
+            // grasped point does not translate cannot reach them: a short timeout instead of the full one.
+            let point_args = if motion == Motion::Translates {
+                grasp
+            } else {
+                RigArgs { timeout_s: args.rig.timeout_s.min(NOT_TRANSLATING_GOAL_TIMEOUT_S), ..grasp }
+            };
             let settings = point_args.settings(None)?;
             let mut rig = AnyRig::build(&point_args)?;
             let (accuracy, reached) = goal_accuracy(rig.as_rig(), &goals, &settings)?;
@@ -312,11 +357,18 @@ pub fn objects(args: ObjectsArgs) -> anyhow::Result<()> {
             Ok(ObjectResult {
                 name: object.to_string(),
                 velocity_mm_s: v.velocity_mm_s,
+                rotation_deg_s: v.rotation_deg_s,
+                net_velocity_mm_s: v.net_velocity_mm_s,
+                net_rotation_deg_s: v.net_rotation_deg_s,
+                motion: motion.as_str().to_string(),
                 accuracy_mm: accuracy,
                 reached,
                 goals: args.goals,
+                goal_timeout_s: point_args.timeout_s,
+                grasp_mm: [marker[0] * 1e3, marker[1] * 1e3],
                 thesis_velocity_mm_s: thesis.map(|t| MeanStd::thesis(t.0)),
                 thesis_accuracy_mm: thesis.map(|t| MeanStd::thesis(t.1)),
+                thesis_motion: thesis_motion(object).to_string(),
             })
         })
         .collect();
@@ -327,19 +379,34 @@ pub fn objects(args: ObjectsArgs) -> anyhow::Result<()> {
         grip_n: args.rig.grip_preload_n()?,
         protocol,
     };
-    let mut csv = String::from("object,velocity_mean_mm_s,velocity_std_mm_s,accuracy_mean_mm,accuracy_std_mm,reached,goals\n");
+    let mut csv = String::from("object,velocity_mean_mm_s,velocity_std_mm_s,rotation_mean_deg_s,rotation_std_deg_s,net_velocity_mm_s,net_rotation_deg_s,motion,accuracy_mean_mm,accuracy_std_mm,reached,goals\n");
     let mut table = String::new();
     let show = |m: &Option<MeanStd>| m.map(|m| m.to_string()).unwrap_or_else(|| "—".into());
     for o in &results.objects {
-        let _ = writeln!(csv, "{},{:.4},{:.4},{:.4},{:.4},{},{}", o.name, o.velocity_mm_s.mean, o.velocity_mm_s.std, o.accuracy_mm.mean, o.accuracy_mm.std, o.reached, o.goals);
-        let _ = writeln!(table, "| {} | {} | {} | {} | {} | {}/{} |", o.name, o.velocity_mm_s, show(&o.thesis_velocity_mm_s), o.accuracy_mm, show(&o.thesis_accuracy_mm), o.reached, o.goals);
+        let _ = writeln!(csv, "{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.4},{:.4},{},{}", o.name, o.velocity_mm_s.mean, o.velocity_mm_s.std, o.rotation_deg_s.mean, o.rotation_deg_s.std, o.net_velocity_mm_s.mean, o.net_rotation_deg_s.mean, o.motion, o.accuracy_mm.mean, o.accuracy_mm.std, o.reached, o.goals);
+        let _ = writeln!(table, "| {} | {} | {} | {} | {:.2} / {:.1} | {} | {} | {} | {} | {}/{} |", o.name, o.velocity_mm_s, show(&o.thesis_velocity_mm_s), o.rotation_deg_s, o.net_velocity_mm_s.mean, o.net_rotation_deg_s.mean, o.motion, o.thesis_motion, o.accuracy_mm, show(&o.thesis_accuracy_mm), o.reached, o.goals);
     }
+    let mut notes = String::new();
+    for o in results.objects.iter().filter(|o| o.motion != "translates") {
+        let _ = writeln!(notes, "- `{}` does not translate here: its goals ran {} s each instead of the full timeout.", o.name, o.goal_timeout_s);
+    }
+    let cardboard = match results.objects.iter().find(|o| o.name == "cardboard") {
+        Some(o) => format!(
+            "The cardboard in the twin {} (grasped point {:.2} mm/s net, yaw {:.1} deg/s net); the thesis: it rotated about the contact point and did not translate. ",
+            o.motion, o.net_velocity_mm_s.mean, o.net_rotation_deg_s.mean
+        ),
+        None => String::new(),
+    };
     let report = format!(
-        "# Table 5.3 in the twin: everyday objects\n\nModel `{}`, f_b = {} N, {} random steps of {} s; accuracy over {} goals driving the marker point.\n\n\
-         | object | velocity (mm/s) | thesis | accuracy (mm) | thesis | reached |\n|---|---|---|---|---|---|\n{table}\n\
-         Missing physics: the twin's objects are rigid plates. The cardboard's local deformation under the clamp (which in the \
-         thesis made it rotate about the contact instead of translating) and the paper sheet's flexibility are not modelled.\n\n![plot](velocity_by_object.png)\n",
-        results.model, results.grip_n, protocol.steps, protocol.step_s, args.goals
+        "# Table 5.3 in the twin: everyday objects\n\nModel `{}`, f_b = {} N, {} random steps of {} s, each object grasped at its marker \
+         (the point the thesis drove; the COM is off the contact) (the cardboard only, within {:.0} % of the grasp reach; the others at the COM, as calibrated) (`grasp_mm` in results.json), and that point tracked; accuracy over {} goals driving it.\n\n\
+         | object | velocity (mm/s) | thesis | yaw rate (deg/s) | net per step (mm/s / deg/s) | motion | thesis | accuracy (mm) | thesis | reached |\n|---|---|---|---|---|---|---|---|---|---|\n{table}\n\
+         Motion: `translates` when the grasped point's net speed per step exceeds {} mm/s, else `rotates` when its net |yaw rate| per step > {} deg/s, else `holds` \
+         (the per-frame speed of a point stuck to the vibrating pad is ~2 mm/s of aliased 200 Hz oscillation, not motion).\n{notes}\n{cardboard}\
+         Missing physics: the twin's objects are rigid plates. The clamp's dent in the cardboard is modelled only as a contact property \
+         (models/vfm/params.json `objects.cardboard`, see models/README.md), not as a deformable or indented board; \
+         the paper sheet's flexibility is not modelled.\n\n![plot](velocity_by_object.png)\n",
+        results.model, results.grip_n, protocol.steps, protocol.step_s, MARKER_GRASP_WITHIN * 100.0, args.goals, TRANSLATES_ABOVE_MM_S, ROTATES_ABOVE_DEG_S
     );
     let series = [
         Series { name: "twin", points: results.objects.iter().enumerate().map(|(i, o)| (i as f64, o.velocity_mm_s.mean, o.velocity_mm_s.std)).collect() },

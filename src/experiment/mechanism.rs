@@ -34,7 +34,63 @@ pub struct VelocityResult {
     pub velocity_mm_s: MeanStd,
     /// Mean velocity along the in-plane gravity (mm/s, + = downhill), when a direction is given.
     pub downhill_mm_s: Option<f64>,
+    /// |yaw rate| of the object over the same frames (deg/s), from the measured yaw by the same
+    /// backward differences.
+    pub rotation_deg_s: MeanStd,
+    /// Net speed of the tracked point per step (mm/s): |displacement| between the first and last
+    /// frame of each vibrating step over its duration. A point stuck to the vibrating pad shows a
+    /// per-frame speed of ~2 mm/s (the pad's 200 Hz oscillation aliased by the 30 Hz frames) but no
+    /// net displacement, so the motion is classified on this and [`Self::net_rotation_deg_s`].
+    pub net_velocity_mm_s: MeanStd,
+    /// |net yaw change| per step over its duration (deg/s).
+    pub net_rotation_deg_s: MeanStd,
     pub frames: usize,
+}
+
+/// Below this speed of the tracked point (mm/s) it does not translate: a tenth of the slowest
+/// object the thesis drove (ruler 1.95, paper sheet 1.41 mm/s) is ~0.15; the random steps' swings
+/// of the shaft move a point held by the pad by ~0.1-0.3 mm/s net, so 0.5.
+pub const TRANSLATES_ABOVE_MM_S: f64 = 0.5;
+// (Both thresholds apply to the per-step net rates, see `VelocityResult::net_velocity_mm_s`.)
+/// Above this |yaw rate| (deg/s) a point that does not translate counts as rotating about it: at
+/// 2 deg/s a marker 30 mm out moves 1 mm/s, visible in the thesis' camera over a 200-step run.
+pub const ROTATES_ABOVE_DEG_S: f64 = 2.0;
+
+/// What the object does under the random steps, from the tracked (grasped) point's speed and the
+/// yaw rate: `translates` when the point moves faster than [`TRANSLATES_ABOVE_MM_S`] (whatever
+/// the yaw does), else `rotates` when the yaw rate exceeds [`ROTATES_ABOVE_DEG_S`], else `holds`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Motion {
+    Translates,
+    Rotates,
+    Holds,
+}
+
+impl Motion {
+    pub fn classify(speed_mm_s: f64, yaw_rate_deg_s: f64) -> Self {
+        if speed_mm_s > TRANSLATES_ABOVE_MM_S {
+            Motion::Translates
+        } else if yaw_rate_deg_s > ROTATES_ABOVE_DEG_S {
+            Motion::Rotates
+        } else {
+            Motion::Holds
+        }
+    }
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Motion::Translates => "translates",
+            Motion::Rotates => "rotates",
+            Motion::Holds => "holds",
+        }
+    }
+}
+
+impl VelocityResult {
+    pub fn motion(&self) -> Motion {
+        Motion::classify(self.net_velocity_mm_s.mean, self.net_rotation_deg_s.mean)
+    }
 }
 
 /// Runs the random steps on `rig` and estimates the velocity as the thesis did.
@@ -55,6 +111,22 @@ pub fn random_step_velocity(
     let report = run_controller(rig, &mut controller, [0.0, 0.0], &settings, |_| {})?;
     let samples: Vec<(f64, Option<[f64; 2]>)> = report.frames.iter().map(|f| (f.t_s, f.measured_mm)).collect();
     let velocities = backward_difference_velocities(&samples);
+    // Yaw, unwrapped, through the same estimator.
+    let mut yaw: Vec<(f64, Option<[f64; 2]>)> = Vec::with_capacity(report.frames.len());
+    let mut last: Option<f64> = None;
+    for f in &report.frames {
+        let y = f.measured_yaw_deg.map(|y| match last {
+            Some(l) => l + (y - l + 180.0).rem_euclid(360.0) - 180.0,
+            None => y,
+        });
+        if y.is_some() {
+            last = y;
+        }
+        yaw.push((f.t_s, y.map(|y| [y, 0.0])));
+    }
+    let yaw_rates: std::collections::HashMap<u64, f64> =
+        backward_difference_velocities(&yaw).into_iter().map(|(t, v)| (t.to_bits(), v[0])).collect();
+    let mut rotation = Vec::new();
     // Keep frames whose θ and ERM state have been steady for the estimator's whole window.
     let mut speeds = Vec::new();
     let mut downhill = Vec::new();
@@ -67,14 +139,41 @@ pub fn random_step_velocity(
         let steady = window.iter().all(|f| f.erm_on && (f.steer_deg - window[0].steer_deg).abs() < 1e-9);
         if steady {
             speeds.push(v[0].hypot(v[1]));
+            if let Some(w) = yaw_rates.get(&t.to_bits()) {
+                rotation.push(w.abs());
+            }
             if let Some(d) = downhill_dir {
                 downhill.push(v[0] * d[0] + v[1] * d[1]);
             }
         }
     }
+    // Net motion per step: runs of frames with the ERM on at one θ.
+    let mut net_speeds = Vec::new();
+    let mut net_rates = Vec::new();
+    let mut k = 0;
+    while k < report.frames.len() {
+        let mut e = k;
+        while e + 1 < report.frames.len() && report.frames[e + 1].erm_on == report.frames[k].erm_on && (report.frames[e + 1].steer_deg - report.frames[k].steer_deg).abs() < 1e-9 {
+            e += 1;
+        }
+        let (a, b) = (&report.frames[k], &report.frames[e]);
+        if a.erm_on && e > k {
+            let dt = b.t_s - a.t_s;
+            if let (Some(p), Some(q)) = (a.measured_mm, b.measured_mm) {
+                net_speeds.push((q[0] - p[0]).hypot(q[1] - p[1]) / dt);
+            }
+            if let (Some(Some(y0)), Some(y1)) = (yaw.get(k).map(|s| s.1.map(|v| v[0])), yaw.get(e).and_then(|s| s.1.map(|v| v[0]))) {
+                net_rates.push((y1 - y0).abs() / dt);
+            }
+        }
+        k = e + 1;
+    }
     Ok(VelocityResult {
+        net_velocity_mm_s: MeanStd::of(&net_speeds),
+        net_rotation_deg_s: MeanStd::of(&net_rates),
         velocity_mm_s: MeanStd::of(&speeds),
         downhill_mm_s: downhill_dir.map(|_| MeanStd::of(&downhill).mean),
+        rotation_deg_s: MeanStd::of(&rotation),
         frames: speeds.len(),
     })
 }
