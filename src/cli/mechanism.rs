@@ -392,7 +392,7 @@ pub fn objects(args: ObjectsArgs) -> anyhow::Result<()> {
     }
     let cardboard = match results.objects.iter().find(|o| o.name == "cardboard") {
         Some(o) => format!(
-            "The cardboard in the twin {} (grasped point {:.2} mm/s net, yaw {:.1} deg/s net); the thesis: it rotated about the contact point and did not translate. ",
+            "The cardboard in the twin {} (grasped point {:.2} mm/s net, yaw {:.1} deg/s net); the thesis: it rotated about the contact point and did not translate. Missing for the rotation: with translation locked, nothing in the level twin applies a torque about the contact (an in-plane load on the COM's lever, e.g. gravity when inclined, was not tested). ",
             o.motion, o.net_velocity_mm_s.mean, o.net_rotation_deg_s.mean
         ),
         None => String::new(),
