@@ -153,8 +153,8 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         "# Calibration of the pad friction\n\nTargets: {what}; {} Hz, f_b = {} N, {} random steps (reduced model), {} (MuJoCo). \
          The friction is fitted on the reduced model, then searched again in MuJoCo from there (the reference; the file gets MuJoCo's value).\n\n\
          | object | target (mm/s) | reduced-model μ | reduced model (mm/s) | MuJoCo μ | MuJoCo twin (mm/s) |\n|---|---|---|---|---|---|\n{table}{reach_note}\n\
-         Not fitted: the fig. 5.5 thresholds and the cardboard (it dents under the clamp and turns about the contact in the thesis; \
-         the twin's objects are rigid plates). The written file: `{}` (use it with `--params`).\n",
+         Not fitted: the fig. 5.5 thresholds (no pad friction and pair of grips gives both in the twin: see `vfm experiment inclination` and the README) \
+         and the cardboard's turning about the dent (its parameters model the dent's lock on translation; see `vfm experiment objects`). The written file: `{}` (use it with `--params`).\n",
         args.freq_hz, grip_n, args.steps, if args.no_confirm { "not searched".to_string() } else { format!("up to {} evaluations of {} random steps", args.mujoco_evaluations, args.confirm_steps) },
         params_path.display()
     );

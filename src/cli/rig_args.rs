@@ -84,6 +84,9 @@ pub struct RigArgs {
     /// Give up after this long (s).
     #[arg(long, default_value_t = 30.0)]
     pub timeout_s: f64,
+    /// The ERM waits until the shaft is this close to the commanded θ (deg; 180 = never waits).
+    #[arg(long, default_value_t = vfm::rig::DEFAULT_ERM_STEER_TOLERANCE_DEG)]
+    pub erm_steer_tolerance_deg: f64,
     /// Seed of the twin camera's sensor noise (repeated runs differ by it).
     #[arg(long, default_value_t = 1)]
     pub camera_seed: u64,
@@ -155,7 +158,11 @@ impl RigArgs {
         if !(self.frame_hz > 0.0) {
             anyhow::bail!("--frame-hz must be > 0");
         }
-        Ok(RunSettings { freq_hz: self.freq_hz, spin: self.spin, timeout_s: self.timeout_s, interrupt, ..RunSettings::default() })
+        if !(self.erm_steer_tolerance_deg > 0.0) {
+            anyhow::bail!("--erm-steer-tolerance-deg must be > 0 (got {})", self.erm_steer_tolerance_deg);
+        }
+        let erm_steer_tolerance_deg = (self.erm_steer_tolerance_deg < 180.0).then_some(self.erm_steer_tolerance_deg);
+        Ok(RunSettings { freq_hz: self.freq_hz, spin: self.spin, timeout_s: self.timeout_s, interrupt, erm_steer_tolerance_deg, ..RunSettings::default() })
     }
 
     /// The twin rig these flags describe.

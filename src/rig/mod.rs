@@ -10,7 +10,7 @@ mod webcam;
 
 pub use hardware::{HardwareRig, SerialFinger, VirtualFingerRig};
 pub use reduced_rig::ReducedRig;
-pub use run::{run_controller, run_controller_logged, FrameRecord, RunReport, RunSettings};
+pub use run::{run_controller, run_controller_logged, FrameRecord, RunReport, RunSettings, DEFAULT_ERM_STEER_TOLERANCE_DEG};
 pub use safety::{SafeRig, SafetyEvent};
 pub use twin_rig::{PoseMode, TwinRig};
 pub use webcam::WebcamPoses;
