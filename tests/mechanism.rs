@@ -73,6 +73,25 @@ fn the_search_in_mujoco_finds_the_friction_from_a_wrong_start_or_says_it_is_out_
 }
 
 #[test]
+fn uphill_drive_climbs_a_gentle_slope_and_loses_to_gravity_on_a_steep_one_with_a_light_grip() {
+    use vfm::experiment::mechanism::uphill_velocity_mm_s;
+    use vfm::rig::{ReducedRig, RunSettings, SafeRig};
+    use vfm::twin::reduced::{ReducedModel, ReducedParams};
+    let uphill = |inclination_deg: f64, grip_n: f64| {
+        let params = ReducedParams::from_model(&ModelSource::Embedded, ObjectKind::Disk).unwrap();
+        let model = ReducedModel::new(params, grip_n, inclination_deg);
+        let g = model.gravity_o;
+        let down = [g[0] / g[0].hypot(g[1]), g[1] / g[0].hypot(g[1])];
+        let mut rig = SafeRig::new(ReducedRig::new(model, 30.0, [0.0, 0.0]));
+        uphill_velocity_mm_s(&mut rig, down, 0.5, &RunSettings::default()).unwrap().expect("tracked")
+    };
+    let gentle = uphill(10.0, 0.5);
+    let steep_light = uphill(80.0, 0.05);
+    assert!(gentle > 1.0, "10°, 0.5 N: {gentle:.2} mm/s up");
+    assert!(steep_light < 0.0, "80°, 0.05 N: gravity should carry the disk down, got {steep_light:.2} mm/s up");
+}
+
+#[test]
 fn malformed_target_files_are_reported_with_the_line() {
     let file = std::env::temp_dir().join(format!("vfm-targets-{}.csv", std::process::id()));
     std::fs::write(&file, "object,velocity_mm_s\nruler,1.9\nspoon,3\n").unwrap();

@@ -187,18 +187,35 @@ pub fn uphill_velocity_mm_s(rig: &mut dyn Rig, downhill_dir: [f64; 2], drive_s: 
     let up = [-downhill_dir[0], -downhill_dir[1]];
     rig.stop_erm()?;
     rig.steer(up[1].atan2(up[0]))?;
+    let period_s = 1.0 / rig.frame_hz();
     let t0 = rig.now_s();
     rig.wait_until(t0 + 0.3)?; // the shaft's swing, at most half a turn
-    rig.set_erm(settings.freq_hz, settings.spin)?;
-    rig.wait_until(t0 + 0.4)?;
-    let start = (rig.now_s(), rig.latest_pose()?);
-    rig.wait_until(t0 + 0.4 + drive_s)?;
-    let end = (rig.now_s(), rig.latest_pose()?);
-    rig.stop_erm()?;
-    Ok(match (start.1, end.1) {
-        (PoseReading::Tracked { pose: a, stamp_s: ta }, PoseReading::Tracked { pose: b, stamp_s: tb }) if tb > ta => {
-            Some(((b.x_m - a.x_m) * up[0] + (b.y_m - a.y_m) * up[1]) / (tb - ta) * 1e3)
+    // Frame by frame, as the run loop does: the safety wrapper lets the ERM run on fresh poses only.
+    let frames = ((0.1 + drive_s) / period_s).round() as usize;
+    let spin_up_frames = (0.1 / period_s).round() as usize;
+    let (mut start, mut end) = (None, None);
+    for k in 0..=frames {
+        let reading = rig.latest_pose()?;
+        if let PoseReading::Tracked { pose, stamp_s } = reading {
+            if k == spin_up_frames {
+                start = Some((pose, stamp_s));
+            }
+            if k == frames {
+                end = Some((pose, stamp_s));
+            }
+        } else {
+            rig.stop_erm()?;
+            return Ok(None);
         }
+        if k == frames {
+            break;
+        }
+        rig.set_erm(settings.freq_hz, settings.spin)?;
+        rig.wait_until(t0 + 0.3 + (k + 1) as f64 * period_s)?;
+    }
+    rig.stop_erm()?;
+    Ok(match (start, end) {
+        (Some((a, ta)), Some((b, tb))) if tb > ta => Some(((b.x_m - a.x_m) * up[0] + (b.y_m - a.y_m) * up[1]) / (tb - ta) * 1e3),
         _ => None,
     })
 }
