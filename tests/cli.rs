@@ -65,8 +65,10 @@ fn goto_reports_the_fields_users_script_against() {
 
 #[test]
 fn rig_commands_fail_clearly_on_bad_input() {
-    let cases: [(&[&str], &str); 4] = [
+    let cases: [(&[&str], &str); 6] = [
         (&["track", "--path", "zigzag"], "unknown path `zigzag`"),
+        (&["experiment", "goals", "--trials", "1", "--goal-radius-mm", "40", "--out", "/tmp/vfm-never-written"], "leave the disk's contact face"),
+        (&["goto", "--x-mm", "1", "--y-mm", "1", "--erm-steer-tolerance-deg", "0"], "--erm-steer-tolerance-deg must be > 0"),
         (&["track", "--path", "/nonexistent/path.csv"], "cannot read path file"),
         (&["goto", "--x-mm", "1", "--y-mm", "1", "--rig", "hardware", "--port", "/dev/ttyVFM-missing"], "not found"),
         (&["goto", "--x-mm", "1", "--y-mm", "1", "--object", "spoon"], "unknown object"),
