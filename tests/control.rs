@@ -105,9 +105,10 @@ fn via_origin_turns_the_object_less_than_going_direct() {
 }
 
 /// A finger whose shaft turns at 600°/s towards the command (about the real one's speed), with the
-/// object seen at rest at (10, 5) mm; it records how far the shaft was from the command whenever the
+/// object seen at rest at `object_m`; it records how far the shaft was from the command whenever the
 /// ERM was switched on.
 struct SlowShaft {
+    object_m: [f64; 2],
     now: f64,
     shaft_rad: f64,
     command_rad: f64,
@@ -131,7 +132,7 @@ impl Finger for SlowShaft {
 }
 impl PoseSource for SlowShaft {
     fn latest_pose(&mut self) -> Result<PoseReading, RigError> {
-        Ok(PoseReading::Tracked { pose: PlanarPose { x_m: 10e-3, y_m: 5e-3, yaw_rad: 0.0 }, stamp_s: self.now })
+        Ok(PoseReading::Tracked { pose: PlanarPose { x_m: self.object_m[0], y_m: self.object_m[1], yaw_rad: 0.0 }, stamp_s: self.now })
     }
     fn frame_hz(&self) -> f64 {
         30.0
@@ -156,17 +157,19 @@ impl Rig for SlowShaft {
 
 #[test]
 fn the_erm_waits_until_the_shaft_points_where_commanded() {
-    // The goal lies at -153° from the object and the shaft starts at 0°: vibrating during the swing
-    // would push the object sideways, off the line through its COM, and turn it.
-    let worst_error_deg = |tolerance: Option<f64>| {
-        let mut rig = SlowShaft { now: 0.0, shaft_rad: 0.0, command_rad: 0.0, worst_erm_on_error_deg: 0.0 };
+    // The goal (O) lies at -153° or +153° from the object and the shaft starts at 0°: vibrating during
+    // the swing would push the object sideways, off the line through its COM, and turn it.
+    let worst_error_deg = |object_m: [f64; 2], tolerance: Option<f64>| {
+        let mut rig = SlowShaft { object_m, now: 0.0, shaft_rad: 0.0, command_rad: 0.0, worst_erm_on_error_deg: 0.0 };
         let settings = RunSettings { erm_steer_tolerance_deg: tolerance, ..settings(0.5) };
         run_controller(&mut rig, &mut GoalController::direct([0.0, 0.0], GOAL_TOLERANCE_M), [0.0, 0.0], &settings, |_| {}).unwrap();
         rig.worst_erm_on_error_deg
     };
-    let waiting = worst_error_deg(Some(10.0));
-    assert!(waiting <= 10.0, "the ERM ran with the shaft {waiting:.1}° from the command");
-    assert!(worst_error_deg(None) > 150.0, "without the wait the ERM starts at once");
+    for object_m in [[10e-3, 5e-3], [10e-3, -5e-3]] {
+        let waiting = worst_error_deg(object_m, Some(10.0));
+        assert!(waiting <= 10.0, "object at {object_m:?}: the ERM ran with the shaft {waiting:.1}° from the command");
+    }
+    assert!(worst_error_deg([10e-3, 5e-3], None) > 150.0, "without the wait the ERM starts at once");
 }
 
 /// A camera that sees a still object with ±1° of yaw noise, alternating frame by frame.

@@ -2,10 +2,12 @@
 //! twin or a rig; the run loop (`crate::rig::run`) feeds them.
 
 mod goal;
+mod hold;
 mod path;
 mod random_steps;
 
 pub use goal::GoalController;
+pub use hold::HoldSteerController;
 pub use path::{CarrotController, Path, PathError};
 pub use random_steps::RandomStepController;
 

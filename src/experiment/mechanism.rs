@@ -4,8 +4,8 @@
 
 use serde::Serialize;
 
-use crate::control::{GoalController, RandomStepController, GOAL_TOLERANCE_M};
-use crate::rig::{run_controller, PoseReading, Rig, RigError, RunSettings};
+use crate::control::{GoalController, HoldSteerController, RandomStepController, GOAL_TOLERANCE_M};
+use crate::rig::{run_controller, FrameRecord, Rig, RigError, RunSettings};
 
 use super::velocity::backward_difference_velocities;
 use super::MeanStd;
@@ -178,44 +178,23 @@ pub fn random_step_velocity(
     })
 }
 
-/// Driving straight uphill at an inclination (fig. 5.5's "continuous motion"): the shaft turns to
-/// point up the slope with the ERM off, then the ERM runs for `drive_s`; returns the mean velocity
-/// along the uphill direction (mm/s, + = up; negative: gravity carries the object down despite the
-/// ERM), from the pose 0.1 s after the ERM started (its spin-up) to the end. `downhill_dir` is the unit
-/// in-plane direction of gravity's pull (frame O). None if the object was not tracked at both ends.
+/// Driving straight uphill at an inclination (fig. 5.5's "continuous motion"), through the run loop:
+/// θ up the slope, the ERM on (once the shaft points there) until `drive_s` after its spin-up. Returns
+/// the mean velocity along the uphill direction (mm/s, + = up; negative: gravity carries the object
+/// down despite the ERM) from the first frame 0.1 s after the ERM started to the last one it ran in.
+/// `downhill_dir` is the unit in-plane direction of gravity's pull (frame O). None if the object was
+/// not tracked at both ends.
 pub fn uphill_velocity_mm_s(rig: &mut dyn Rig, downhill_dir: [f64; 2], drive_s: f64, settings: &RunSettings) -> Result<Option<f64>, RigError> {
+    const SPIN_UP_S: f64 = 0.1;
+    const SHAFT_SWING_S: f64 = 0.3; // at most half a turn
     let up = [-downhill_dir[0], -downhill_dir[1]];
-    rig.stop_erm()?;
-    rig.steer(up[1].atan2(up[0]))?;
-    let period_s = 1.0 / rig.frame_hz();
-    let t0 = rig.now_s();
-    rig.wait_until(t0 + 0.3)?; // the shaft's swing, at most half a turn
-    // Frame by frame, as the run loop does: the safety wrapper lets the ERM run on fresh poses only.
-    let frames = ((0.1 + drive_s) / period_s).round() as usize;
-    let spin_up_frames = (0.1 / period_s).round() as usize;
-    let (mut start, mut end) = (None, None);
-    for k in 0..=frames {
-        let reading = rig.latest_pose()?;
-        if let PoseReading::Tracked { pose, stamp_s } = reading {
-            if k == spin_up_frames {
-                start = Some((pose, stamp_s));
-            }
-            if k == frames {
-                end = Some((pose, stamp_s));
-            }
-        } else {
-            rig.stop_erm()?;
-            return Ok(None);
-        }
-        if k == frames {
-            break;
-        }
-        rig.set_erm(settings.freq_hz, settings.spin)?;
-        rig.wait_until(t0 + 0.3 + (k + 1) as f64 * period_s)?;
-    }
-    rig.stop_erm()?;
-    Ok(match (start, end) {
-        (Some((a, ta)), Some((b, tb))) if tb > ta => Some(((b.x_m - a.x_m) * up[0] + (b.y_m - a.y_m) * up[1]) / (tb - ta) * 1e3),
+    let mut controller = HoldSteerController::new(up[1].atan2(up[0]), SHAFT_SWING_S + SPIN_UP_S + drive_s);
+    let report = run_controller(rig, &mut controller, [0.0, 0.0], settings, |_| {})?;
+    let driven: Vec<&FrameRecord> = report.frames.iter().filter(|f| f.erm_on).collect();
+    let Some(first_on) = driven.first().map(|f| f.t_s) else { return Ok(None) };
+    let start = driven.iter().find(|f| f.t_s >= first_on + SPIN_UP_S - 1e-9);
+    Ok(match (start.and_then(|f| f.measured_mm.map(|p| (f.t_s, p))), driven.last().and_then(|f| f.measured_mm.map(|p| (f.t_s, p)))) {
+        (Some((ta, a)), Some((tb, b))) if tb > ta => Some(((b[0] - a[0]) * up[0] + (b[1] - a[1]) * up[1]) / (tb - ta)),
         _ => None,
     })
 }

@@ -8,6 +8,7 @@ use serde::Serialize;
 
 use crate::control::{distance_m, Controller, Observation};
 use crate::twin::Spin;
+use crate::vision::tracker::wrap_pi;
 
 use super::{PoseReading, Rig, RigError};
 
@@ -72,11 +73,6 @@ pub struct RunReport {
     pub true_orientation_change_deg: Option<f64>,
     pub time_s: f64,
     pub frames: Vec<FrameRecord>,
-}
-
-/// |a − b| on the circle (rad, 0..π).
-fn angle_between_rad(a: f64, b: f64) -> f64 {
-    (a - b + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
 }
 
 /// The mean pose over `frames` camera frames with the ERM off (circular mean of the yaw), or None
@@ -150,7 +146,7 @@ pub fn run_controller_logged(
         let steering_settled = match settings.erm_steer_tolerance_deg {
             Some(tolerance_deg) if command.erm_on => {
                 let shaft_rad = rig.telemetry()?.steer_rad;
-                angle_between_rad(shaft_rad, command.steer_rad).to_degrees() <= tolerance_deg
+                wrap_pi(shaft_rad - command.steer_rad).abs().to_degrees() <= tolerance_deg
             }
             _ => true,
         };
@@ -198,7 +194,7 @@ pub fn run_controller_logged(
     let path_length_mm = measured.windows(2).map(|w| distance_m(w[0], w[1])).sum();
     let start_yaw = start_rest.map(|(_, _, yaw)| yaw).or_else(|| frames.iter().find_map(|f| f.measured_yaw_deg.map(f64::to_radians)));
     let orientation_change_deg = match (start_yaw, final_point) {
-        (Some(a), Some((_, _, b))) => angle_between_rad(b, a).abs().to_degrees(),
+        (Some(a), Some((_, _, b))) => wrap_pi(b - a).abs().to_degrees(),
         _ => 0.0,
     };
     Ok(RunReport {
@@ -210,7 +206,7 @@ pub fn run_controller_logged(
         orientation_change_deg,
         true_orientation_change_deg: start_true_yaw
             .zip(rig.true_pose())
-            .map(|(a, end)| angle_between_rad(end.yaw_rad, a).abs().to_degrees()),
+            .map(|(a, end)| wrap_pi(end.yaw_rad - a).abs().to_degrees()),
         time_s: rig.now_s() - start_s,
         frames,
     })
