@@ -86,7 +86,7 @@ fn rig_commands_fail_clearly_on_bad_input() {
 #[test]
 fn the_default_grip_comes_from_the_parameter_file() {
     let dir = std::env::temp_dir().join(format!("vfm-grip-{}", std::process::id()));
-    copy_tree(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models"), &dir);
+    crate::util::copy_models(&dir);
     let params_path = dir.join("vfm/params.json");
     let mut params: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&params_path).unwrap()).unwrap();
     params["mechanism"]["grip_preload_n"]["value"] = 0.8.into();
@@ -120,17 +120,4 @@ fn the_default_grip_comes_from_the_parameter_file() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("mechanism.erm_arm_m"), "{stderr}");
     std::fs::remove_dir_all(dir).ok();
-}
-
-fn copy_tree(from: &std::path::Path, to: &std::path::Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        let target = to.join(entry.file_name());
-        if entry.file_type().unwrap().is_dir() {
-            copy_tree(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), target).unwrap();
-        }
-    }
 }

@@ -59,7 +59,7 @@ fn calibration_recovers_a_known_friction_from_speeds_it_generated() {
 #[test]
 fn the_search_in_mujoco_finds_the_friction_from_a_wrong_start_or_says_it_is_out_of_reach() {
     // A speed that falls with friction, as MuJoCo's does above its low-friction peak: 9.7 mm/s at μ = 0.241.
-    let speed = |mu: f64| Ok(20.0 * (-3.0 * mu).exp());
+    let speed = |mu: f64| Ok::<f64, std::convert::Infallible>(20.0 * (-3.0 * mu).exp());
     for start in [0.6, 0.1] {
         let (best, probes) = refine_friction_in_mujoco(9.7, start, 0.05, 7, speed).unwrap();
         assert!((best.speed_mm_s / 9.7 - 1.0).abs() <= 0.05, "from {start}: {best:?} after {probes:?}");
@@ -67,7 +67,7 @@ fn the_search_in_mujoco_finds_the_friction_from_a_wrong_start_or_says_it_is_out_
         assert!(probes.len() <= 7);
     }
     // A speed the friction does not move (the twin's ruler): the search gives up at the range's end.
-    let (best, probes) = refine_friction_in_mujoco(1.95, 0.3, 0.05, 7, |_| Ok(17.0)).unwrap();
+    let (best, probes) = refine_friction_in_mujoco(1.95, 0.3, 0.05, 7, |_| Ok::<f64, std::convert::Infallible>(17.0)).unwrap();
     assert!((best.speed_mm_s - 17.0).abs() < 1e-9 && probes.len() <= 7);
     assert!(probes.iter().any(|p| p.friction >= 1.0), "it tried high friction before giving up: {probes:?}");
 }

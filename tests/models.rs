@@ -158,7 +158,7 @@ fn every_scene_steps_one_second_under_random_control_without_warnings() {
 #[test]
 fn malformed_mjcf_is_reported_with_the_file_that_failed() {
     let dir = tempdir();
-    copy_models(&dir);
+    crate::util::copy_models(&dir);
     std::fs::write(dir.join("vfm/vfm_finger.xml"), "<mujoco><body name=\"vfm_mount\"><geom type=\"sphere\"").unwrap();
     match load_scene(&ModelSource::Dir(dir.clone()), SceneKind::Finger, ObjectKind::Disk) {
         Err(TwinError::ModelCompile { scene, reason }) => {
@@ -174,7 +174,7 @@ fn malformed_mjcf_is_reported_with_the_file_that_failed() {
 #[test]
 fn params_file_of_another_version_is_refused() {
     let dir = tempdir();
-    copy_models(&dir);
+    crate::util::copy_models(&dir);
     let text = std::fs::read_to_string(dir.join("vfm/params.json")).unwrap().replace("\"version\": 2", "\"version\": 99");
     std::fs::write(dir.join("vfm/params.json"), text).unwrap();
     let error = load_scene(&ModelSource::Dir(dir.clone()), SceneKind::Finger, ObjectKind::Disk).err().expect("refused");
@@ -312,20 +312,3 @@ fn tempdir() -> std::path::PathBuf {
     dir
 }
 
-fn copy_models(dir: &std::path::Path) {
-    let source = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
-    copy_tree(&source, dir);
-}
-
-fn copy_tree(from: &std::path::Path, to: &std::path::Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        let target = to.join(entry.file_name());
-        if entry.file_type().unwrap().is_dir() {
-            copy_tree(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), target).unwrap();
-        }
-    }
-}

@@ -89,21 +89,18 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         let searches: Vec<anyhow::Result<_>> = fits
             .par_iter()
             .map(|fit| {
-                let speed_at = |mu: f64| -> Result<f64, vfm::experiment::calibrate::CalibrationError> {
+                let speed_at = |mu: f64| -> anyhow::Result<f64> {
                     let trial = FrictionFit { friction: mu, mujoco_friction: None, ..fit.clone() };
                     let mut rig_args = RigArgs::for_object(fit.object, PhysicsModel::Mujoco, args.freq_hz, grip_n, None);
                     rig_args.params_json = Some(calibrated_params(&base, &[trial], &what)?);
-                    let speed = (|| -> anyhow::Result<f64> {
-                        let settings = rig_args.settings(None)?;
-                        let mut rig = AnyRig::build(&rig_args)?;
-                        let protocol = protocol_within_grasp(&rig_args.model_source()?, fit.object, &confirm)?;
-                        Ok(random_step_velocity(rig.as_rig(), &protocol, &settings, None)?.velocity_mm_s.mean)
-                    })()
-                    .map_err(|e| vfm::experiment::calibrate::CalibrationError::Unreadable { path: "MuJoCo evaluation".into(), reason: format!("{e:#}") })?;
+                    let settings = rig_args.settings(None)?;
+                    let mut rig = AnyRig::build(&rig_args)?;
+                    let protocol = protocol_within_grasp(&rig_args.model_source()?, fit.object, &confirm)?;
+                    let speed = random_step_velocity(rig.as_rig(), &protocol, &settings, None)?.velocity_mm_s.mean;
                     bar.inc(1);
                     Ok(speed)
                 };
-                Ok(refine_friction_in_mujoco(fit.target_mm_s, fit.friction, args.tolerance, args.mujoco_evaluations.max(1), speed_at)?)
+                refine_friction_in_mujoco(fit.target_mm_s, fit.friction, args.tolerance, args.mujoco_evaluations.max(1), speed_at)
             })
             .collect();
         bar.finish_and_clear();

@@ -134,16 +134,16 @@ pub const MUJOCO_FRICTION_RANGE: (f64, f64) = (0.05, 1.5);
 /// impacts), and MuJoCo is the reference. Above the speed's peak at very low friction, more friction
 /// means more stick and less drift, so the search steps ×1.4 from the start until the target is
 /// bracketed, then bisects in log μ. Returns the probe nearest the target and all probes.
-pub fn refine_friction_in_mujoco(
+pub fn refine_friction_in_mujoco<E>(
     target_mm_s: f64,
     start: f64,
     tolerance: f64,
     max_evaluations: usize,
-    mut speed_at: impl FnMut(f64) -> Result<f64, CalibrationError>,
-) -> Result<(FrictionProbe, Vec<FrictionProbe>), CalibrationError> {
+    mut speed_at: impl FnMut(f64) -> Result<f64, E>,
+) -> Result<(FrictionProbe, Vec<FrictionProbe>), E> {
     let (min, max) = MUJOCO_FRICTION_RANGE;
     let mut probes: Vec<FrictionProbe> = Vec::new();
-    let mut probe = |mu: f64, probes: &mut Vec<FrictionProbe>| -> Result<FrictionProbe, CalibrationError> {
+    let mut probe = |mu: f64, probes: &mut Vec<FrictionProbe>| -> Result<FrictionProbe, E> {
         let p = FrictionProbe { friction: mu, speed_mm_s: speed_at(mu)? };
         probes.push(p);
         Ok(p)
