@@ -3,7 +3,7 @@
 
 use std::process::Command;
 
-use vfm::experiment::calibrate::{fit_friction, read_targets_csv, reduced_speed, refine_friction_in_mujoco, OperatingPoint, SpeedTarget};
+use vfm::experiment::calibrate::{fit_friction, fit_threshold_grip, read_targets_csv, reduced_speed, refine_friction_in_mujoco, OperatingPoint, SpeedTarget};
 use vfm::experiment::mechanism::StepProtocol;
 use vfm::twin::drift::{run_drift, run_drift_reduced, DriftRun};
 use vfm::twin::{Grip, ModelSource, ObjectKind, SceneKind, Spin, TwinConfig};
@@ -89,6 +89,91 @@ fn uphill_drive_climbs_a_gentle_slope_and_loses_to_gravity_on_a_steep_one_with_a
     let steep_light = uphill(80.0, 0.05);
     assert!(gentle > 1.0, "10°, 0.5 N: {gentle:.2} mm/s up");
     assert!(steep_light < 0.0, "80°, 0.05 N: gravity should carry the disk down, got {steep_light:.2} mm/s up");
+}
+
+/// A synthetic slope where static friction decides (μ 0.45 on a 15 g disk lying on the pad): the
+/// search finds the grip whose slide threshold lies between 25° and 30°, from the range's ends and
+/// from a start on either side, and says so when no grip gives both angles.
+#[test]
+fn the_grip_search_finds_the_grip_that_slides_between_the_two_angles() {
+    let weight = 0.0148 * 9.81;
+    let climbs = |grip: f64, angle_deg: f64| {
+        let a = angle_deg.to_radians();
+        Ok::<bool, std::convert::Infallible>(0.45 * (grip + weight * a.cos()) > weight * a.sin())
+    };
+    // gravity wins at 30° below this grip, at 25° below the other
+    let at = |deg: f64| weight * (deg.to_radians().sin() / 0.45 - deg.to_radians().cos());
+    let (g30, g25) = (at(30.0), at(25.0));
+    assert!(g25 < g30, "the window exists: {g25} < {g30}");
+    for start in [None, Some(0.3), Some(0.012)] {
+        let fit = fit_threshold_grip(25.0, 30.0, start, 0.03, 14, climbs).unwrap();
+        let grip = fit.grip_n.expect("a grip");
+        assert!(fit.reached, "{fit:?}");
+        assert!(grip > g25 && grip < g30, "from {start:?}: {grip} outside the true window {g25}..{g30}");
+        let upper = fit.window_n.1.unwrap();
+        assert!(upper <= g30 && upper > g30 / 1.04, "the 30° edge {upper} vs the true {g30}");
+        assert!(fit.probes.len() <= 2 * 14 + 2);
+    }
+    // A drive that only needs 0.2 N whatever the slope: no grip slides at 30° but climbs at 25°.
+    let fit = fit_threshold_grip(25.0, 30.0, None, 0.03, 14, |grip, _| Ok::<bool, std::convert::Infallible>(grip > 0.2)).unwrap();
+    assert!(!fit.reached && fit.grip_n.is_some_and(|g| (0.19..=0.2).contains(&g)), "{fit:?}");
+}
+
+/// `vfm calibrate` fits the fig. 5.5 grips (reduced model here: `--no-confirm`), and the inclination
+/// sweep run with the file it writes shows the thesis' thresholds: the low grip slides above 25°,
+/// the higher grip drives the disk to 60° and not above.
+#[test]
+fn calibrated_grips_put_the_inclination_thresholds_where_the_thesis_saw_them() {
+    let out = std::env::temp_dir().join(format!("vfm-cal-incl-{}", std::process::id()));
+    std::fs::create_dir_all(&out).unwrap();
+    let targets = out.join("targets.csv");
+    std::fs::write(&targets, "object,velocity_mm_s
+id_card,12.95
+").unwrap();
+    let vfm = |args: &[&str]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_vfm")).args(args).output().unwrap();
+        assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    };
+    let cal = out.join("cal");
+    vfm(&["calibrate", "--targets", targets.to_str().unwrap(), "--no-confirm", "--steps", "10", "--out", cal.to_str().unwrap()]);
+    let params: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(cal.join("params.json")).unwrap()).unwrap();
+    let low = params["mechanism"]["inclination_low_grip_n"]["value"].as_f64().unwrap();
+    let high = params["mechanism"]["inclination_high_grip_n"]["value"].as_f64().unwrap();
+    assert!(low < high, "low {low} N, high {high} N");
+    assert!(std::fs::read_to_string(cal.join("report.md")).unwrap().contains("Fig. 5.5 thresholds"));
+    let sweep = out.join("incl");
+    vfm(&["experiment", "inclination", "--model", "reduced", "--steps", "60", "--angles", "25,30,60,65", "--params", cal.join("params.json").to_str().unwrap(), "--out", sweep.to_str().unwrap()]);
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(sweep.join("results.json")).unwrap()).unwrap();
+    let points = json["points"].as_array().unwrap();
+    let at = |deg: f64| points.iter().find(|p| p["inclination_deg"].as_f64() == Some(deg)).unwrap();
+    assert_eq!((json["low_grip_n"].as_f64(), json["high_grip_n"].as_f64()), (Some(low), Some(high)), "the sweep's grips come from the file");
+    assert_eq!(at(25.0)["slides_at_low_grip"], false, "{}", at(25.0));
+    assert_eq!(at(30.0)["slides_at_low_grip"], true, "{}", at(30.0));
+    assert_eq!(at(60.0)["continuous_motion"], true, "{}", at(60.0));
+    assert_eq!(at(65.0)["continuous_motion"], false, "{}", at(65.0));
+    std::fs::remove_dir_all(out).ok();
+}
+
+/// At a touch of grip on a steep slope gravity carries the disk out of the grasp: the sweep records
+/// that as sliding (no velocity, `slid_out_at_low_grip`), not as a failed experiment, and the higher
+/// grip still drives it up.
+#[test]
+fn inclination_sweep_records_an_object_sliding_out_of_the_grasp_as_sliding() {
+    let out = std::env::temp_dir().join(format!("vfm-incl-slide-{}", std::process::id()));
+    let o = Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args(["experiment", "inclination", "--scene", "finger", "--pose", "truth", "--steps", "2", "--angles", "50", "--low-grip-n", "0.01", "--high-grip-n", "0.5", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    let p = &json["points"][0];
+    assert_eq!(p["slid_out_at_low_grip"], true, "{p}");
+    assert_eq!(p["slides_at_low_grip"], true, "{p}");
+    assert!(p["downhill_at_low_grip_mm_s"].is_null() || p["uphill_at_low_grip_mm_s"].is_null(), "{p}");
+    assert_eq!(p["continuous_motion"], true, "0.5 N drives it up: {p}");
+    assert!(std::fs::read_to_string(out.join("report.md")).unwrap().contains("slid out"));
+    std::fs::remove_dir_all(out).ok();
 }
 
 #[test]

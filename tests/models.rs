@@ -175,21 +175,29 @@ fn malformed_mjcf_is_reported_with_the_file_that_failed() {
 fn params_file_of_another_version_is_refused() {
     let dir = tempdir();
     crate::util::copy_models(&dir);
-    let text = std::fs::read_to_string(dir.join("vfm/params.json")).unwrap().replace("\"version\": 2", "\"version\": 99");
+    let text = std::fs::read_to_string(dir.join("vfm/params.json")).unwrap().replace("\"version\": 3", "\"version\": 99");
     std::fs::write(dir.join("vfm/params.json"), text).unwrap();
     let error = load_scene(&ModelSource::Dir(dir.clone()), SceneKind::Finger, ObjectKind::Disk).err().expect("refused");
     assert!(error.to_string().contains("version 99"), "{error}");
     std::fs::remove_dir_all(dir).ok();
 }
 
-/// A version-1 file (friction only) is refused, not read with the mechanism missing.
+/// Older files are refused for their version, not read with fields missing: version 1 (friction
+/// only) and version 2 (no fig. 5.5 grips).
 #[test]
-fn version_1_params_file_is_refused() {
+fn older_params_files_are_refused() {
     let mut v1 = shipped_params();
     v1["version"] = 1.into();
     v1.as_object_mut().unwrap().remove("mechanism");
     let error = load_scene(&with_params(&v1), SceneKind::Finger, ObjectKind::Disk).err().expect("refused").to_string();
-    assert!(error.contains("version 1") && error.contains("reads version 2"), "{error}");
+    assert!(error.contains("version 1") && error.contains("reads version 3"), "{error}");
+    let mut v2 = shipped_params();
+    v2["version"] = 2.into();
+    for field in ["inclination_low_grip_n", "inclination_high_grip_n"] {
+        v2["mechanism"].as_object_mut().unwrap().remove(field);
+    }
+    let error = load_scene(&with_params(&v2), SceneKind::Finger, ObjectKind::Disk).err().expect("refused").to_string();
+    assert!(error.contains("version 2") && error.contains("reads version 3"), "{error}");
 }
 
 /// The values the MJCF carried before they moved to params.json (models/CHANGELOG.md, params.json v2).
@@ -207,6 +215,8 @@ fn shipped_params_file_carries_the_mjcf_era_mechanism_into_the_model() {
         ("sleeve_normal_stiffness_n_m", 1000.0),
         ("sleeve_normal_damping_n_s_m", 0.3),
         ("grip_preload_n", 0.5),
+        ("inclination_low_grip_n", 0.3),
+        ("inclination_high_grip_n", 1.0),
     ];
     assert_eq!(m.named_values(), expected);
     for (name, value) in [("erm_eccentric_mass_kg", &m.erm_eccentric_mass_kg), ("grip_preload_n", &m.grip_preload_n)] {

@@ -9,9 +9,10 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use vfm::experiment::calibrate::{
-    calibrated_params, fit_friction, protocol_within_grasp, read_targets_csv, reduced_speed, refine_friction_in_mujoco, thesis_targets, FrictionFit,
-    OperatingPoint,
+    calibrated_params, fit_friction, fit_threshold_grip, protocol_within_grasp, read_targets_csv, reduced_speed, refine_friction_in_mujoco, thesis_targets,
+    with_inclination_grips, FrictionFit, GripFit, InclinationThresholds, OperatingPoint,
 };
+use vfm::twin::ObjectKind;
 use vfm::experiment::mechanism::{random_step_velocity, StepProtocol};
 
 use super::rig_args::{AnyRig, PhysicsModel, RigArgs};
@@ -43,6 +44,21 @@ pub struct CalibrateArgs {
     pub no_confirm: bool,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Fig. 5.5's thresholds the two grips are fitted to (deg): the low grip lets the disk slide above
+    /// the first, the higher grip loses continuous motion above the second.
+    #[arg(long, default_value_t = InclinationThresholds::THESIS.slide_above_deg)]
+    pub slide_above_deg: f64,
+    #[arg(long, default_value_t = InclinationThresholds::THESIS.stop_above_deg)]
+    pub stop_above_deg: f64,
+    /// "Above" a threshold is tested this far above it (deg).
+    #[arg(long, default_value_t = InclinationThresholds::THESIS.margin_deg)]
+    pub threshold_margin_deg: f64,
+    /// Uphill drives per grip search on the reduced model (MuJoCo's search gets `--mujoco-evaluations`).
+    #[arg(long, default_value_t = 14)]
+    pub grip_evaluations: usize,
+    /// Skip the fig. 5.5 grip fit (friction only).
+    #[arg(long)]
+    pub no_inclination: bool,
     /// Directory for params.json (the calibrated file), residuals.json/csv and report.md.
     #[arg(long, default_value = "out/calibration")]
     pub out: PathBuf,
@@ -53,6 +69,114 @@ struct Residuals<'a> {
     fits: &'a [FrictionFit],
     operating_point: OperatingPoint,
     targets: String,
+    inclination: Option<&'a InclinationFit>,
+}
+
+/// The fig. 5.5 grips: fitted on the reduced model, searched again in MuJoCo from there.
+#[derive(Debug, Serialize)]
+struct InclinationFit {
+    thresholds: InclinationThresholds,
+    object: &'static str,
+    reduced_low: GripFit,
+    reduced_high: GripFit,
+    /// MuJoCo's searches (the values written), when confirmed.
+    low: Option<GripFit>,
+    high: Option<GripFit>,
+    /// MuJoCo at twice the fitted high grip, above the stop threshold: true means the loss is the grip
+    /// giving way to gravity (more grip climbs), not the ERM's drive as in the thesis.
+    doubled_high_grip_climbs: Option<bool>,
+}
+
+impl InclinationFit {
+    fn written(&self) -> (&GripFit, &GripFit) {
+        (self.low.as_ref().unwrap_or(&self.reduced_low), self.high.as_ref().unwrap_or(&self.reduced_high))
+    }
+}
+
+/// Straight uphill drive of the disk (fig. 5.5's object): does it climb?
+fn disk_climbs(model: PhysicsModel, params_json: &str, freq_hz: f64, grip_n: f64, angle_deg: f64) -> anyhow::Result<bool> {
+    let mut rig_args = RigArgs::for_object(ObjectKind::Disk, model, freq_hz, grip_n, None);
+    rig_args.inclination_deg = angle_deg;
+    rig_args.params_json = Some(params_json.to_string());
+    Ok(super::mechanism::measure_uphill(&rig_args)?.climbs())
+}
+
+fn fit_inclination(args: &CalibrateArgs, params_json: &str) -> anyhow::Result<InclinationFit> {
+    let t = InclinationThresholds { slide_above_deg: args.slide_above_deg, stop_above_deg: args.stop_above_deg, margin_deg: args.threshold_margin_deg };
+    anyhow::ensure!(
+        t.margin_deg > 0.0 && t.slide_above_deg > 0.0 && t.slide_above_deg + t.margin_deg <= t.stop_above_deg && t.stop_above_deg + t.margin_deg < 90.0,
+        "fig. 5.5 thresholds need 0 < --slide-above-deg, --slide-above-deg + margin <= --stop-above-deg, --stop-above-deg + margin < 90 and --threshold-margin-deg > 0 (got {}, {}, {})",
+        t.slide_above_deg, t.stop_above_deg, t.margin_deg
+    );
+    let mujoco_drives = if args.no_confirm { 0 } else { 2 * (2 * args.mujoco_evaluations.max(1) + 2) + 1 };
+    let bar = super::progress_bar((2 * (2 * args.grip_evaluations + 2) + mujoco_drives) as u64, "fitting the fig. 5.5 grips");
+    let search = |model: PhysicsModel, threshold: f64, start: Option<f64>, evaluations: usize| {
+        fit_threshold_grip(threshold, threshold + t.margin_deg, start, 0.03, evaluations, |grip, angle| {
+            let up = disk_climbs(model, params_json, args.freq_hz, grip, angle);
+            bar.inc(1);
+            up
+        })
+    };
+    let (reduced_low, reduced_high) =
+        rayon::join(|| search(PhysicsModel::Reduced, t.slide_above_deg, None, args.grip_evaluations), || search(PhysicsModel::Reduced, t.stop_above_deg, None, args.grip_evaluations));
+    let (reduced_low, reduced_high) = (reduced_low?, reduced_high?);
+    let (mut low, mut high, mut doubled) = (None, None, None);
+    if !args.no_confirm {
+        let n = args.mujoco_evaluations.max(1);
+        let (l, h) = rayon::join(
+            || search(PhysicsModel::Mujoco, t.slide_above_deg, reduced_low.grip_n, n),
+            || search(PhysicsModel::Mujoco, t.stop_above_deg, reduced_high.grip_n, n),
+        );
+        let h = h?;
+        if let Some(g) = h.grip_n {
+            doubled = Some(disk_climbs(PhysicsModel::Mujoco, params_json, args.freq_hz, 2.0 * g, t.stop_above_deg + t.margin_deg)?);
+        }
+        (low, high) = (Some(l?), Some(h));
+    }
+    bar.finish_and_clear();
+    Ok(InclinationFit { thresholds: t, object: "disk", reduced_low, reduced_high, low, high, doubled_high_grip_climbs: doubled })
+}
+
+fn inclination_report(fit: &InclinationFit) -> String {
+    let grip = |f: &GripFit| {
+        let edge = |e: Option<f64>| e.map(|g| format!("{g:.3}")).unwrap_or_else(|| "?".into());
+        match f.grip_n {
+            Some(g) => format!("{g:.3} N (window {}–{} N)", edge(f.window_n.0), edge(f.window_n.1)),
+            None => "none in range".into(),
+        }
+    };
+    let mut table = String::new();
+    for (name, reduced, mujoco) in [("low grip", &fit.reduced_low, &fit.low), ("higher grip", &fit.reduced_high, &fit.high)] {
+        let written = mujoco.as_ref().unwrap_or(reduced);
+        let _ = writeln!(
+            table,
+            "| {name} | climbs at {:.0}°, gravity wins at {:.0}° | {} | {} | {} |",
+            written.climbs_deg,
+            written.fails_deg,
+            grip(reduced),
+            mujoco.as_ref().map(grip).unwrap_or_else(|| "not searched".into()),
+            if written.reached { "yes" } else { "no: no grip in the range gives both" }
+        );
+    }
+    let why = match fit.doubled_high_grip_climbs {
+        Some(true) => format!(
+            "At twice the fitted higher grip the disk climbs at {:.0}° too: in the twin the loss above {:.0}° is that grip giving way to gravity, \
+             not the ERM's drive running out as in the thesis (a drive that weakens with the slope is what the twin lacks).",
+            fit.thresholds.stop_above_deg + fit.thresholds.margin_deg,
+            fit.thresholds.stop_above_deg
+        ),
+        Some(false) => format!(
+            "At twice the fitted higher grip the disk does not climb at {:.0}° either: the drive, not the grip, runs out (as in the thesis).",
+            fit.thresholds.stop_above_deg + fit.thresholds.margin_deg
+        ),
+        None => String::new(),
+    };
+    format!(
+        "\n## Fig. 5.5 thresholds: the two grips\n\nThe thesis does not state its grips (no force feedback). Each is searched by straight uphill drives of the {} \
+         ({} s, continuous motion above 1 mm/s): on the reduced model, then in MuJoCo from there (the file gets MuJoCo's value).\n\n\
+         | grip | target | reduced model | MuJoCo | both angles |\n|---|---|---|---|---|\n{table}\n{why}\n",
+        fit.object, "0.5"
+    )
 }
 
 pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
@@ -111,7 +235,12 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
             fit.mujoco_probes = probes;
         }
     }
-    let params = calibrated_params(&base, &fits, &what)?;
+    let mut params = calibrated_params(&base, &fits, &what)?;
+    let inclination = if args.no_inclination { None } else { Some(fit_inclination(&args, &base)?) };
+    if let Some(fit) = &inclination {
+        let (low, high) = fit.written();
+        params = with_inclination_grips(&params, low, high, "the thesis' fig. 5.5 thresholds")?;
+    }
     let params_path = args.out.join("params.json");
     super::write_atomically(&params_path, params.as_bytes())?;
 
@@ -150,13 +279,13 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         "# Calibration of the pad friction\n\nTargets: {what}; {} Hz, f_b = {} N, {} random steps (reduced model), {} (MuJoCo). \
          The friction is fitted on the reduced model, then searched again in MuJoCo from there (the reference; the file gets MuJoCo's value).\n\n\
          | object | target (mm/s) | reduced-model μ | reduced model (mm/s) | MuJoCo μ | MuJoCo twin (mm/s) |\n|---|---|---|---|---|---|\n{table}{reach_note}\n\
-         Not fitted: the fig. 5.5 thresholds (no pad friction and pair of grips gives both in the twin: see `vfm experiment inclination` and the README) \
-         and the cardboard's turning about the dent (its parameters model the dent's lock on translation; see `vfm experiment objects`). The written file: `{}` (use it with `--params`).\n",
+         Not fitted: the cardboard's turning about the dent (its parameters model the dent's lock on translation; see `vfm experiment objects`). The written file: `{}` (use it with `--params`).\n{}",
         args.freq_hz, grip_n, args.steps, if args.no_confirm { "not searched".to_string() } else { format!("up to {} evaluations of {} random steps", args.mujoco_evaluations, args.confirm_steps) },
-        params_path.display()
+        params_path.display(),
+        inclination.as_ref().map(inclination_report).unwrap_or_default()
     );
     super::write_atomically(&args.out.join("residuals.csv"), csv.as_bytes())?;
-    super::write_json_atomically(&args.out.join("residuals.json"), &Residuals { fits: &fits, operating_point: op, targets: what })?;
+    super::write_json_atomically(&args.out.join("residuals.json"), &Residuals { fits: &fits, operating_point: op, targets: what, inclination: inclination.as_ref() })?;
     super::write_atomically(&args.out.join("report.md"), report.as_bytes())?;
     print!("{report}");
     Ok(())

@@ -58,11 +58,12 @@ pub struct InclinationArgs {
     /// Inclinations to sweep (deg).
     #[arg(long, value_delimiter = ',', default_values_t = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0])]
     pub angles: Vec<f64>,
-    /// The thesis' low grip (0-25°) and the higher grip it used above that (N).
-    #[arg(long, default_value_t = 0.3)]
-    pub low_grip_n: f64,
-    #[arg(long, default_value_t = 1.0)]
-    pub high_grip_n: f64,
+    /// The thesis' low grip (0-25°) (N) [default: the parameter file's mechanism.inclination_low_grip_n].
+    #[arg(long)]
+    pub low_grip_n: Option<f64>,
+    /// The higher grip the thesis used above the switch (N) [default: mechanism.inclination_high_grip_n].
+    #[arg(long)]
+    pub high_grip_n: Option<f64>,
     #[arg(long, default_value_t = 25.0)]
     pub switch_deg: f64,
     #[command(flatten)]
@@ -94,11 +95,49 @@ pub struct ObjectsArgs {
 }
 
 /// Uphill drive (mm/s, + = up) on a fresh rig; None where the rig does not know gravity's direction.
-fn measure_uphill(rig_args: &RigArgs) -> anyhow::Result<Option<f64>> {
+/// A straight uphill drive's outcome.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Uphill {
+    /// Mean speed up the slope (mm/s; negative: carried down); None if not tracked at both ends or level.
+    Speed(Option<f64>),
+    /// Gravity carried the object out of the grasp (the twin stops the run there).
+    SlidOut,
+}
+
+impl Uphill {
+    /// Driven up the slope faster than [`CONTINUOUS_MOTION_MM_S`]: the thesis' continuous motion.
+    pub(super) fn climbs(self) -> bool {
+        matches!(self, Uphill::Speed(Some(v)) if v > CONTINUOUS_MOTION_MM_S)
+    }
+
+    pub(super) fn speed(self) -> Option<f64> {
+        match self {
+            Uphill::Speed(v) => v,
+            Uphill::SlidOut => None,
+        }
+    }
+}
+
+/// Whether `error` is the object leaving the grasp: at a low grip on a slope that is what gravity
+/// does (fig. 5.5's sliding), an outcome to record rather than a failed experiment.
+fn slid_out(error: &anyhow::Error) -> bool {
+    use vfm::{rig::RigError, twin::TwinError};
+    matches!(error.downcast_ref::<RigError>(), Some(RigError::Twin(TwinError::ObjectLost { .. })))
+        || matches!(error.downcast_ref::<TwinError>(), Some(TwinError::ObjectLost { .. }))
+}
+
+pub(super) fn measure_uphill(rig_args: &RigArgs) -> anyhow::Result<Uphill> {
     let settings = rig_args.settings(None)?;
-    let mut rig = AnyRig::build(rig_args)?;
-    let Some(down) = rig.downhill_dir() else { return Ok(None) };
-    Ok(vfm::experiment::mechanism::uphill_velocity_mm_s(rig.as_rig(), down, UPHILL_DRIVE_S, &settings)?)
+    let drive = || -> anyhow::Result<Option<f64>> {
+        let mut rig = AnyRig::build(rig_args)?;
+        let Some(down) = rig.downhill_dir() else { return Ok(None) };
+        Ok(vfm::experiment::mechanism::uphill_velocity_mm_s(rig.as_rig(), down, UPHILL_DRIVE_S, &settings)?)
+    };
+    match drive() {
+        Ok(speed) => Ok(Uphill::Speed(speed)),
+        Err(e) if slid_out(&e) => Ok(Uphill::SlidOut),
+        Err(e) => Err(e),
+    }
 }
 
 /// How long the uphill drive runs (s): 15 camera frames, several mm at the twin's speeds.
@@ -112,6 +151,15 @@ fn measure(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<Veloci
     let mut rig = AnyRig::build(rig_args)?;
     let downhill = rig.downhill_dir();
     Ok(random_step_velocity(rig.as_rig(), protocol, &settings, downhill)?)
+}
+
+/// [`measure`] on a slope: None when gravity carried the object out of the grasp.
+fn measure_on_slope(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<Option<VelocityResult>> {
+    match measure(rig_args, protocol) {
+        Ok(v) => Ok(Some(v)),
+        Err(e) if slid_out(&e) => Ok(None),
+        Err(e) => Err(e),
+    }
 }
 
 fn plot_or_warn(path: &FsPath, title: &str, x: &str, y: &str, series: &[Series]) {
@@ -185,9 +233,13 @@ struct InclinationPoint {
     inclination_deg: f64,
     grip_n: f64,
     velocity_mm_s: MeanStd,
-    /// Mean downhill velocity while vibrating at the low grip (mm/s).
-    downhill_at_low_grip_mm_s: f64,
+    /// Mean downhill velocity while vibrating at the low grip (mm/s); null if it slid out of the grasp.
+    downhill_at_low_grip_mm_s: Option<f64>,
     slides_at_low_grip: bool,
+    /// Gravity carried the object out of the grasp at the low grip (random steps or uphill drive),
+    /// and at the grip used.
+    slid_out_at_low_grip: bool,
+    slid_out: bool,
     /// Driving straight up the slope at the low grip and at the grip used (mm/s, + = up).
     uphill_at_low_grip_mm_s: Option<f64>,
     uphill_mm_s: Option<f64>,
@@ -213,39 +265,45 @@ const SLIDE_THRESHOLD_MM_S: f64 = 2.0;
 pub fn inclination(args: InclinationArgs) -> anyhow::Result<()> {
     let protocol = args.protocol.protocol()?;
     args.rig.twin_config()?;
+    let (file_low, file_high) = vfm::twin::inclination_grips_n(&args.rig.model_source()?)?;
+    let (low_grip_n, high_grip_n) = (args.low_grip_n.unwrap_or(file_low), args.high_grip_n.unwrap_or(file_high));
+    for (flag, grip) in [("--low-grip-n", low_grip_n), ("--high-grip-n", high_grip_n)] {
+        anyhow::ensure!(grip.is_finite() && grip > 0.0, "{flag} must be > 0 N (got {grip})");
+    }
     let bar = super::progress_bar(4 * args.angles.len() as u64, "inclination");
     let points: Vec<anyhow::Result<InclinationPoint>> = args
         .angles
         .par_iter()
         .map(|&a| {
-            let low = measure(&RigArgs { inclination_deg: a, grip_n: Some(args.low_grip_n), ..args.rig.clone() }, &protocol)?;
+            let at = |grip_n: f64| RigArgs { inclination_deg: a, grip_n: Some(grip_n), ..args.rig.clone() };
+            let low = measure_on_slope(&at(low_grip_n), &protocol)?;
             bar.inc(1);
-            let grip_n = if a <= args.switch_deg { args.low_grip_n } else { args.high_grip_n };
-            let at_grip = if grip_n == args.low_grip_n {
-                low.clone()
-            } else {
-                measure(&RigArgs { inclination_deg: a, grip_n: Some(grip_n), ..args.rig.clone() }, &protocol)?
-            };
+            let grip_n = if a <= args.switch_deg { low_grip_n } else { high_grip_n };
+            let at_grip = if grip_n == low_grip_n { low.clone() } else { measure_on_slope(&at(grip_n), &protocol)? };
             bar.inc(1);
-            let uphill_low = measure_uphill(&RigArgs { inclination_deg: a, grip_n: Some(args.low_grip_n), ..args.rig.clone() })?;
+            let uphill_low = measure_uphill(&at(low_grip_n))?;
             bar.inc(1);
-            let uphill = if grip_n == args.low_grip_n {
-                uphill_low
-            } else {
-                measure_uphill(&RigArgs { inclination_deg: a, grip_n: Some(grip_n), ..args.rig.clone() })?
-            };
+            let uphill = if grip_n == low_grip_n { uphill_low } else { measure_uphill(&at(grip_n))? };
             bar.inc(1);
-            let downhill = low.downhill_mm_s.unwrap_or(0.0);
+            let downhill = low.as_ref().map(|v| v.downhill_mm_s.unwrap_or(0.0));
+            let level = a.abs() < 1e-9;
+            let slid_out_at_low_grip = low.is_none() || uphill_low == Uphill::SlidOut;
             // Level, there is no uphill: any drive is continuous motion.
-            let continuous_motion = if a.abs() < 1e-9 { at_grip.velocity_mm_s.mean > CONTINUOUS_MOTION_MM_S } else { uphill.is_some_and(|v| v > CONTINUOUS_MOTION_MM_S) };
+            let continuous_motion = match &at_grip {
+                Some(v) if level => v.velocity_mm_s.mean > CONTINUOUS_MOTION_MM_S,
+                Some(_) => uphill.climbs(),
+                None => false,
+            };
             Ok(InclinationPoint {
                 inclination_deg: a,
                 grip_n,
-                velocity_mm_s: at_grip.velocity_mm_s,
+                velocity_mm_s: at_grip.as_ref().map_or(MeanStd { mean: f64::NAN, std: f64::NAN }, |v| v.velocity_mm_s),
                 downhill_at_low_grip_mm_s: downhill,
-                slides_at_low_grip: downhill > SLIDE_THRESHOLD_MM_S || uphill_low.is_some_and(|v| v <= CONTINUOUS_MOTION_MM_S && a.abs() > 1e-9),
-                uphill_at_low_grip_mm_s: uphill_low,
-                uphill_mm_s: uphill,
+                slides_at_low_grip: slid_out_at_low_grip || downhill.is_some_and(|d| d > SLIDE_THRESHOLD_MM_S) || (!level && uphill_low.speed().is_some_and(|v| v <= CONTINUOUS_MOTION_MM_S)),
+                slid_out_at_low_grip,
+                slid_out: at_grip.is_none() || uphill == Uphill::SlidOut,
+                uphill_at_low_grip_mm_s: uphill_low.speed(),
+                uphill_mm_s: uphill.speed(),
                 continuous_motion,
             })
         })
@@ -256,40 +314,45 @@ pub fn inclination(args: InclinationArgs) -> anyhow::Result<()> {
         points,
         model: format!("{:?}", args.rig.model).to_lowercase(),
         object: args.rig.object.clone(),
-        low_grip_n: args.low_grip_n,
-        high_grip_n: args.high_grip_n,
+        low_grip_n,
+        high_grip_n,
         switch_deg: args.switch_deg,
         protocol,
     };
     let mut csv = String::from(
-        "inclination_deg,grip_n,velocity_mean_mm_s,velocity_std_mm_s,downhill_at_low_grip_mm_s,slides_at_low_grip,uphill_at_low_grip_mm_s,uphill_mm_s,continuous_motion\n",
+        "inclination_deg,grip_n,velocity_mean_mm_s,velocity_std_mm_s,downhill_at_low_grip_mm_s,slides_at_low_grip,slid_out_at_low_grip,uphill_at_low_grip_mm_s,uphill_mm_s,slid_out,continuous_motion\n",
     );
     let mut table = String::new();
     let opt = |v: Option<f64>| v.map(|v| format!("{v:.2}")).unwrap_or_default();
+    // An object that left the grasp has no velocity: an empty CSV field (null in the JSON).
+    let opt4 = |v: f64| if v.is_finite() { format!("{v:.4}") } else { String::new() };
+    let slid = |v: Option<f64>, out: bool| if out { "slid out".to_string() } else { opt(v) };
     for p in &results.points {
         let _ = writeln!(
             csv,
-            "{},{},{:.4},{:.4},{:.4},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{}",
             p.inclination_deg,
             p.grip_n,
-            p.velocity_mm_s.mean,
-            p.velocity_mm_s.std,
-            p.downhill_at_low_grip_mm_s,
+            opt4(p.velocity_mm_s.mean),
+            opt4(p.velocity_mm_s.std),
+            p.downhill_at_low_grip_mm_s.map(opt4).unwrap_or_default(),
             p.slides_at_low_grip,
+            p.slid_out_at_low_grip,
             opt(p.uphill_at_low_grip_mm_s),
             opt(p.uphill_mm_s),
+            p.slid_out,
             p.continuous_motion
         );
         let _ = writeln!(
             table,
-            "| {:.0} | {:.2} | {} | {:.2} | {} | {} | {} | {} |",
+            "| {:.0} | {:.2} | {} | {} | {} | {} | {} | {} |",
             p.inclination_deg,
             p.grip_n,
-            p.velocity_mm_s,
-            p.downhill_at_low_grip_mm_s,
+            if p.velocity_mm_s.mean.is_finite() { p.velocity_mm_s.to_string() } else { "slid out".into() },
+            slid(p.downhill_at_low_grip_mm_s, p.downhill_at_low_grip_mm_s.is_none()),
             if p.slides_at_low_grip { "slides" } else { "holds" },
-            opt(p.uphill_at_low_grip_mm_s),
-            opt(p.uphill_mm_s),
+            slid(p.uphill_at_low_grip_mm_s, p.slid_out_at_low_grip && p.uphill_at_low_grip_mm_s.is_none()),
+            slid(p.uphill_mm_s, p.slid_out && p.uphill_mm_s.is_none()),
             if p.continuous_motion { "yes" } else { "no" }
         );
     }
@@ -303,11 +366,16 @@ pub fn inclination(args: InclinationArgs) -> anyhow::Result<()> {
          (continuous motion), otherwise gravity wins (the low grip: slides). \
          The thesis: the low grip holds up to 25°, above it the object slides under gravity; above 60° no continuous motion. \
          Here the low grip first slides at {}; continuous motion is first lost at {}.\n\n![plot](velocity_vs_inclination.png)\n",
-        results.model, results.object, args.low_grip_n, args.switch_deg, args.high_grip_n, protocol.steps, protocol.step_s,
+        results.model, results.object, low_grip_n, args.switch_deg, high_grip_n, protocol.steps, protocol.step_s,
         first_slide.map(|a| format!("{a:.0}°")).unwrap_or_else(|| "no angle of the sweep".into()),
         first_stuck.map(|a| format!("{a:.0}°")).unwrap_or_else(|| "no angle of the sweep".into())
     );
-    let series = [Series { name: "twin", points: results.points.iter().map(|p| (p.inclination_deg, p.velocity_mm_s.mean, p.velocity_mm_s.std)).collect() }];
+    // The uphill drive shows where continuous motion is lost (its speed turns negative; a point is
+    // missing where the object slid out of the grasp).
+    let series = [
+        Series { name: "random steps", points: results.points.iter().map(|p| (p.inclination_deg, p.velocity_mm_s.mean, p.velocity_mm_s.std)).collect() },
+        Series { name: "uphill drive", points: results.points.iter().filter_map(|p| p.uphill_mm_s.map(|v| (p.inclination_deg, v, 0.0))).collect() },
+    ];
     plot_or_warn(&args.out.join("velocity_vs_inclination.png"), "Velocity vs gripper inclination", "inclination (deg)", "velocity (mm/s)", &series);
     super::write_report_set(&args.out, "points.csv", &csv, &results, &report, args.json.as_ref())?;
     print!("{report}");
@@ -467,7 +535,10 @@ pub fn objects(args: ObjectsArgs) -> anyhow::Result<()> {
          (the per-frame speed of a point stuck to the vibrating pad is ~2 mm/s of aliased 200 Hz oscillation, not motion).\n{notes}\n{cardboard}\
          Missing physics: the twin's objects are rigid plates. The clamp's dent in the cardboard is modelled only as a contact property \
          (models/vfm/params.json `objects.cardboard`, see models/README.md), not as a deformable or indented board; \
-         the paper sheet's flexibility is not modelled.\n\n![plot](velocity_by_object.png)\n",
+         the paper sheet's flexibility is not modelled. \
+         The drift is strongest where the pad and the object stuck to it resonate on the bending plate along ξ (√(k_ξ/(m_pad + M))/2π, \
+         191 Hz for the 10.43 g ruler, 249 Hz the knife): so in the twin a heavier object is faster up to ~10 g, where the thesis measured heavier objects slower \
+         (the plate's stiffness and the ERM's strength are assumptions; README, \"Why the ruler is out of reach\").\n\n![plot](velocity_by_object.png)\n",
         results.model, results.grip_n, protocol.steps, protocol.step_s, MARKER_GRASP_WITHIN * 100.0, args.goals, TRANSLATES_ABOVE_MM_S, ROTATES_ABOVE_DEG_S
     );
     let series = [

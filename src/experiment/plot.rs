@@ -37,6 +37,9 @@ pub fn plot_with_error_bars(path: &Path, title: &str, x_label: &str, y_label: &s
     }
     let (x0, x1) = all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.0), b.max(p.0)));
     let y1 = all.iter().map(|p| p.1 + p.2.max(0.0)).fold(0.0f64, f64::max) * 1.1 + 1e-9;
+    // Speeds are >= 0 and their bars stop at 0; a signed value (an uphill drive that loses) extends the axis down.
+    let low_end = |p: &(f64, f64, f64)| if p.1 >= 0.0 { (p.1 - p.2).max(0.0) } else { p.1 - p.2.max(0.0) };
+    let y0 = all.iter().map(|p| low_end(p)).fold(0.0f64, f64::min) * 1.1;
     let pad = ((x1 - x0) * 0.05).max(1e-9);
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
@@ -48,7 +51,7 @@ pub fn plot_with_error_bars(path: &Path, title: &str, x_label: &str, y_label: &s
         .margin(16)
         .x_label_area_size(48)
         .y_label_area_size(64)
-        .build_cartesian_2d((x0 - pad)..(x1 + pad), 0.0..y1)
+        .build_cartesian_2d((x0 - pad)..(x1 + pad), y0..y1)
         .map_err(|e| e.to_string())?;
     chart.configure_mesh().x_desc(x_label).y_desc(y_label).label_style(("sans-serif", 16)).draw().map_err(|e| e.to_string())?;
     for (i, s) in series.iter().enumerate() {
@@ -60,7 +63,7 @@ pub fn plot_with_error_bars(path: &Path, title: &str, x_label: &str, y_label: &s
             .label(s.name)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
         chart
-            .draw_series(pts.iter().map(|p| ErrorBar::new_vertical(p.0, (p.1 - p.2).max(0.0), p.1, p.1 + p.2, color.filled(), 8)))
+            .draw_series(pts.iter().map(|p| ErrorBar::new_vertical(p.0, low_end(p), p.1, p.1 + p.2, color.filled(), 8)))
             .map_err(|e| e.to_string())?;
     }
     chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 16)).draw().map_err(|e| e.to_string())?;

@@ -14,7 +14,7 @@ pub mod sim;
 use std::path::PathBuf;
 
 pub use objects::ObjectKind;
-pub use params::{default_grip_n, MechanismParams, ParamsFile};
+pub use params::{default_grip_n, inclination_grips_n, MechanismParams, ParamsFile};
 pub use scene::{ModelSource, SceneKind};
 pub use sim::{Grip, Spin, Twin, TwinConfig};
 

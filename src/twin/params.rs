@@ -13,8 +13,8 @@ use super::objects::{ContactParams, ObjectKind};
 use super::scene::ModelSource;
 use super::TwinError;
 
-/// Supported version of `models/vfm/params.json` (2: the `mechanism` section).
-pub const PARAMS_VERSION: u32 = 2;
+/// Supported version of `models/vfm/params.json` (2: the `mechanism` section; 3: the fig. 5.5 grips).
+pub const PARAMS_VERSION: u32 = 3;
 
 /// `models/vfm/params.json`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -52,11 +52,15 @@ pub struct MechanismParams {
     pub sleeve_normal_damping_n_s_m: Sourced,
     /// Grip preload f_b (N) when none is asked for (`--grip-n`, `TwinConfig::default()`).
     pub grip_preload_n: Sourced,
+    /// The low grip (N) of the fig. 5.5 protocol (up to 25°) and the higher grip used above it
+    /// (`vfm experiment inclination`; `vfm calibrate` fits both to the slide and stop thresholds).
+    pub inclination_low_grip_n: Sourced,
+    pub inclination_high_grip_n: Sourced,
 }
 
 impl MechanismParams {
     /// Every value with its field name, in file order.
-    pub fn named_values(&self) -> [(&'static str, f64); 9] {
+    pub fn named_values(&self) -> [(&'static str, f64); 11] {
         [
             ("erm_eccentric_mass_kg", self.erm_eccentric_mass_kg.value),
             ("erm_arm_m", self.erm_arm_m.value),
@@ -67,6 +71,8 @@ impl MechanismParams {
             ("sleeve_normal_stiffness_n_m", self.sleeve_normal_stiffness_n_m.value),
             ("sleeve_normal_damping_n_s_m", self.sleeve_normal_damping_n_s_m.value),
             ("grip_preload_n", self.grip_preload_n.value),
+            ("inclination_low_grip_n", self.inclination_low_grip_n.value),
+            ("inclination_high_grip_n", self.inclination_high_grip_n.value),
         ]
     }
 
@@ -166,6 +172,12 @@ impl ParamsFile {
 /// The grip preload (N) of `source`'s parameter file: the default f_b.
 pub fn default_grip_n(source: &ModelSource) -> Result<f64, TwinError> {
     Ok(ParamsFile::load(source)?.mechanism.grip_preload_n.value)
+}
+
+/// The fig. 5.5 protocol's low and high grips (N) of `source`'s parameter file.
+pub fn inclination_grips_n(source: &ModelSource) -> Result<(f64, f64), TwinError> {
+    let m = ParamsFile::load(source)?.mechanism;
+    Ok((m.inclination_low_grip_n.value, m.inclination_high_grip_n.value))
 }
 
 /// serde_json names a missing or unknown field but not the field whose value has the wrong type:
