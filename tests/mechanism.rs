@@ -134,9 +134,19 @@ id_card,12.95
         let o = Command::new(env!("CARGO_BIN_EXE_vfm")).args(args).output().unwrap();
         assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
     };
+    // Starting from a given file (`--params`): its mechanism is kept, a broken one refused up front.
+    let mut start: serde_json::Value = serde_json::from_str(include_str!("../models/vfm/params.json")).unwrap();
+    start["mechanism"]["grip_preload_n"]["value"] = 0.55.into();
+    let start_file = out.join("start.json");
+    std::fs::write(&start_file, serde_json::to_string(&start).unwrap()).unwrap();
     let cal = out.join("cal");
-    vfm(&["calibrate", "--targets", targets.to_str().unwrap(), "--no-confirm", "--steps", "10", "--out", cal.to_str().unwrap()]);
+    vfm(&["calibrate", "--targets", targets.to_str().unwrap(), "--params", start_file.to_str().unwrap(), "--no-confirm", "--steps", "10", "--out", cal.to_str().unwrap()]);
     let params: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(cal.join("params.json")).unwrap()).unwrap();
+    assert_eq!(params["mechanism"]["grip_preload_n"]["value"], 0.55);
+    std::fs::write(&start_file, "{\"version\": 3, \"objects\": 7}").unwrap();
+    let broken = Command::new(env!("CARGO_BIN_EXE_vfm")).args(["calibrate", "--no-confirm", "--params", start_file.to_str().unwrap(), "--out", out.join("broken").to_str().unwrap()]).output().unwrap();
+    assert!(!broken.status.success() && String::from_utf8_lossy(&broken.stderr).contains("params.json"), "{}", String::from_utf8_lossy(&broken.stderr));
+    assert!(!out.join("broken").exists(), "nothing written for a refused file");
     let low = params["mechanism"]["inclination_low_grip_n"]["value"].as_f64().unwrap();
     let high = params["mechanism"]["inclination_high_grip_n"]["value"].as_f64().unwrap();
     assert!(low < high, "low {low} N, high {high} N");

@@ -59,6 +59,10 @@ pub struct CalibrateArgs {
     /// Skip the fig. 5.5 grip fit (friction only).
     #[arg(long)]
     pub no_inclination: bool,
+    /// Parameter file to start from (its mechanism is kept, its fitted values replaced) instead of the
+    /// embedded models/vfm/params.json.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
     /// Directory for params.json (the calibrated file), residuals.json/csv and report.md.
     #[arg(long, default_value = "out/calibration")]
     pub out: PathBuf,
@@ -184,7 +188,12 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         Some(path) => (read_targets_csv(path)?, format!("the speeds in {}", path.display())),
         None => (thesis_targets(), "the thesis' Table 5.3".to_string()),
     };
-    let source = vfm::twin::ModelSource::Embedded;
+    let source = match &args.params {
+        Some(path) => vfm::twin::ModelSource::Embedded.with_params_file(path)?,
+        None => vfm::twin::ModelSource::Embedded,
+    };
+    // A file that does not parse is refused before any fitting starts.
+    vfm::twin::ParamsFile::load(&source)?;
     let grip_n = match args.grip_n {
         Some(newtons) => newtons,
         None => vfm::twin::default_grip_n(&source)?,
