@@ -91,27 +91,28 @@ fn uphill_drive_climbs_a_gentle_slope_and_loses_to_gravity_on_a_steep_one_with_a
     assert!(steep_light < 0.0, "80°, 0.05 N: gravity should carry the disk down, got {steep_light:.2} mm/s up");
 }
 
-/// A synthetic slope where static friction decides (μ 0.45 on a 15 g disk lying on the pad): the
-/// search finds the grip whose slide threshold lies between 25° and 30°, from the range's ends and
-/// from a start on either side, and says so when no grip gives both angles.
+/// A synthetic slope where static friction decides (μ 0.3 on a 15 g disk lying on the pad): the
+/// search finds both edges of the window of grips that slide between 25° and 30° (0.073 and 0.116 N),
+/// from the range's ends and from a start on either side, and says so when no grip gives both angles.
 #[test]
 fn the_grip_search_finds_the_grip_that_slides_between_the_two_angles() {
-    let weight = 0.0148 * 9.81;
+    let (weight, mu) = (0.0148 * 9.81, 0.3);
     let climbs = |grip: f64, angle_deg: f64| {
         let a = angle_deg.to_radians();
-        Ok::<bool, std::convert::Infallible>(0.45 * (grip + weight * a.cos()) > weight * a.sin())
+        Ok::<bool, std::convert::Infallible>(mu * (grip + weight * a.cos()) > weight * a.sin())
     };
-    // gravity wins at 30° below this grip, at 25° below the other
-    let at = |deg: f64| weight * (deg.to_radians().sin() / 0.45 - deg.to_radians().cos());
-    let (g30, g25) = (at(30.0), at(25.0));
-    assert!(g25 < g30, "the window exists: {g25} < {g30}");
+    // the grip below which gravity wins at an angle
+    let at = |deg: f64| weight * (deg.to_radians().sin() / mu - deg.to_radians().cos());
+    let (g25, g30) = (at(25.0), at(30.0));
+    assert!(0.01 < g25 && g25 < g30 && g30 < 1.0, "both edges inside the search range: {g25}, {g30}");
     for start in [None, Some(0.3), Some(0.012)] {
         let fit = fit_threshold_grip(25.0, 30.0, start, 0.03, 14, climbs).unwrap();
         let grip = fit.grip_n.expect("a grip");
         assert!(fit.reached, "{fit:?}");
         assert!(grip > g25 && grip < g30, "from {start:?}: {grip} outside the true window {g25}..{g30}");
-        let upper = fit.window_n.1.unwrap();
-        assert!(upper <= g30 && upper > g30 / 1.04, "the 30° edge {upper} vs the true {g30}");
+        let (lower, upper) = (fit.window_n.0.unwrap(), fit.window_n.1.unwrap());
+        assert!(lower >= g25 && lower < g25 * 1.04, "from {start:?}: the 25° edge {lower} vs the true {g25}");
+        assert!(upper <= g30 && upper > g30 / 1.04, "from {start:?}: the 30° edge {upper} vs the true {g30}");
         assert!(fit.probes.len() <= 2 * 14 + 2);
     }
     // A drive that only needs 0.2 N whatever the slope: no grip slides at 30° but climbs at 25°.
@@ -151,6 +152,16 @@ id_card,12.95
     let high = params["mechanism"]["inclination_high_grip_n"]["value"].as_f64().unwrap();
     assert!(low < high, "low {low} N, high {high} N");
     assert!(std::fs::read_to_string(cal.join("report.md")).unwrap().contains("Fig. 5.5 thresholds"));
+    let residuals: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(cal.join("residuals.json")).unwrap()).unwrap();
+    let grips = std::fs::read_to_string(cal.join("grips.csv")).unwrap();
+    assert!(grips.starts_with("grip,model,climbs_deg,fails_deg,grip_n") && grips.lines().count() == 3, "{grips}");
+    for grip in ["reduced_low", "reduced_high"] {
+        assert_eq!(residuals["inclination"][grip]["reached"], true, "{grip}: {}", residuals["inclination"][grip]);
+    }
+    // thresholds that make no sense are refused before any fitting
+    let bad = Command::new(env!("CARGO_BIN_EXE_vfm")).args(["calibrate", "--no-confirm", "--slide-above-deg", "50", "--stop-above-deg", "40", "--out", out.join("bad").to_str().unwrap()]).output().unwrap();
+    assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("--stop-above-deg"), "{}", String::from_utf8_lossy(&bad.stderr));
+    assert!(!out.join("bad").exists());
     let sweep = out.join("incl");
     vfm(&["experiment", "inclination", "--model", "reduced", "--steps", "60", "--angles", "25,30,60,65", "--params", cal.join("params.json").to_str().unwrap(), "--out", sweep.to_str().unwrap()]);
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(sweep.join("results.json")).unwrap()).unwrap();

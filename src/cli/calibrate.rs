@@ -33,7 +33,8 @@ pub struct CalibrateArgs {
     pub steps: usize,
     #[arg(long, default_value_t = 30)]
     pub confirm_steps: usize,
-    /// MuJoCo evaluations per object when searching from the reduced model's fit (1: confirm only).
+    /// MuJoCo evaluations per object when searching the friction from the reduced model's fit (1: confirm
+    /// only), and per edge of each grip's window in the fig. 5.5 search.
     #[arg(long, default_value_t = 7)]
     pub mujoco_evaluations: usize,
     /// Stop the MuJoCo search within this fraction of the target.
@@ -53,7 +54,8 @@ pub struct CalibrateArgs {
     /// "Above" a threshold is tested this far above it (deg).
     #[arg(long, default_value_t = InclinationThresholds::THESIS.margin_deg)]
     pub threshold_margin_deg: f64,
-    /// Uphill drives per grip search on the reduced model (MuJoCo's search gets `--mujoco-evaluations`).
+    /// Uphill drives per edge of each grip's window on the reduced model (two edges per grip, plus two
+    /// checks; MuJoCo's search gets `--mujoco-evaluations`). At least 2.
     #[arg(long, default_value_t = 14)]
     pub grip_evaluations: usize,
     /// Skip the fig. 5.5 grip fit (friction only).
@@ -63,7 +65,7 @@ pub struct CalibrateArgs {
     /// embedded models/vfm/params.json.
     #[arg(long)]
     pub params: Option<PathBuf>,
-    /// Directory for params.json (the calibrated file), residuals.json/csv and report.md.
+    /// Directory for params.json (the calibrated file), residuals.json/csv, grips.csv and report.md.
     #[arg(long, default_value = "out/calibration")]
     pub out: PathBuf,
 }
@@ -102,16 +104,28 @@ fn disk_climbs(model: PhysicsModel, params_json: &str, freq_hz: f64, grip_n: f64
     let mut rig_args = RigArgs::for_object(ObjectKind::Disk, model, freq_hz, grip_n, None);
     rig_args.inclination_deg = angle_deg;
     rig_args.params_json = Some(params_json.to_string());
-    Ok(super::mechanism::measure_uphill(&rig_args)?.climbs())
+    match super::mechanism::measure_uphill(&rig_args)? {
+        super::mechanism::Uphill::Speed(None) => {
+            anyhow::bail!("uphill drive of the disk at {angle_deg}° and {grip_n} N: the object was not tracked at both ends (or the slope has no downhill)")
+        }
+        outcome => Ok(outcome.climbs()),
+    }
 }
 
-fn fit_inclination(args: &CalibrateArgs, params_json: &str) -> anyhow::Result<InclinationFit> {
+/// The fig. 5.5 thresholds asked for, checked before any fitting starts.
+fn inclination_thresholds(args: &CalibrateArgs) -> anyhow::Result<InclinationThresholds> {
     let t = InclinationThresholds { slide_above_deg: args.slide_above_deg, stop_above_deg: args.stop_above_deg, margin_deg: args.threshold_margin_deg };
+    // Below ~3° the twin's in-plane gravity is too small to name a downhill direction.
     anyhow::ensure!(
-        t.margin_deg > 0.0 && t.slide_above_deg > 0.0 && t.slide_above_deg + t.margin_deg <= t.stop_above_deg && t.stop_above_deg + t.margin_deg < 90.0,
-        "fig. 5.5 thresholds need 0 < --slide-above-deg, --slide-above-deg + margin <= --stop-above-deg, --stop-above-deg + margin < 90 and --threshold-margin-deg > 0 (got {}, {}, {})",
+        t.margin_deg > 0.0 && t.slide_above_deg >= 3.0 && t.slide_above_deg + t.margin_deg <= t.stop_above_deg && t.stop_above_deg + t.margin_deg < 90.0,
+        "fig. 5.5 thresholds need --slide-above-deg >= 3, --slide-above-deg + margin <= --stop-above-deg, --stop-above-deg + margin < 90 and --threshold-margin-deg > 0 (got {}, {}, {})",
         t.slide_above_deg, t.stop_above_deg, t.margin_deg
     );
+    anyhow::ensure!(args.grip_evaluations >= 2, "--grip-evaluations must be at least 2 (got {})", args.grip_evaluations);
+    Ok(t)
+}
+
+fn fit_inclination(args: &CalibrateArgs, t: InclinationThresholds, params_json: &str) -> anyhow::Result<InclinationFit> {
     let mujoco_drives = if args.no_confirm { 0 } else { 2 * (2 * args.mujoco_evaluations.max(1) + 2) + 1 };
     let bar = super::progress_bar((2 * (2 * args.grip_evaluations + 2) + mujoco_drives) as u64, "fitting the fig. 5.5 grips");
     let search = |model: PhysicsModel, threshold: f64, start: Option<f64>, evaluations: usize| {
@@ -131,14 +145,38 @@ fn fit_inclination(args: &CalibrateArgs, params_json: &str) -> anyhow::Result<In
             || search(PhysicsModel::Mujoco, t.slide_above_deg, reduced_low.grip_n, n),
             || search(PhysicsModel::Mujoco, t.stop_above_deg, reduced_high.grip_n, n),
         );
-        let h = h?;
+        let (l, h) = (l?, h?);
         if let Some(g) = h.grip_n {
             doubled = Some(disk_climbs(PhysicsModel::Mujoco, params_json, args.freq_hz, 2.0 * g, t.stop_above_deg + t.margin_deg)?);
         }
-        (low, high) = (Some(l?), Some(h));
+        (low, high) = (Some(l), Some(h));
     }
     bar.finish_and_clear();
     Ok(InclinationFit { thresholds: t, object: "disk", reduced_low, reduced_high, low, high, doubled_high_grip_climbs: doubled })
+}
+
+/// The fig. 5.5 grip fit as a table: one row per grip and model.
+fn grips_csv(fit: &InclinationFit) -> String {
+    let mut csv = String::from("grip,model,climbs_deg,fails_deg,grip_n,window_low_n,window_high_n,reached,drives\n");
+    let cell = |v: Option<f64>| v.map(|g| format!("{g:.4}")).unwrap_or_default();
+    for (name, reduced, mujoco) in [("low", &fit.reduced_low, &fit.low), ("high", &fit.reduced_high, &fit.high)] {
+        for (model, f) in [("reduced", Some(reduced)), ("mujoco", mujoco.as_ref())] {
+            if let Some(f) = f {
+                let _ = writeln!(
+                    csv,
+                    "{name},{model},{},{},{},{},{},{},{}",
+                    f.climbs_deg,
+                    f.fails_deg,
+                    cell(f.grip_n),
+                    cell(f.window_n.0),
+                    cell(f.window_n.1),
+                    f.reached,
+                    f.probes.len()
+                );
+            }
+        }
+    }
+    csv
 }
 
 fn inclination_report(fit: &InclinationFit) -> String {
@@ -159,7 +197,7 @@ fn inclination_report(fit: &InclinationFit) -> String {
             written.fails_deg,
             grip(reduced),
             mujoco.as_ref().map(grip).unwrap_or_else(|| "not searched".into()),
-            if written.reached { "yes" } else { "no: no grip in the range gives both" }
+            if written.reached { "yes" } else { "no: no grip found with both (probes in residuals.json)" }
         );
     }
     let why = match fit.doubled_high_grip_climbs {
@@ -177,9 +215,10 @@ fn inclination_report(fit: &InclinationFit) -> String {
     };
     format!(
         "\n## Fig. 5.5 thresholds: the two grips\n\nThe thesis does not state its grips (no force feedback). Each is searched by straight uphill drives of the {} \
-         ({} s, continuous motion above 1 mm/s): on the reduced model, then in MuJoCo from there (the file gets MuJoCo's value).\n\n\
+         ({} s, continuous motion above 1 mm/s): on the reduced model, then in MuJoCo from there (the file gets MuJoCo's value). \
+         The grip written is the geometric middle of the window between the grip that starts to climb at the lower angle and the most that still loses at the upper one.\n\n\
          | grip | target | reduced model | MuJoCo | both angles |\n|---|---|---|---|---|\n{table}\n{why}\n",
-        fit.object, "0.5"
+        fit.object, super::mechanism::UPHILL_DRIVE_S
     )
 }
 
@@ -192,8 +231,9 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         Some(path) => vfm::twin::ModelSource::Embedded.with_params_file(path)?,
         None => vfm::twin::ModelSource::Embedded,
     };
-    // A file that does not parse is refused before any fitting starts.
+    // A file that does not parse, or thresholds that make no sense, are refused before any fitting starts.
     vfm::twin::ParamsFile::load(&source)?;
+    let thresholds = if args.no_inclination { None } else { Some(inclination_thresholds(&args)?) };
     let grip_n = match args.grip_n {
         Some(newtons) => newtons,
         None => vfm::twin::default_grip_n(&source)?,
@@ -245,10 +285,20 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         }
     }
     let mut params = calibrated_params(&base, &fits, &what)?;
-    let inclination = if args.no_inclination { None } else { Some(fit_inclination(&args, &base)?) };
+    // On the file with the frictions just fitted (a --targets file may name the disk).
+    let inclination = match thresholds {
+        Some(t) => Some(fit_inclination(&args, t, &params)?),
+        None => None,
+    };
     if let Some(fit) = &inclination {
         let (low, high) = fit.written();
-        params = with_inclination_grips(&params, low, high, "the thesis' fig. 5.5 thresholds")?;
+        let t = fit.thresholds;
+        let what = if t == InclinationThresholds::THESIS {
+            "the thesis' fig. 5.5 thresholds".to_string()
+        } else {
+            format!("fig. 5.5 thresholds of {}° and {}°", t.slide_above_deg, t.stop_above_deg)
+        };
+        params = with_inclination_grips(&params, low, high, &what)?;
     }
     let params_path = args.out.join("params.json");
     super::write_atomically(&params_path, params.as_bytes())?;
@@ -294,6 +344,9 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         inclination.as_ref().map(inclination_report).unwrap_or_default()
     );
     super::write_atomically(&args.out.join("residuals.csv"), csv.as_bytes())?;
+    if let Some(fit) = &inclination {
+        super::write_atomically(&args.out.join("grips.csv"), grips_csv(fit).as_bytes())?;
+    }
     super::write_json_atomically(&args.out.join("residuals.json"), &Residuals { fits: &fits, operating_point: op, targets: what, inclination: inclination.as_ref() })?;
     super::write_atomically(&args.out.join("report.md"), report.as_bytes())?;
     print!("{report}");

@@ -64,6 +64,7 @@ pub struct InclinationArgs {
     /// The higher grip the thesis used above the switch (N) [default: mechanism.inclination_high_grip_n].
     #[arg(long)]
     pub high_grip_n: Option<f64>,
+    /// Where the protocol changes to the higher grip (deg; the thesis: 25°, `vfm calibrate --slide-above-deg`).
     #[arg(long, default_value_t = 25.0)]
     pub switch_deg: f64,
     #[command(flatten)]
@@ -94,7 +95,6 @@ pub struct ObjectsArgs {
     pub rig: RigArgs,
 }
 
-/// Uphill drive (mm/s, + = up) on a fresh rig; None where the rig does not know gravity's direction.
 /// A straight uphill drive's outcome.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) enum Uphill {
@@ -118,46 +118,59 @@ impl Uphill {
     }
 }
 
-/// Whether `error` is the object leaving the grasp: at a low grip on a slope that is what gravity
-/// does (fig. 5.5's sliding), an outcome to record rather than a failed experiment.
-fn slid_out(error: &anyhow::Error) -> bool {
+/// Whether `error` is gravity carrying the object out of the grasp: lost on a slope (`downhill` is
+/// gravity's in-plane direction, None when level) on its downhill side. At a low grip that is fig.
+/// 5.5's sliding, an outcome to record; any other loss stays an error.
+fn slid_out(error: &anyhow::Error, downhill: Option<[f64; 2]>) -> bool {
     use vfm::{rig::RigError, twin::TwinError};
-    matches!(error.downcast_ref::<RigError>(), Some(RigError::Twin(TwinError::ObjectLost { .. })))
-        || matches!(error.downcast_ref::<TwinError>(), Some(TwinError::ObjectLost { .. }))
+    let lost = match (error.downcast_ref::<RigError>(), error.downcast_ref::<TwinError>()) {
+        (Some(RigError::Twin(TwinError::ObjectLost { x_mm, y_mm, .. })), _) | (_, Some(TwinError::ObjectLost { x_mm, y_mm, .. })) => Some((*x_mm, *y_mm)),
+        _ => None,
+    };
+    match (lost, downhill) {
+        (Some((x, y)), Some(d)) => x * d[0] + y * d[1] > 0.0,
+        _ => false,
+    }
 }
 
+/// Straight uphill drive ([`vfm::experiment::mechanism::uphill_velocity_mm_s`], [`UPHILL_DRIVE_S`]) on a
+/// fresh rig built from `rig_args`.
 pub(super) fn measure_uphill(rig_args: &RigArgs) -> anyhow::Result<Uphill> {
     let settings = rig_args.settings(None)?;
-    let drive = || -> anyhow::Result<Option<f64>> {
-        let mut rig = AnyRig::build(rig_args)?;
-        let Some(down) = rig.downhill_dir() else { return Ok(None) };
-        Ok(vfm::experiment::mechanism::uphill_velocity_mm_s(rig.as_rig(), down, UPHILL_DRIVE_S, &settings)?)
-    };
-    match drive() {
+    let mut rig = AnyRig::build(rig_args)?;
+    let downhill = rig.downhill_dir();
+    let Some(down) = downhill else { return Ok(Uphill::Speed(None)) };
+    match vfm::experiment::mechanism::uphill_velocity_mm_s(rig.as_rig(), down, UPHILL_DRIVE_S, &settings).map_err(anyhow::Error::from) {
         Ok(speed) => Ok(Uphill::Speed(speed)),
-        Err(e) if slid_out(&e) => Ok(Uphill::SlidOut),
+        Err(e) if slid_out(&e, downhill) => Ok(Uphill::SlidOut),
         Err(e) => Err(e),
     }
 }
 
 /// How long the uphill drive runs (s): 15 camera frames, several mm at the twin's speeds.
-const UPHILL_DRIVE_S: f64 = 0.5;
+pub(super) const UPHILL_DRIVE_S: f64 = 0.5;
 /// Uphill speed above which the object counts as driven against gravity (mm/s): "continuous motion".
 const CONTINUOUS_MOTION_MM_S: f64 = 1.0;
 
-fn measure(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<VelocityResult> {
+/// Random steps on a fresh rig: gravity's in-plane direction (None when level) and the result.
+fn run_steps(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<(Option<[f64; 2]>, Result<VelocityResult, vfm::rig::RigError>)> {
     let settings = rig_args.settings(None)?;
     let protocol = &vfm::experiment::calibrate::protocol_within_grasp(&rig_args.model_source()?, rig_args.object.parse()?, protocol)?;
     let mut rig = AnyRig::build(rig_args)?;
     let downhill = rig.downhill_dir();
-    Ok(random_step_velocity(rig.as_rig(), protocol, &settings, downhill)?)
+    Ok((downhill, random_step_velocity(rig.as_rig(), protocol, &settings, downhill)))
+}
+
+fn measure(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<VelocityResult> {
+    Ok(run_steps(rig_args, protocol)?.1?)
 }
 
 /// [`measure`] on a slope: None when gravity carried the object out of the grasp.
 fn measure_on_slope(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<Option<VelocityResult>> {
-    match measure(rig_args, protocol) {
+    let (downhill, result) = run_steps(rig_args, protocol)?;
+    match result.map_err(anyhow::Error::from) {
         Ok(v) => Ok(Some(v)),
-        Err(e) if slid_out(&e) => Ok(None),
+        Err(e) if slid_out(&e, downhill) => Ok(None),
         Err(e) => Err(e),
     }
 }
@@ -240,11 +253,23 @@ struct InclinationPoint {
     /// and at the grip used.
     slid_out_at_low_grip: bool,
     slid_out: bool,
+    /// Which run slid out, for the report's cells (the JSON's nulls do not say).
+    #[serde(skip)]
+    slid_out_in: SlidOutIn,
     /// Driving straight up the slope at the low grip and at the grip used (mm/s, + = up).
     uphill_at_low_grip_mm_s: Option<f64>,
     uphill_mm_s: Option<f64>,
     /// The ERM drives the object up the slope at the grip used (thesis: lost above 60°).
     continuous_motion: bool,
+}
+
+/// The runs of one inclination point that gravity carried out of the grasp.
+#[derive(Debug, Clone, Copy, Default)]
+struct SlidOutIn {
+    steps_low: bool,
+    steps_at_grip: bool,
+    uphill_low: bool,
+    uphill_at_grip: bool,
 }
 
 #[derive(Debug, Serialize)]
@@ -302,6 +327,12 @@ pub fn inclination(args: InclinationArgs) -> anyhow::Result<()> {
                 slides_at_low_grip: slid_out_at_low_grip || downhill.is_some_and(|d| d > SLIDE_THRESHOLD_MM_S) || (!level && uphill_low.speed().is_some_and(|v| v <= CONTINUOUS_MOTION_MM_S)),
                 slid_out_at_low_grip,
                 slid_out: at_grip.is_none() || uphill == Uphill::SlidOut,
+                slid_out_in: SlidOutIn {
+                    steps_low: low.is_none(),
+                    steps_at_grip: at_grip.is_none(),
+                    uphill_low: uphill_low == Uphill::SlidOut,
+                    uphill_at_grip: uphill == Uphill::SlidOut,
+                },
                 uphill_at_low_grip_mm_s: uphill_low.speed(),
                 uphill_mm_s: uphill.speed(),
                 continuous_motion,
@@ -348,11 +379,11 @@ pub fn inclination(args: InclinationArgs) -> anyhow::Result<()> {
             "| {:.0} | {:.2} | {} | {} | {} | {} | {} | {} |",
             p.inclination_deg,
             p.grip_n,
-            if p.velocity_mm_s.mean.is_finite() { p.velocity_mm_s.to_string() } else { "slid out".into() },
-            slid(p.downhill_at_low_grip_mm_s, p.downhill_at_low_grip_mm_s.is_none()),
+            if p.slid_out_in.steps_at_grip { "slid out".into() } else { p.velocity_mm_s.to_string() },
+            slid(p.downhill_at_low_grip_mm_s, p.slid_out_in.steps_low),
             if p.slides_at_low_grip { "slides" } else { "holds" },
-            slid(p.uphill_at_low_grip_mm_s, p.slid_out_at_low_grip && p.uphill_at_low_grip_mm_s.is_none()),
-            slid(p.uphill_mm_s, p.slid_out && p.uphill_mm_s.is_none()),
+            slid(p.uphill_at_low_grip_mm_s, p.slid_out_in.uphill_low),
+            slid(p.uphill_mm_s, p.slid_out_in.uphill_at_grip),
             if p.continuous_motion { "yes" } else { "no" }
         );
     }

@@ -272,8 +272,8 @@ pub const GRIP_RANGE_N: (f64, f64) = (0.01, 1.0);
 
 /// The grip at which the object starts to climb at `angle_deg`: more grip holds it against gravity,
 /// so (below the grip that stops the drive altogether, outside the range) "climbs" turns from false
-/// to true once as the grip rises. Brackets it from `start` stepping ×1.25 (or from the range's
-/// ends), then bisects in log grip to `relative_tolerance`. Returns (most grip that fails, least
+/// to true once as the grip rises. Brackets it from `start` in growing steps (×1.25, ×1.25², ×1.25⁴,
+/// ...; or from the range's ends), then bisects in log grip to `relative_tolerance`. Returns (most grip that fails, least
 /// that climbs).
 fn climb_boundary<E>(
     angle_deg: f64,
@@ -295,6 +295,8 @@ fn climb_boundary<E>(
     let up = probe(first, angle_deg)?;
     record(first, up, &mut fails, &mut climbs);
     let mut evaluations = 1;
+    // Galloping from the start: ×1.25, then ×1.25², ×1.25⁴, ... until the edge is bracketed.
+    let mut step = 1.25f64;
     if start.is_none() && !up && evaluations < max_evaluations {
         let up = probe(max, angle_deg)?;
         record(max, up, &mut fails, &mut climbs);
@@ -304,10 +306,13 @@ fn climb_boundary<E>(
         let next = match (fails, climbs) {
             (Some(f), Some(c)) if c / f > 1.0 + relative_tolerance => (f * c).sqrt(),
             (Some(_), Some(_)) => break,
-            (Some(f), None) if f < max => (f * 1.25).min(max),
-            (None, Some(c)) if c > min => (c / 1.25).max(min),
+            (Some(f), None) if f < max => (f * step).min(max),
+            (None, Some(c)) if c > min => (c / step).max(min),
             _ => break, // the range's end without a bracket
         };
+        if fails.is_none() || climbs.is_none() {
+            step *= step;
+        }
         let up = probe(next, angle_deg)?;
         record(next, up, &mut fails, &mut climbs);
         evaluations += 1;
@@ -354,7 +359,8 @@ pub fn with_inclination_grips(params: &str, low: &GripFit, high: &GripFit, what:
         (high, &mut file.mechanism.inclination_high_grip_n, "the higher grip: continuous motion"),
     ] {
         if let Some(grip) = fit.grip_n {
-            entry.value = (grip * 1000.0).round() / 1000.0;
+            // 0.1 mN: well inside a window a few % wide at 0.05 N
+            entry.value = (grip * 1e4).round() / 1e4;
             entry.source = format!(
                 "calibrated by `vfm calibrate` to {what}: {role} at {:.0} deg{}, gravity wins at {:.0} deg (uphill drives, searched in the twin)",
                 fit.climbs_deg,
