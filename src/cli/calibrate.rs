@@ -262,6 +262,8 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         let searches: Vec<anyhow::Result<_>> = fits
             .par_iter()
             .map(|fit| {
+                // (μ, net speed per step) of every probe: whether the object translates at the friction chosen
+                let mut net_speeds: Vec<(f64, f64)> = Vec::new();
                 let speed_at = |mu: f64| -> anyhow::Result<f64> {
                     let trial = FrictionFit { friction: mu, mujoco_friction: None, ..fit.clone() };
                     let mut rig_args = RigArgs::for_object(fit.object, PhysicsModel::Mujoco, args.freq_hz, grip_n, None);
@@ -269,19 +271,23 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
                     let settings = rig_args.settings(None)?;
                     let mut rig = AnyRig::build(&rig_args)?;
                     let protocol = protocol_within_grasp(&rig_args.model_source()?, fit.object, &confirm)?;
-                    let speed = random_step_velocity(rig.as_rig(), &protocol, &settings, None)?.velocity_mm_s.mean;
+                    let v = random_step_velocity(rig.as_rig(), &protocol, &settings, None)?;
+                    net_speeds.push((mu, v.net_velocity_mm_s.mean));
                     bar.inc(1);
-                    Ok(speed)
+                    Ok(v.velocity_mm_s.mean)
                 };
-                refine_friction_in_mujoco(fit.target_mm_s, fit.friction, args.tolerance, args.mujoco_evaluations.max(1), speed_at)
+                let (best, probes) = refine_friction_in_mujoco(fit.target_mm_s, fit.friction, args.tolerance, args.mujoco_evaluations.max(1), speed_at)?;
+                let net = net_speeds.iter().find(|(mu, _)| *mu == best.friction).map(|(_, net)| *net);
+                Ok((best, probes, net))
             })
             .collect();
         bar.finish_and_clear();
         for (fit, search) in fits.iter_mut().zip(searches) {
-            let (best, probes) = search?;
+            let (best, probes, net) = search?;
             fit.mujoco_friction = Some(best.friction);
             fit.mujoco_mm_s = Some(best.speed_mm_s);
             fit.mujoco_probes = probes;
+            fit.mujoco_net_mm_s = net;
         }
     }
     let mut params = calibrated_params(&base, &fits, &what)?;
@@ -303,13 +309,19 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     let params_path = args.out.join("params.json");
     super::write_atomically(&params_path, params.as_bytes())?;
 
-    let mut csv = String::from("object,reduced_friction,target_mm_s,reduced_mm_s,relative_residual,mujoco_friction,mujoco_mm_s\n");
+    let mut csv = String::from("object,reduced_friction,target_mm_s,reduced_mm_s,relative_residual,mujoco_friction,mujoco_mm_s,mujoco_net_mm_s\n");
+    let holds: Vec<String> = fits
+        .iter()
+        .filter(|f| f.holds_in_mujoco())
+        .map(|f| format!("{} (net {:.2} mm/s)", f.object, f.mujoco_net_mm_s.unwrap_or_default()))
+        .collect();
     let mut table = String::new();
     let mut out_of_reach = Vec::new();
     for f in &fits {
         let mujoco = f.mujoco_mm_s.map(|v| format!("{v:.2}")).unwrap_or_default();
         let mujoco_mu = f.mujoco_friction.map(|v| format!("{v:.3}")).unwrap_or_default();
-        let _ = writeln!(csv, "{},{:.3},{:.3},{:.3},{:.4},{mujoco_mu},{mujoco}", f.object, f.friction, f.target_mm_s, f.predicted_mm_s, f.relative_residual);
+        let net = f.mujoco_net_mm_s.map(|v| format!("{v:.2}")).unwrap_or_default();
+        let _ = writeln!(csv, "{},{:.3},{:.3},{:.3},{:.4},{mujoco_mu},{mujoco},{net}", f.object, f.friction, f.target_mm_s, f.predicted_mm_s, f.relative_residual);
         let mujoco_residual = f.mujoco_mm_s.map(|v| v / f.target_mm_s - 1.0);
         if mujoco_residual.is_some_and(|r| r.abs() > 0.25) {
             let (lo, hi) = f.mujoco_probes.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| (lo.min(p.speed_mm_s), hi.max(p.speed_mm_s)));
@@ -318,7 +330,7 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         }
         let _ = writeln!(
             table,
-            "| {} | {:.2} | {:.3} | {:.2} ({:+.0} %) | {} | {} ({}) |",
+            "| {} | {:.2} | {:.3} | {:.2} ({:+.0} %) | {} | {} ({}) | {} |",
             f.object,
             f.target_mm_s,
             f.friction,
@@ -326,18 +338,28 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
             f.relative_residual * 100.0,
             if mujoco_mu.is_empty() { "—".into() } else { mujoco_mu },
             if mujoco.is_empty() { "—".into() } else { mujoco },
-            mujoco_residual.map(|r| format!("{:+.0} %", r * 100.0)).unwrap_or_else(|| "—".into())
+            mujoco_residual.map(|r| format!("{:+.0} %", r * 100.0)).unwrap_or_else(|| "—".into()),
+            f.mujoco_net_mm_s.map(|v| format!("{v:.2}{}", if f.holds_in_mujoco() { " (holds)" } else { "" })).unwrap_or_else(|| "—".into())
         );
     }
-    let reach_note = if out_of_reach.is_empty() {
+    let mut reach_note = if out_of_reach.is_empty() {
         String::new()
     } else {
         format!("\nOut of reach of the friction (beyond ±25 % at every value searched): {}.\n", out_of_reach.join("; "))
     };
+    if !holds.is_empty() {
+        let _ = write!(
+            reach_note,
+            "\nMatched without motion (the object does not translate in MuJoCo at the friction written: net speed per step below {1} mm/s): {0}. \
+             The speed matched is the per-frame estimator's floor (a point stuck to the pad reads ~1.6 mm/s of aliased 200 Hz shaking), not a drive.\n",
+            holds.join(", "),
+            vfm::experiment::mechanism::TRANSLATES_ABOVE_MM_S
+        );
+    }
     let report = format!(
         "# Calibration of the pad friction\n\nTargets: {what}; {} Hz, f_b = {} N, {} random steps (reduced model), {} (MuJoCo). \
          The friction is fitted on the reduced model, then searched again in MuJoCo from there (the reference; the file gets MuJoCo's value).\n\n\
-         | object | target (mm/s) | reduced-model μ | reduced model (mm/s) | MuJoCo μ | MuJoCo twin (mm/s) |\n|---|---|---|---|---|---|\n{table}{reach_note}\n\
+         | object | target (mm/s) | reduced-model μ | reduced model (mm/s) | MuJoCo μ | MuJoCo twin (mm/s) | MuJoCo net per step (mm/s) |\n|---|---|---|---|---|---|---|\n{table}{reach_note}\n\
          Not fitted: the cardboard's turning about the dent (its parameters model the dent's lock on translation; see `vfm experiment objects`). The written file: `{}` (use it with `--params`).\n{}",
         args.freq_hz, grip_n, args.steps, if args.no_confirm { "not searched".to_string() } else { format!("up to {} evaluations of {} random steps", args.mujoco_evaluations, args.confirm_steps) },
         params_path.display(),

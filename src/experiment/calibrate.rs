@@ -110,6 +110,18 @@ pub struct FrictionFit {
     pub mujoco_friction: Option<f64>,
     /// Every MuJoCo evaluation of that search.
     pub mujoco_probes: Vec<FrictionProbe>,
+    /// The object's net speed per step at that friction (mm/s): below
+    /// [`TRANSLATES_ABOVE_MM_S`](super::mechanism::TRANSLATES_ABOVE_MM_S) it does not translate, and the
+    /// speed matched is the estimator's floor (a point stuck to the pad reads ~1.6 mm/s per frame).
+    pub mujoco_net_mm_s: Option<f64>,
+}
+
+impl FrictionFit {
+    /// Confirmed in MuJoCo, and the object does not translate there: the target was matched by the
+    /// per-frame estimator's floor, not by motion.
+    pub fn holds_in_mujoco(&self) -> bool {
+        self.mujoco_net_mm_s.is_some_and(|v| v <= super::mechanism::TRANSLATES_ABOVE_MM_S)
+    }
 }
 
 impl FrictionFit {
@@ -208,6 +220,7 @@ pub fn fit_friction(target: SpeedTarget, mut speed_at: impl FnMut(f64) -> Result
         mujoco_mm_s: None,
         mujoco_friction: None,
         mujoco_probes: Vec::new(),
+        mujoco_net_mm_s: None,
     })
 }
 
