@@ -119,13 +119,15 @@ impl RigArgs {
 
     pub fn twin_config(&self) -> anyhow::Result<TwinConfig> {
         let object: ObjectKind = self.object.parse()?;
+        let models = self.model_source()?; // reads a --params file once
+        let newtons = self.grip_from(&models)?;
         Ok(TwinConfig {
             scene: self.scene,
             object,
             inclination_deg: self.inclination_deg,
-            grip: Grip::Force { newtons: self.grip_preload_n()? },
+            grip: Grip::Force { newtons },
             object_start_m: [self.start_mm[0] * 1e-3, self.start_mm[1] * 1e-3],
-            models: self.model_source()?,
+            models,
             ..TwinConfig::default()
         })
     }
@@ -141,9 +143,14 @@ impl RigArgs {
 
     /// f_b (N): `--grip-n`, else the parameter file's (`--params` or the embedded one).
     pub fn grip_preload_n(&self) -> anyhow::Result<f64> {
+        self.grip_from(&self.model_source()?)
+    }
+
+    /// f_b (N) with the parameter file already in hand.
+    fn grip_from(&self, models: &vfm::twin::ModelSource) -> anyhow::Result<f64> {
         match self.grip_n {
             Some(newtons) => Ok(newtons),
-            None => Ok(vfm::twin::default_grip_n(&self.model_source()?)?),
+            None => Ok(vfm::twin::default_grip_n(models)?),
         }
     }
 
@@ -178,7 +185,7 @@ impl RigArgs {
     pub fn reduced_rig(&self) -> anyhow::Result<ReducedRig> {
         let config = self.twin_config()?;
         let params = ReducedParams::from_model(&config.models, config.object)?;
-        let mut model = ReducedModel::new(params, self.grip_preload_n()?, self.inclination_deg);
+        let mut model = ReducedModel::new(params, self.grip_from(&config.models)?, self.inclination_deg);
         model.place(config.object_start_m, 0.0);
         Ok(ReducedRig::new(model, self.frame_hz, self.point_local_m()))
     }

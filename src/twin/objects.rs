@@ -6,8 +6,6 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use super::params::ParamsFile;
-use super::scene::ModelSource;
 use super::TwinError;
 
 /// One of the objects the thesis manipulated.
@@ -105,10 +103,6 @@ pub struct ObjectParams {
 }
 
 impl ObjectParams {
-    pub fn load(source: &ModelSource, kind: ObjectKind) -> Result<Self, TwinError> {
-        Ok(Self { kind, contact: ParamsFile::load(source)?.contact(kind)? })
-    }
-
     /// The explicit contact pairs: stiff pad contact with torsional friction (condim 4: without it the
     /// object pivots on an incline), frictionless roller ball (condim 1).
     pub fn contacts_xml(&self) -> String {
