@@ -8,6 +8,23 @@ use vfm::experiment::mechanism::StepProtocol;
 use vfm::twin::drift::{run_drift, run_drift_reduced, DriftRun};
 use vfm::twin::{Grip, ModelSource, ObjectKind, SceneKind, Spin, TwinConfig};
 
+/// Runs `vfm` with `args`; fails the test with its stderr unless it succeeds.
+fn vfm_ok(args: &[&str]) {
+    let o = Command::new(env!("CARGO_BIN_EXE_vfm")).args(args).output().unwrap();
+    assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// Runs `vfm` with `args`, which must fail; its stderr.
+fn vfm_refused(args: &[&str]) -> String {
+    let o = Command::new(env!("CARGO_BIN_EXE_vfm")).args(args).output().unwrap();
+    assert!(!o.status.success(), "{args:?} should have failed");
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn read_json(path: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
 fn finger(grip_n: f64) -> TwinConfig {
     TwinConfig { scene: SceneKind::Finger, grip: Grip::Force { newtons: grip_n }, ..TwinConfig::default() }
 }
@@ -131,40 +148,36 @@ fn calibrated_grips_put_the_inclination_thresholds_where_the_thesis_saw_them() {
     std::fs::write(&targets, "object,velocity_mm_s
 id_card,12.95
 ").unwrap();
-    let vfm = |args: &[&str]| {
-        let o = Command::new(env!("CARGO_BIN_EXE_vfm")).args(args).output().unwrap();
-        assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
-    };
     // Starting from a given file (`--params`): its mechanism is kept, a broken one refused up front.
     let mut start: serde_json::Value = serde_json::from_str(include_str!("../models/vfm/params.json")).unwrap();
     start["mechanism"]["grip_preload_n"]["value"] = 0.55.into();
     let start_file = out.join("start.json");
     std::fs::write(&start_file, serde_json::to_string(&start).unwrap()).unwrap();
     let cal = out.join("cal");
-    vfm(&["calibrate", "--targets", targets.to_str().unwrap(), "--params", start_file.to_str().unwrap(), "--no-confirm", "--steps", "10", "--out", cal.to_str().unwrap()]);
-    let params: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(cal.join("params.json")).unwrap()).unwrap();
+    vfm_ok(&["calibrate", "--targets", targets.to_str().unwrap(), "--params", start_file.to_str().unwrap(), "--no-confirm", "--steps", "10", "--out", cal.to_str().unwrap()]);
+    let params = read_json(&cal.join("params.json"));
     assert_eq!(params["mechanism"]["grip_preload_n"]["value"], 0.55);
     std::fs::write(&start_file, "{\"version\": 3, \"objects\": 7}").unwrap();
-    let broken = Command::new(env!("CARGO_BIN_EXE_vfm")).args(["calibrate", "--no-confirm", "--params", start_file.to_str().unwrap(), "--out", out.join("broken").to_str().unwrap()]).output().unwrap();
-    assert!(!broken.status.success() && String::from_utf8_lossy(&broken.stderr).contains("params.json"), "{}", String::from_utf8_lossy(&broken.stderr));
+    let broken = vfm_refused(&["calibrate", "--no-confirm", "--params", start_file.to_str().unwrap(), "--out", out.join("broken").to_str().unwrap()]);
+    assert!(broken.contains("params.json"), "{broken}");
     assert!(!out.join("broken").exists(), "nothing written for a refused file");
     let low = params["mechanism"]["inclination_low_grip_n"]["value"].as_f64().unwrap();
     let high = params["mechanism"]["inclination_high_grip_n"]["value"].as_f64().unwrap();
     assert!(low < high, "low {low} N, high {high} N");
     assert!(std::fs::read_to_string(cal.join("report.md")).unwrap().contains("Fig. 5.5 thresholds"));
-    let residuals: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(cal.join("residuals.json")).unwrap()).unwrap();
+    let residuals = read_json(&cal.join("residuals.json"));
     let grips = std::fs::read_to_string(cal.join("grips.csv")).unwrap();
     assert!(grips.starts_with("grip,model,climbs_deg,fails_deg,grip_n") && grips.lines().count() == 3, "{grips}");
     for grip in ["reduced_low", "reduced_high"] {
         assert_eq!(residuals["inclination"][grip]["reached"], true, "{grip}: {}", residuals["inclination"][grip]);
     }
     // thresholds that make no sense are refused before any fitting
-    let bad = Command::new(env!("CARGO_BIN_EXE_vfm")).args(["calibrate", "--no-confirm", "--slide-above-deg", "50", "--stop-above-deg", "40", "--out", out.join("bad").to_str().unwrap()]).output().unwrap();
-    assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("--stop-above-deg"), "{}", String::from_utf8_lossy(&bad.stderr));
+    let bad = vfm_refused(&["calibrate", "--no-confirm", "--slide-above-deg", "50", "--stop-above-deg", "40", "--out", out.join("bad").to_str().unwrap()]);
+    assert!(bad.contains("--stop-above-deg"), "{bad}");
     assert!(!out.join("bad").exists());
     let sweep = out.join("incl");
-    vfm(&["experiment", "inclination", "--model", "reduced", "--steps", "60", "--angles", "25,30,60,65", "--params", cal.join("params.json").to_str().unwrap(), "--out", sweep.to_str().unwrap()]);
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(sweep.join("results.json")).unwrap()).unwrap();
+    vfm_ok(&["experiment", "inclination", "--model", "reduced", "--steps", "60", "--angles", "25,30,60,65", "--params", cal.join("params.json").to_str().unwrap(), "--out", sweep.to_str().unwrap()]);
+    let json = read_json(&sweep.join("results.json"));
     let points = json["points"].as_array().unwrap();
     let at = |deg: f64| points.iter().find(|p| p["inclination_deg"].as_f64() == Some(deg)).unwrap();
     assert_eq!((json["low_grip_n"].as_f64(), json["high_grip_n"].as_f64()), (Some(low), Some(high)), "the sweep's grips come from the file");
@@ -181,13 +194,8 @@ id_card,12.95
 #[test]
 fn inclination_sweep_records_an_object_sliding_out_of_the_grasp_as_sliding() {
     let out = std::env::temp_dir().join(format!("vfm-incl-slide-{}", std::process::id()));
-    let o = Command::new(env!("CARGO_BIN_EXE_vfm"))
-        .args(["experiment", "inclination", "--scene", "finger", "--pose", "truth", "--steps", "2", "--angles", "50", "--low-grip-n", "0.01", "--high-grip-n", "0.5", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    vfm_ok(&["experiment", "inclination", "--scene", "finger", "--pose", "truth", "--steps", "2", "--angles", "50", "--low-grip-n", "0.01", "--high-grip-n", "0.5", "--out", out.to_str().unwrap()]);
+    let json = read_json(&out.join("results.json"));
     let p = &json["points"][0];
     assert_eq!(p["slid_out_at_low_grip"], true, "{p}");
     assert_eq!(p["slides_at_low_grip"], true, "{p}");
@@ -214,13 +222,8 @@ fn malformed_target_files_are_reported_with_the_line() {
 #[test]
 fn frequency_experiment_writes_json_csv_png_and_a_report() {
     let out = std::env::temp_dir().join(format!("vfm-exp-freq-{}", std::process::id()));
-    let status = Command::new(env!("CARGO_BIN_EXE_vfm"))
-        .args(["experiment", "frequency", "--model", "reduced", "--steps", "12", "--freqs", "150,250", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    vfm_ok(&["experiment", "frequency", "--model", "reduced", "--steps", "12", "--freqs", "150,250", "--out", out.to_str().unwrap()]);
+    let json = read_json(&out.join("results.json"));
     let points = json["points"].as_array().unwrap();
     assert_eq!(points.len(), 2);
     let v: Vec<f64> = points.iter().map(|p| p["velocity_mm_s"]["mean"].as_f64().unwrap()).collect();
@@ -234,9 +237,8 @@ fn frequency_experiment_writes_json_csv_png_and_a_report() {
 
 #[test]
 fn objects_experiment_rejects_an_unknown_object() {
-    let out = Command::new(env!("CARGO_BIN_EXE_vfm")).args(["experiment", "objects", "--objects", "ruler,spoon"]).output().unwrap();
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown object `spoon`"));
+    let stderr = vfm_refused(&["experiment", "objects", "--objects", "ruler,spoon"]);
+    assert!(stderr.contains("unknown object `spoon`"), "{stderr}");
 }
 
 /// The clamp's dent (params.json `objects.cardboard`): grasped at its marker, the cardboard's contact
@@ -244,13 +246,8 @@ fn objects_experiment_rejects_an_unknown_object() {
 #[test]
 fn objects_experiment_cardboard_does_not_translate_but_the_id_card_does() {
     let out = std::env::temp_dir().join(format!("vfm-exp-objects-{}", std::process::id()));
-    let status = Command::new(env!("CARGO_BIN_EXE_vfm"))
-        .args(["experiment", "objects", "--objects", "cardboard,id_card", "--steps", "20", "--goals", "1", "--scene", "finger", "--pose", "truth", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap();
+    vfm_ok(&["experiment", "objects", "--objects", "cardboard,id_card", "--steps", "20", "--goals", "1", "--scene", "finger", "--pose", "truth", "--out", out.to_str().unwrap()]);
+    let json = read_json(&out.join("results.json"));
     let objects = json["objects"].as_array().unwrap();
     let get = |name: &str| objects.iter().find(|o| o["name"] == name).unwrap().clone();
     for o in objects {
