@@ -411,3 +411,69 @@ fn reduced_model_agrees_with_mujoco_on_the_random_steps() {
         assert!(error < 0.05, "{freq_hz} Hz random steps: MuJoCo {mujoco:.2}, reduced {reduced:.2} mm/s ({:.1} %)", error * 100.0);
     }
 }
+
+/// A frequency curve measured on a rig whose ERM and plate are unknown (here: `vfm experiment frequency`
+/// on the reduced model with a known 0.39 g ERM on a 1.63e4 N/m plate, its points.csv as it stands)
+/// gives them back to `vfm calibrate --frequency-targets`, which starts from the shipped 0.3 g and
+/// 2e4 N/m; the file it writes carries them, saying where they came from, and fits the frictions on them.
+#[test]
+fn calibration_recovers_the_erm_and_the_plate_from_a_frequency_curve_it_generated() {
+    let out = std::env::temp_dir().join(format!("vfm-cal-mech-{}", std::process::id()));
+    std::fs::create_dir_all(&out).unwrap();
+    let mut rig: serde_json::Value = serde_json::from_str(include_str!("../models/vfm/params.json")).unwrap();
+    rig["mechanism"]["erm_eccentric_mass_kg"]["value"] = 0.39e-3.into();
+    rig["mechanism"]["plate_stiffness_n_m"]["value"] = 1.63e4.into();
+    let rig_file = out.join("rig.json");
+    std::fs::write(&rig_file, serde_json::to_string(&rig).unwrap()).unwrap();
+    let curve = out.join("curve");
+    vfm_ok(&["experiment", "frequency", "--model", "reduced", "--params", rig_file.to_str().unwrap(), "--freqs", "150,200,250", "--steps", "20", "--out", curve.to_str().unwrap()]);
+    let cal = out.join("cal");
+    let targets = curve.join("points.csv");
+    std::fs::write(out.join("knife.csv"), "object,velocity_mm_s\nutility_knife,9.7\n").unwrap();
+    vfm_ok(&["calibrate", "--frequency-targets", targets.to_str().unwrap(), "--targets", out.join("knife.csv").to_str().unwrap(), "--no-confirm", "--no-inclination", "--steps", "20", "--out", cal.to_str().unwrap()]);
+    let params = read_json(&cal.join("params.json"));
+    let erm = params["mechanism"]["erm_eccentric_mass_kg"]["value"].as_f64().unwrap();
+    let plate = params["mechanism"]["plate_stiffness_n_m"]["value"].as_f64().unwrap();
+    assert!((erm / 0.39e-3 - 1.0).abs() < 0.1, "ERM {:.4} g (generated with 0.39 g)", erm * 1e3);
+    assert!((plate / 1.63e4 - 1.0).abs() < 0.1, "plate {plate:.0} N/m (generated with 16300)");
+    assert!(params["mechanism"]["plate_stiffness_n_m"]["source"].as_str().unwrap().contains("calibrated by `vfm calibrate`"));
+    let residuals = read_json(&cal.join("residuals.json"));
+    let reduced = residuals["mechanism"]["reduced_mm_s"].as_array().unwrap();
+    let wanted = residuals["mechanism"]["targets"].as_array().unwrap();
+    for (v, t) in reduced.iter().zip(wanted) {
+        let (v, t) = (v.as_f64().unwrap(), t["velocity_mm_s"].as_f64().unwrap());
+        assert!((v / t - 1.0).abs() < 0.05, "{v:.2} mm/s against {t:.2}");
+    }
+    let csv = std::fs::read_to_string(cal.join("frequency.csv")).unwrap();
+    assert!(csv.starts_with("object,freq_hz,target_mm_s,reduced_mm_s,mujoco_mm_s") && csv.lines().count() == 4, "{csv}");
+    // the knife's friction is fitted on the mechanism just found, not on the shipped one
+    let (mu, predicted) = (residuals["fits"][0]["friction"].as_f64().unwrap(), residuals["fits"][0]["predicted_mm_s"].as_f64().unwrap());
+    let op = OperatingPoint { freq_hz: 200.0, grip_n: 0.5, protocol: StepProtocol { steps: 20, ..StepProtocol::default() } };
+    let calibrated = ModelSource::Embedded.with_params_file(&cal.join("params.json")).unwrap();
+    assert_eq!(reduced_speed(&calibrated, ObjectKind::UtilityKnife, mu, &op).unwrap(), predicted);
+    assert_ne!(reduced_speed(&ModelSource::Embedded, ObjectKind::UtilityKnife, mu, &op).unwrap(), predicted);
+    assert!(std::fs::read_to_string(cal.join("report.md")).unwrap().contains("## Fig. 5.4: the ERM and the bending plate"));
+}
+
+/// Frequency curves that cannot be fitted are refused, naming the file and line, before anything is written.
+#[test]
+fn calibration_refuses_frequency_curves_it_cannot_fit() {
+    let out = std::env::temp_dir().join(format!("vfm-cal-mech-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&out).unwrap();
+    let cases: [(&str, &str, &str); 6] = [
+        ("no_header.csv", "150,3.6\n200,18.5\n", "header must name `freq_hz`"),
+        ("one_point.csv", "freq_hz,velocity_mm_s\n200,18.5\n", "at least 2"),
+        ("twice.csv", "freq_hz,velocity_mm_s\n200,18.5\n200,19\n", "line 2"),
+        ("not_a_number.csv", "freq_hz,velocity_mm_s\n150,fast\n200,18.5\n", "`fast` is not a number"),
+        ("no_motion.csv", "freq_hz,velocity_mm_s\n150,0\n200,18.5\n", "must be > 0"),
+        ("unknown.csv", "object,freq_hz,velocity_mm_s\nspoon,150,3\ndisk,200,18.5\n", "spoon"),
+    ];
+    for (name, text, expected) in cases {
+        let path = out.join(name);
+        std::fs::write(&path, text).unwrap();
+        let dir = out.join(format!("out-{name}"));
+        let stderr = vfm_refused(&["calibrate", "--frequency-targets", path.to_str().unwrap(), "--no-confirm", "--out", dir.to_str().unwrap()]);
+        assert!(stderr.contains(name) && stderr.contains(expected), "{name}: {stderr}");
+        assert!(!dir.exists(), "{name}: nothing written");
+    }
+}

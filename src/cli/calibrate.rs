@@ -9,9 +9,10 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use vfm::experiment::calibrate::{
-    calibrated_params, fit_friction, params_with_friction, fit_threshold_grip, protocol_within_grasp, read_targets_csv, reduced_speed, refine_friction_in_mujoco, thesis_targets,
+    calibrated_mechanism_params, calibrated_params, fit_friction, fit_mechanism, read_frequency_targets_csv, reduced_frequency_speeds, Mechanism, MechanismFit, params_with_friction, fit_threshold_grip, protocol_within_grasp, read_targets_csv, reduced_speed, refine_friction_in_mujoco, thesis_targets,
     with_inclination_grips, FrictionFit, GripFit, InclinationThresholds, OperatingPoint,
 };
+use vfm::experiment::calibrate::FrequencyTarget;
 use vfm::twin::ObjectKind;
 use vfm::experiment::mechanism::{random_step_velocity, StepProtocol};
 
@@ -22,6 +23,13 @@ pub struct CalibrateArgs {
     /// CSV of `object,velocity_mm_s` measured on the real rig (default: the thesis' Table 5.3).
     #[arg(long)]
     pub targets: Option<PathBuf>,
+    /// CSV of fig. 5.4 curves measured on the real rig: columns `freq_hz`, `velocity_mm_s` (or the
+    /// `velocity_mean_mm_s` of `vfm experiment frequency`'s points.csv) and optionally `object` (else
+    /// the disk). Fits the ERM's eccentric mass and the bending plate's stiffness first (the thesis
+    /// gives fig. 5.4 only as a figure: without this they keep the file's values). Repeat it for
+    /// curves of several objects (two of different mass separate the ERM from the plate best).
+    #[arg(long)]
+    pub frequency_targets: Vec<PathBuf>,
     /// ERM frequency (Hz) and grip (N) the targets were measured at.
     #[arg(long, default_value_t = 200.0)]
     pub freq_hz: f64,
@@ -72,6 +80,7 @@ pub struct CalibrateArgs {
 
 #[derive(Debug, Serialize)]
 struct Residuals<'a> {
+    mechanism: Option<&'a MechanismFit>,
     fits: &'a [FrictionFit],
     operating_point: OperatingPoint,
     targets: String,
@@ -239,6 +248,87 @@ fn inclination_report(fit: &InclinationFit) -> String {
     )
 }
 
+/// The ERM's mass and the plate's stiffness fitted to measured frequency curves on the reduced model,
+/// then MuJoCo's speeds at the values found (full scene, as `vfm experiment frequency` runs).
+fn fit_mechanism_to_curve(args: &CalibrateArgs, base: &str, curve: &[FrequencyTarget], grip_n: f64) -> anyhow::Result<MechanismFit> {
+    let protocol = StepProtocol { steps: args.steps, seed: args.seed, ..StepProtocol::default() };
+    let bar = super::progress_bar(129, "fitting the ERM and the plate");
+    let (mut fit, _) = fit_mechanism(curve, Mechanism::of_params(base)?, |m| {
+        let speeds = reduced_frequency_speeds(base, m, grip_n, curve, &protocol);
+        bar.inc(1);
+        speeds
+    })?;
+    bar.finish_and_clear();
+    if !args.no_confirm {
+        let params = vfm::experiment::calibrate::params_with_mechanism(base, fit.fitted)?;
+        let confirm = StepProtocol { steps: args.confirm_steps, seed: args.seed, ..StepProtocol::default() };
+        let bar = super::progress_bar(curve.len() as u64, "confirming the ERM and the plate in MuJoCo");
+        let speeds: Vec<anyhow::Result<f64>> = curve
+            .par_iter()
+            .map(|target| {
+                let mut rig_args = RigArgs::for_object(target.object, PhysicsModel::Mujoco, target.freq_hz, grip_n, None);
+                rig_args.params_json = Some(params.clone());
+                let settings = rig_args.settings(None)?;
+                let mut rig = AnyRig::build(&rig_args)?;
+                let protocol = protocol_within_grasp(&rig_args.model_source()?, target.object, &confirm)?;
+                let v = random_step_velocity(rig.as_rig(), &protocol, &settings, None)?.velocity_mm_s.mean;
+                bar.inc(1);
+                Ok(v)
+            })
+            .collect();
+        bar.finish_and_clear();
+        fit.mujoco_mm_s = Some(speeds.into_iter().collect::<anyhow::Result<_>>()?);
+    }
+    Ok(fit)
+}
+
+fn frequency_csv(fit: &MechanismFit) -> String {
+    let mut csv = String::from("object,freq_hz,target_mm_s,reduced_mm_s,mujoco_mm_s\n");
+    for (i, t) in fit.targets.iter().enumerate() {
+        let mujoco = fit.mujoco_mm_s.as_ref().map(|v| format!("{:.3}", v[i])).unwrap_or_default();
+        let _ = writeln!(csv, "{},{},{:.3},{:.3},{mujoco}", t.object, t.freq_hz, t.velocity_mm_s, fit.reduced_mm_s[i]);
+    }
+    csv
+}
+
+fn mechanism_report(fit: Option<&MechanismFit>) -> String {
+    let Some(fit) = fit else {
+        return "Not fitted: the ERM's eccentric mass and the bending plate's stiffness keep the file's values (the thesis gives fig. 5.4 only as a figure; \
+                `--frequency-targets` fits them to a measured curve, e.g. the points.csv of `vfm experiment frequency --rig hardware`).\n\n"
+            .to_string();
+    };
+    let mut table = String::new();
+    for (i, t) in fit.targets.iter().enumerate() {
+        let rel = |v: f64| format!("{v:.2} ({:+.0} %)", (v / t.velocity_mm_s - 1.0) * 100.0);
+        let mujoco = fit.mujoco_mm_s.as_ref().map(|v| rel(v[i])).unwrap_or_else(|| "—".into());
+        let _ = writeln!(table, "| {} | {} | {:.2} | {} | {mujoco} |", t.object, t.freq_hz, t.velocity_mm_s, rel(fit.reduced_mm_s[i]));
+    }
+    let g = |kg: f64| kg * 1e3;
+    let edge = if fit.at_search_edge {
+        "\n**At the edge of the search**: the best values lie on the coarse grid's outer ring or at the range's end (ERM 0.05–3 g, plate 1e3–2e5 N/m); \
+         the curve may want values beyond, or physics the twin lacks.\n"
+    } else {
+        ""
+    };
+    format!(
+        "## Fig. 5.4: the ERM and the bending plate\n\nFitted first (every friction and grip below is fitted with them) on the reduced model, {} evaluations: \
+         ERM eccentric mass {:.4} g (was {:.4} g), plate stiffness {:.0} N/m (was {:.0} N/m); RMS speed residual {:.1} % (reduced model){}. \
+         Equally good within the data (misfit within twice the best): ERM {:.4}–{:.4} g, plate {:.0}–{:.0} N/m (the ERM's force and the plate trade along a ridge; \
+         curves of two objects of different mass narrow it).{edge}\n\n| object | ERM (Hz) | target (mm/s) | reduced model (mm/s) | MuJoCo twin (mm/s) |\n|---|---|---|---|---|\n{table}\n",
+        fit.evaluations,
+        g(fit.fitted.erm_eccentric_mass_kg),
+        g(fit.start.erm_eccentric_mass_kg),
+        fit.fitted.plate_stiffness_n_m,
+        fit.start.plate_stiffness_n_m,
+        fit.rms_relative_residual() * 100.0,
+        fit.mujoco_rms_relative_residual().map(|r| format!(", {:.1} % in MuJoCo", r * 100.0)).unwrap_or_default(),
+        g(fit.equally_good_erm_kg.0),
+        g(fit.equally_good_erm_kg.1),
+        fit.equally_good_plate_n_m.0,
+        fit.equally_good_plate_n_m.1,
+    )
+}
+
 pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     let (targets, what) = match &args.targets {
         Some(path) => (read_targets_csv(path)?, format!("the speeds in {}", path.display())),
@@ -247,6 +337,25 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     let source = match &args.params {
         Some(path) => vfm::twin::ModelSource::Embedded.with_params_file(path)?,
         None => vfm::twin::ModelSource::Embedded,
+    };
+    let frequency_targets = if args.frequency_targets.is_empty() {
+        None
+    } else {
+        let mut curve: Vec<FrequencyTarget> = Vec::new();
+        for path in &args.frequency_targets {
+            for target in read_frequency_targets_csv(path)? {
+                anyhow::ensure!(
+                    !curve.iter().any(|t| t.object == target.object && t.freq_hz == target.freq_hz),
+                    "{}: {} at {} Hz already has a speed in an earlier --frequency-targets file",
+                    path.display(),
+                    target.object,
+                    target.freq_hz
+                );
+                curve.push(target);
+            }
+        }
+        let files: Vec<String> = args.frequency_targets.iter().map(|p| p.display().to_string()).collect();
+        Some((curve, format!("the frequency curves in {}", files.join(", "))))
     };
     // A file that does not parse, or settings and thresholds that make no sense, are refused before any
     // fitting starts (and before anything is written).
@@ -262,6 +371,17 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         grip_n,
         protocol: StepProtocol { steps: args.steps, seed: args.seed, ..StepProtocol::default() },
     };
+    // The ERM and the plate first: every friction and grip below depends on them.
+    let mut base = source.read("vfm/params.json")?;
+    let mechanism = match &frequency_targets {
+        Some((curve, what)) => {
+            let fit = fit_mechanism_to_curve(&args, &base, curve, grip_n)?;
+            base = calibrated_mechanism_params(&base, &fit, what)?;
+            Some(fit)
+        }
+        None => None,
+    };
+    let source = vfm::twin::ModelSource::WithParams { base: Box::new(vfm::twin::ModelSource::Embedded), params_json: base.clone(), path: args.params.clone() };
     let bar = super::progress_bar(targets.len() as u64, "fitting");
     let fits: Vec<anyhow::Result<FrictionFit>> = targets
         .par_iter()
@@ -273,7 +393,6 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         .collect();
     bar.finish_and_clear();
     let mut fits: Vec<FrictionFit> = fits.into_iter().collect::<anyhow::Result<_>>()?;
-    let base = source.read("vfm/params.json")?;
 
     if !args.no_confirm {
         let bar = super::progress_bar((fits.len() * args.mujoco_evaluations.max(1)) as u64, "searching in MuJoCo");
@@ -373,10 +492,11 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         );
     }
     let report = format!(
-        "# Calibration of the pad friction\n\nTargets: {what}; {} Hz, f_b = {} N, {} random steps (reduced model), {} (MuJoCo). \
+        "# Calibration of the twin's unstated parameters\n\n{}## Table 5.3: the pad friction\n\nTargets: {what}; {} Hz, f_b = {} N, {} random steps (reduced model), {} (MuJoCo). \
          The friction is fitted on the reduced model, then searched again in MuJoCo from there (the reference; the file gets MuJoCo's value).\n\n\
          | object | target (mm/s) | reduced-model μ | reduced model (mm/s) | MuJoCo μ | MuJoCo twin (mm/s) | MuJoCo net per step (mm/s) |\n|---|---|---|---|---|---|---|\n{table}{reach_note}\n\
          Not fitted: the cardboard's turning about the dent (its parameters model the dent's lock on translation; see `vfm experiment objects`). The written file: `{}` (use it with `--params`).\n{}",
+        mechanism_report(mechanism.as_ref()),
         args.freq_hz, grip_n, args.steps, if args.no_confirm { "not searched".to_string() } else { format!("up to {} evaluations of {} random steps", args.mujoco_evaluations, args.confirm_steps) },
         params_path.display(),
         inclination.as_ref().map(inclination_report).unwrap_or_default()
@@ -385,7 +505,10 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     if let Some(fit) = &inclination {
         super::write_atomically(&args.out.join("grips.csv"), grips_csv(fit).as_bytes())?;
     }
-    super::write_json_atomically(&args.out.join("residuals.json"), &Residuals { fits: &fits, operating_point: op, targets: what, inclination: inclination.as_ref() })?;
+    if let Some(fit) = &mechanism {
+        super::write_atomically(&args.out.join("frequency.csv"), frequency_csv(fit).as_bytes())?;
+    }
+    super::write_json_atomically(&args.out.join("residuals.json"), &Residuals { fits: &fits, operating_point: op, targets: what, inclination: inclination.as_ref(), mechanism: mechanism.as_ref() })?;
     super::write_atomically(&args.out.join("report.md"), report.as_bytes())?;
     print!("{report}");
     Ok(())

@@ -428,3 +428,294 @@ pub fn with_inclination_grips(params: &str, low: &GripFit, high: &GripFit, what:
     }
     Ok(serde_json::to_string_pretty(&file).expect("params serialize") + "\n")
 }
+
+/// One point of a measured fig. 5.4 curve: an object's random-step speed at one ERM frequency.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FrequencyTarget {
+    pub object: ObjectKind,
+    pub freq_hz: f64,
+    pub velocity_mm_s: f64,
+}
+
+/// Reads fig. 5.4 curves: a header line naming the columns `freq_hz` and `velocity_mm_s` (or
+/// `velocity_mean_mm_s`, as `vfm experiment frequency` writes its points.csv, so a run on the real rig
+/// is a target file as it stands) and optionally `object` (else every row is the disk, fig. 5.4's
+/// object); other columns ignored, `#` comments allowed.
+pub fn read_frequency_targets_csv(path: &Path) -> Result<Vec<FrequencyTarget>, CalibrationError> {
+    let text = std::fs::read_to_string(path).map_err(|e| CalibrationError::Unreadable { path: path.into(), reason: e.to_string() })?;
+    let malformed = |line: usize, reason: String| CalibrationError::Malformed { path: path.into(), line, reason };
+    let mut rows = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim())).filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
+    let (header_line, header) = rows.next().ok_or_else(|| malformed(0, "empty: expected a header `freq_hz,velocity_mm_s` and rows".into()))?;
+    let columns: Vec<&str> = header.split(',').map(str::trim).collect();
+    let column = |names: &[&str]| columns.iter().position(|c| names.contains(c));
+    let (Some(freq_col), Some(speed_col)) = (column(&["freq_hz"]), column(&["velocity_mm_s", "velocity_mean_mm_s"])) else {
+        return Err(malformed(header_line, format!("the header must name `freq_hz` and `velocity_mm_s` (or `velocity_mean_mm_s`), got `{header}`")));
+    };
+    let object_col = column(&["object"]);
+    let mut targets: Vec<(FrequencyTarget, usize)> = Vec::new();
+    for (line, row) in rows {
+        let cells: Vec<&str> = row.split(',').map(str::trim).collect();
+        let number = |col: usize, what: &str| -> Result<f64, CalibrationError> {
+            let cell = cells.get(col).ok_or_else(|| malformed(line, format!("no `{what}` cell in `{row}`")))?;
+            cell.parse::<f64>().map_err(|_| malformed(line, format!("{what} `{cell}` is not a number")))
+        };
+        let (freq_hz, velocity_mm_s) = (number(freq_col, "freq_hz")?, number(speed_col, "velocity")?);
+        let object = match object_col {
+            Some(col) => {
+                let name = cells.get(col).ok_or_else(|| malformed(line, format!("no `object` cell in `{row}`")))?;
+                name.parse().map_err(|e: crate::twin::TwinError| malformed(line, e.to_string()))?
+            }
+            None => ObjectKind::Disk,
+        };
+        if !(freq_hz.is_finite() && freq_hz > 0.0) {
+            return Err(malformed(line, format!("freq_hz {freq_hz} must be > 0 (the ERM running)")));
+        }
+        if !(velocity_mm_s.is_finite() && velocity_mm_s > 0.0) {
+            return Err(malformed(line, format!("velocity {velocity_mm_s} must be > 0 (a curve point without motion fits nothing)")));
+        }
+        if let Some((_, first)) = targets.iter().find(|(t, _)| t.freq_hz == freq_hz && t.object == object) {
+            return Err(malformed(line, format!("{object} at {freq_hz} Hz already has a speed on line {first}")));
+        }
+        targets.push((FrequencyTarget { object, freq_hz, velocity_mm_s }, line));
+    }
+    // Two values are fitted: fewer points leave a ridge of equally good pairs.
+    if targets.len() < 2 {
+        return Err(malformed(0, format!("{} frequency point(s): the ERM and the plate need at least 2", targets.len())));
+    }
+    Ok(targets.into_iter().map(|(t, _)| t).collect())
+}
+
+/// The two mechanism values a frequency curve separates: the ERM's eccentric mass (its force grows as
+/// m·l·ω², scaling the whole curve) and the bending plate's stiffness along ξ (where the pad and the
+/// object stuck to it resonate, which shapes the curve's rise).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Mechanism {
+    pub erm_eccentric_mass_kg: f64,
+    pub plate_stiffness_n_m: f64,
+}
+
+impl Mechanism {
+    /// What the search may reach: a 0.05–3 g rotor (10 mm coin motors carry ~0.1–1 g) and a plate from a
+    /// strip that barely holds the pad (1e3 N/m) to one ten times the shipped 2e4 N/m.
+    pub const ERM_RANGE_KG: (f64, f64) = (0.05e-3, 3e-3);
+    pub const PLATE_RANGE_N_M: (f64, f64) = (1e3, 2e5);
+
+    /// The values in a parameter file.
+    pub fn of_params(params: &str) -> Result<Self, CalibrationError> {
+        let file = ParamsFile::parse(params)?;
+        Ok(Self { erm_eccentric_mass_kg: file.mechanism.erm_eccentric_mass_kg.value, plate_stiffness_n_m: file.mechanism.plate_stiffness_n_m.value })
+    }
+
+    /// Four significant digits, as the file stores them: a probe runs exactly what would be written.
+    fn written(self) -> Self {
+        let round = |v: f64| {
+            let scale = 10f64.powi(3 - v.abs().log10().floor() as i32);
+            (v * scale).round() / scale
+        };
+        Self { erm_eccentric_mass_kg: round(self.erm_eccentric_mass_kg), plate_stiffness_n_m: round(self.plate_stiffness_n_m) }
+    }
+
+    fn scaled(self, erm_factor: f64, plate_factor: f64) -> Self {
+        let (e, p) = (Self::ERM_RANGE_KG, Self::PLATE_RANGE_N_M);
+        Self {
+            erm_eccentric_mass_kg: (self.erm_eccentric_mass_kg * erm_factor).clamp(e.0, e.1),
+            plate_stiffness_n_m: (self.plate_stiffness_n_m * plate_factor).clamp(p.0, p.1),
+        }
+        .written()
+    }
+
+    fn at_range_edge(self) -> bool {
+        let (e, p) = (Self::ERM_RANGE_KG, Self::PLATE_RANGE_N_M);
+        let near = |v: f64, edge: f64| (v / edge - 1.0).abs() < 1e-3;
+        near(self.erm_eccentric_mass_kg, e.0) || near(self.erm_eccentric_mass_kg, e.1) || near(self.plate_stiffness_n_m, p.0) || near(self.plate_stiffness_n_m, p.1)
+    }
+}
+
+/// `base` with the ERM's mass and the plate's stiffness set (a probe of the search: sources unchanged).
+pub fn params_with_mechanism(base: &str, mechanism: Mechanism) -> Result<String, CalibrationError> {
+    let mut file = ParamsFile::parse(base)?;
+    let m = mechanism.written();
+    file.mechanism.erm_eccentric_mass_kg.value = m.erm_eccentric_mass_kg;
+    file.mechanism.plate_stiffness_n_m.value = m.plate_stiffness_n_m;
+    Ok(serde_json::to_string_pretty(&file).expect("params serialize") + "\n")
+}
+
+/// The fitted ERM mass and plate stiffness written in, each saying where it came from.
+pub fn calibrated_mechanism_params(base: &str, fit: &MechanismFit, what: &str) -> Result<String, CalibrationError> {
+    let mut file = ParamsFile::parse(base)?;
+    let m = fit.fitted.written();
+    let how = format!(
+        "calibrated by `vfm calibrate` to {what} ({} points, {:.0}–{:.0} Hz; RMS speed residual {:.1} % on the reduced model{})",
+        fit.targets.len(),
+        fit.targets.iter().map(|t| t.freq_hz).fold(f64::MAX, f64::min),
+        fit.targets.iter().map(|t| t.freq_hz).fold(f64::MIN, f64::max),
+        fit.rms_relative_residual() * 100.0,
+        fit.mujoco_rms_relative_residual().map(|r| format!(", {:.1} % in MuJoCo", r * 100.0)).unwrap_or_default()
+    );
+    let erm = &mut file.mechanism.erm_eccentric_mass_kg;
+    erm.source = format!("{how}. Was {} kg: {}", erm.value, erm.source);
+    erm.value = m.erm_eccentric_mass_kg;
+    let plate = &mut file.mechanism.plate_stiffness_n_m;
+    plate.source = format!("{how}. Was {} N/m: {}", plate.value, plate.source);
+    plate.value = m.plate_stiffness_n_m;
+    Ok(serde_json::to_string_pretty(&file).expect("params serialize") + "\n")
+}
+
+/// One evaluation of the mechanism search: the speeds at every target frequency.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MechanismProbe {
+    pub mechanism: Mechanism,
+    pub speeds_mm_s: Vec<f64>,
+    /// Mean squared log ratio of speed to target (the search's objective: relative, so a 4 mm/s point
+    /// weighs as much as a 60 mm/s one).
+    pub misfit: f64,
+}
+
+/// The fit of the ERM and the plate to a frequency curve.
+#[derive(Debug, Clone, Serialize)]
+pub struct MechanismFit {
+    pub targets: Vec<FrequencyTarget>,
+    pub start: Mechanism,
+    pub fitted: Mechanism,
+    /// The reduced model's speeds at the fitted values, one per target.
+    pub reduced_mm_s: Vec<f64>,
+    pub evaluations: usize,
+    /// The best value found lies on the search's outer ring or at the range's end: the curve may want
+    /// values beyond, and the fit is a bound, not a minimum.
+    pub at_search_edge: bool,
+    /// The spread of values the data do not tell apart: every probe whose misfit is within twice the
+    /// best's (plus 1e-4, a 1 % RMS floor), as (least, most) ERM mass (kg) and plate stiffness (N/m). The
+    /// ERM's force and the plate's stiffness trade along a ridge (the pad's swing goes as F0/k); curves
+    /// of two objects of different mass narrow it, one object leaves it wide.
+    pub equally_good_erm_kg: (f64, f64),
+    pub equally_good_plate_n_m: (f64, f64),
+    /// MuJoCo's speeds at the fitted values, one per target, when confirmed.
+    pub mujoco_mm_s: Option<Vec<f64>>,
+}
+
+fn rms_relative(speeds: &[f64], targets: &[FrequencyTarget]) -> f64 {
+    (speeds.iter().zip(targets).map(|(v, t)| (v / t.velocity_mm_s - 1.0).powi(2)).sum::<f64>() / targets.len().max(1) as f64).sqrt()
+}
+
+impl MechanismFit {
+    pub fn rms_relative_residual(&self) -> f64 {
+        rms_relative(&self.reduced_mm_s, &self.targets)
+    }
+
+    pub fn mujoco_rms_relative_residual(&self) -> Option<f64> {
+        self.mujoco_mm_s.as_ref().map(|v| rms_relative(v, &self.targets))
+    }
+}
+
+/// Fits the ERM's eccentric mass and the plate's stiffness to a frequency curve: a 9 × 9 grid of
+/// factors 2^(i/2) (¼× to 4×) about `start`, then a pattern search from each of its three best,
+/// separate cells (the 8 neighbours in log scale, moving to the best if better, halving the step when
+/// none is, from 2^¼ down to 2^(1/64), ~1 %). A grid first, not a descent: the drift is a resonance,
+/// and the misfit has separate valleys either side of it and along the ridge on which the ERM's force
+/// and the plate trade. `speeds_at` gives the speed at every target.
+pub fn fit_mechanism<E: Send>(
+    targets: &[FrequencyTarget],
+    start: Mechanism,
+    speeds_at: impl Fn(Mechanism) -> Result<Vec<f64>, E> + Sync,
+) -> Result<(MechanismFit, Vec<MechanismProbe>), E> {
+    use rayon::prelude::*;
+    let misfit = |speeds: &[f64]| {
+        speeds.iter().zip(targets).map(|(v, t)| (v.max(0.01) / t.velocity_mm_s).ln().powi(2)).sum::<f64>() / targets.len() as f64
+    };
+    let mut probes: Vec<MechanismProbe> = Vec::new();
+    let evaluate = |candidates: Vec<Mechanism>, probes: &mut Vec<MechanismProbe>| -> Result<(), E> {
+        let mut fresh: Vec<Mechanism> = Vec::new();
+        for m in candidates {
+            if !probes.iter().any(|p| p.mechanism == m) && !fresh.contains(&m) {
+                fresh.push(m);
+            }
+        }
+        let found: Vec<MechanismProbe> = fresh
+            .into_par_iter()
+            .map(|mechanism| speeds_at(mechanism).map(|speeds_mm_s| MechanismProbe { mechanism, misfit: misfit(&speeds_mm_s), speeds_mm_s }))
+            .collect::<Result<_, E>>()?;
+        probes.extend(found);
+        Ok(())
+    };
+    let best_of = |probes: &[MechanismProbe]| probes.iter().min_by(|a, b| a.misfit.total_cmp(&b.misfit)).expect("one probe at least").clone();
+    let start = start.written();
+    let grid = |centre: Mechanism, step: f64, reach: i32| -> Vec<Mechanism> {
+        (-reach..=reach)
+            .flat_map(|i| (-reach..=reach).map(move |j| (i, j)))
+            .map(|(i, j)| centre.scaled(2f64.powf(f64::from(i) * step), 2f64.powf(f64::from(j) * step)))
+            .collect()
+    };
+    evaluate(grid(start, 0.5, 4), &mut probes)?;
+    let coarse = best_of(&probes).mechanism;
+    let ratio = |v: f64, c: f64| (v / c).log2().abs();
+    // on the coarse grid's outer ring: the minimum may lie beyond it
+    let edge = ratio(coarse.erm_eccentric_mass_kg, start.erm_eccentric_mass_kg) > 1.9 || ratio(coarse.plate_stiffness_n_m, start.plate_stiffness_n_m) > 1.9;
+    // The ridge holds more than one valley: a pattern search from each of the three best coarse cells
+    // that are not neighbours of a better one.
+    let mut ranked: Vec<MechanismProbe> = probes.clone();
+    ranked.sort_by(|a, b| a.misfit.total_cmp(&b.misfit));
+    let mut starts: Vec<Mechanism> = Vec::new();
+    for p in &ranked {
+        let apart = |m: &Mechanism| ratio(p.mechanism.erm_eccentric_mass_kg, m.erm_eccentric_mass_kg) > 0.6 || ratio(p.mechanism.plate_stiffness_n_m, m.plate_stiffness_n_m) > 0.6;
+        if starts.iter().all(apart) {
+            starts.push(p.mechanism);
+        }
+        if starts.len() == 3 {
+            break;
+        }
+    }
+    for first in starts {
+        let (mut centre, mut step) = (first, 0.25);
+        let budget = probes.len() + 120;
+        while step >= 1.0 / 64.0 && probes.len() < budget {
+            evaluate(grid(centre, step, 1), &mut probes)?;
+            // the best among this search's own neighbourhood: each start descends its own valley
+            let local = grid(centre, step, 1);
+            let best = probes.iter().filter(|p| local.contains(&p.mechanism)).min_by(|a, b| a.misfit.total_cmp(&b.misfit)).expect("evaluated").mechanism;
+            if best == centre {
+                step /= 2.0;
+            }
+            centre = best;
+        }
+    }
+    let best = probes.iter().min_by(|a, b| a.misfit.total_cmp(&b.misfit)).expect("one probe at least").clone();
+    let good: Vec<&MechanismProbe> = probes.iter().filter(|p| p.misfit <= 2.0 * best.misfit + 1e-4).collect();
+    let span = |value: fn(&Mechanism) -> f64| good.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| (lo.min(value(&p.mechanism)), hi.max(value(&p.mechanism))));
+    let fit = MechanismFit {
+        equally_good_erm_kg: span(|m| m.erm_eccentric_mass_kg),
+        equally_good_plate_n_m: span(|m| m.plate_stiffness_n_m),
+        targets: targets.to_vec(),
+        start: start.written(),
+        fitted: best.mechanism,
+        reduced_mm_s: best.speeds_mm_s.clone(),
+        evaluations: probes.len(),
+        at_search_edge: edge || best.mechanism.at_range_edge(),
+        mujoco_mm_s: None,
+    };
+    Ok((fit, probes))
+}
+
+/// Each target's random-step speed (fig. 5.4's protocol: its object, its frequency) on the reduced model
+/// built from `params` (a parameter file's text) with `mechanism` written in.
+pub fn reduced_frequency_speeds(
+    params: &str,
+    mechanism: Mechanism,
+    grip_n: f64,
+    targets: &[FrequencyTarget],
+    protocol: &StepProtocol,
+) -> Result<Vec<f64>, CalibrationError> {
+    let source = ModelSource::WithParams { base: Box::new(ModelSource::Embedded), params_json: params_with_mechanism(params, mechanism)?, path: None };
+    let mut built: Vec<(ObjectKind, ReducedParams, StepProtocol)> = Vec::new();
+    targets
+        .iter()
+        .map(|target| {
+            if !built.iter().any(|(o, ..)| *o == target.object) {
+                built.push((target.object, ReducedParams::from_model(&source, target.object)?, protocol_within_grasp(&source, target.object, protocol)?));
+            }
+            let (_, reduced, protocol) = built.iter().find(|(o, ..)| *o == target.object).expect("built above");
+            let mut rig = SafeRig::new(ReducedRig::new(ReducedModel::new(reduced.clone(), grip_n, 0.0), 30.0, [0.0, 0.0]));
+            let settings = crate::rig::RunSettings { freq_hz: target.freq_hz, ..Default::default() };
+            Ok(random_step_velocity(&mut rig, protocol, &settings, None)?.velocity_mm_s.mean)
+        })
+        .collect()
+}
