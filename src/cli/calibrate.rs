@@ -263,7 +263,7 @@ fn fit_mechanism_to_curve(args: &CalibrateArgs, base: &str, curve: &[FrequencyTa
         let params = vfm::experiment::calibrate::params_with_mechanism(base, fit.fitted)?;
         let confirm = StepProtocol { steps: args.confirm_steps, seed: args.seed, ..StepProtocol::default() };
         let bar = super::progress_bar(curve.len() as u64, "confirming the ERM and the plate in MuJoCo");
-        let speeds: Vec<anyhow::Result<f64>> = curve
+        let speeds: Vec<anyhow::Result<Option<f64>>> = curve
             .par_iter()
             .map(|target| {
                 let mut rig_args = RigArgs::for_object(target.object, PhysicsModel::Mujoco, target.freq_hz, grip_n, None);
@@ -271,7 +271,12 @@ fn fit_mechanism_to_curve(args: &CalibrateArgs, base: &str, curve: &[FrequencyTa
                 let settings = rig_args.settings(None)?;
                 let mut rig = AnyRig::build(&rig_args)?;
                 let protocol = protocol_within_grasp(&rig_args.model_source()?, target.object, &confirm)?;
-                let v = random_step_velocity(rig.as_rig(), &protocol, &settings, None)?.velocity_mm_s.mean;
+                let v = match random_step_velocity(rig.as_rig(), &protocol, &settings, None) {
+                    Ok(v) => Some(v.velocity_mm_s.mean),
+                    // too fast for the random walk to stay in the grasp: recorded, not fatal
+                    Err(vfm::rig::RigError::Twin(vfm::twin::TwinError::ObjectLost { .. })) => None,
+                    Err(e) => return Err(e.into()),
+                };
                 bar.inc(1);
                 Ok(v)
             })
@@ -285,7 +290,7 @@ fn fit_mechanism_to_curve(args: &CalibrateArgs, base: &str, curve: &[FrequencyTa
 fn frequency_csv(fit: &MechanismFit) -> String {
     let mut csv = String::from("object,freq_hz,target_mm_s,reduced_mm_s,mujoco_mm_s\n");
     for (i, t) in fit.targets.iter().enumerate() {
-        let mujoco = fit.mujoco_mm_s.as_ref().map(|v| format!("{:.3}", v[i])).unwrap_or_default();
+        let mujoco = fit.mujoco_mm_s.as_ref().and_then(|v| v[i]).map(|v| format!("{v:.3}")).unwrap_or_default();
         let _ = writeln!(csv, "{},{},{:.3},{:.3},{mujoco}", t.object, t.freq_hz, t.velocity_mm_s, fit.reduced_mm_s[i]);
     }
     csv
@@ -300,7 +305,11 @@ fn mechanism_report(fit: Option<&MechanismFit>) -> String {
     let mut table = String::new();
     for (i, t) in fit.targets.iter().enumerate() {
         let rel = |v: f64| format!("{v:.2} ({:+.0} %)", (v / t.velocity_mm_s - 1.0) * 100.0);
-        let mujoco = fit.mujoco_mm_s.as_ref().map(|v| rel(v[i])).unwrap_or_else(|| "—".into());
+        let mujoco = match fit.mujoco_mm_s.as_ref().map(|v| v[i]) {
+            Some(Some(v)) => rel(v),
+            Some(None) => "left the grasp".into(),
+            None => "—".into(),
+        };
         let _ = writeln!(table, "| {} | {} | {:.2} | {} | {mujoco} |", t.object, t.freq_hz, t.velocity_mm_s, rel(fit.reduced_mm_s[i]));
     }
     let g = |kg: f64| kg * 1e3;
@@ -310,11 +319,24 @@ fn mechanism_report(fit: Option<&MechanismFit>) -> String {
     } else {
         ""
     };
+    let spread = if fit.equally_good_erm_kg.0 == fit.equally_good_erm_kg.1 && fit.equally_good_plate_n_m.0 == fit.equally_good_plate_n_m.1 {
+        "No other value probed comes within twice the best misfit".to_string()
+    } else {
+        format!(
+            "Equally good within the data (misfit within twice the best): ERM {:.4}–{:.4} g, plate {:.0}–{:.0} N/m (the ERM's force and the plate trade along a ridge; \
+             curves of two objects of different mass narrow it)",
+            g(fit.equally_good_erm_kg.0),
+            g(fit.equally_good_erm_kg.1),
+            fit.equally_good_plate_n_m.0,
+            fit.equally_good_plate_n_m.1
+        )
+    };
     format!(
         "## Fig. 5.4: the ERM and the bending plate\n\nFitted first (every friction and grip below is fitted with them) on the reduced model, {} evaluations: \
-         ERM eccentric mass {:.4} g (was {:.4} g), plate stiffness {:.0} N/m (was {:.0} N/m); RMS speed residual {:.1} % (reduced model){}. \
-         Equally good within the data (misfit within twice the best): ERM {:.4}–{:.4} g, plate {:.0}–{:.0} N/m (the ERM's force and the plate trade along a ridge; \
-         curves of two objects of different mass narrow it).{edge}\n\n| object | ERM (Hz) | target (mm/s) | reduced model (mm/s) | MuJoCo twin (mm/s) |\n|---|---|---|---|---|\n{table}\n",
+         ERM eccentric mass {:.4} g (was {:.4} g), plate stiffness {:.0} N/m (was {:.0} N/m); RMS speed residual {:.1} % (reduced model){}. {spread}. \
+         MuJoCo runs the full scene, whose 2F-85 fingertip gives a little: it reads ~4–8 % below the reduced model (README, \"The reduced-order model\"); \
+         \"left the grasp\": the random walk could not keep an object that fast in the grasp.{edge}\n\n\
+         | object | ERM (Hz) | target (mm/s) | reduced model (mm/s) | MuJoCo twin (mm/s) |\n|---|---|---|---|---|\n{table}\n",
         fit.evaluations,
         g(fit.fitted.erm_eccentric_mass_kg),
         g(fit.start.erm_eccentric_mass_kg),
@@ -322,10 +344,6 @@ fn mechanism_report(fit: Option<&MechanismFit>) -> String {
         fit.start.plate_stiffness_n_m,
         fit.rms_relative_residual() * 100.0,
         fit.mujoco_rms_relative_residual().map(|r| format!(", {:.1} % in MuJoCo", r * 100.0)).unwrap_or_default(),
-        g(fit.equally_good_erm_kg.0),
-        g(fit.equally_good_erm_kg.1),
-        fit.equally_good_plate_n_m.0,
-        fit.equally_good_plate_n_m.1,
     )
 }
 

@@ -589,17 +589,20 @@ pub struct MechanismFit {
     /// of two objects of different mass narrow it, one object leaves it wide.
     pub equally_good_erm_kg: (f64, f64),
     pub equally_good_plate_n_m: (f64, f64),
-    /// MuJoCo's speeds at the fitted values, one per target, when confirmed.
-    pub mujoco_mm_s: Option<Vec<f64>>,
+    /// MuJoCo's speeds at the fitted values, one per target, when confirmed (null: the object left the
+    /// grasp there, too fast for the random walk to keep it).
+    pub mujoco_mm_s: Option<Vec<Option<f64>>>,
 }
 
-fn rms_relative(speeds: &[f64], targets: &[FrequencyTarget]) -> f64 {
-    (speeds.iter().zip(targets).map(|(v, t)| (v / t.velocity_mm_s - 1.0).powi(2)).sum::<f64>() / targets.len().max(1) as f64).sqrt()
+/// RMS of (speed / target − 1) over the targets with a speed.
+fn rms_relative(speeds: &[Option<f64>], targets: &[FrequencyTarget]) -> f64 {
+    let residuals: Vec<f64> = speeds.iter().zip(targets).filter_map(|(v, t)| v.map(|v| v / t.velocity_mm_s - 1.0)).collect();
+    (residuals.iter().map(|r| r * r).sum::<f64>() / residuals.len().max(1) as f64).sqrt()
 }
 
 impl MechanismFit {
     pub fn rms_relative_residual(&self) -> f64 {
-        rms_relative(&self.reduced_mm_s, &self.targets)
+        rms_relative(&self.reduced_mm_s.iter().map(|v| Some(*v)).collect::<Vec<_>>(), &self.targets)
     }
 
     pub fn mujoco_rms_relative_residual(&self) -> Option<f64> {
