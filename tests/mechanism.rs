@@ -460,20 +460,32 @@ fn calibration_recovers_the_erm_and_the_plate_from_a_frequency_curve_it_generate
 fn calibration_refuses_frequency_curves_it_cannot_fit() {
     let out = std::env::temp_dir().join(format!("vfm-cal-mech-bad-{}", std::process::id()));
     std::fs::create_dir_all(&out).unwrap();
-    let cases: [(&str, &str, &str); 6] = [
-        ("no_header.csv", "150,3.6\n200,18.5\n", "header must name `freq_hz`"),
-        ("one_point.csv", "freq_hz,velocity_mm_s\n200,18.5\n", "at least 2"),
-        ("twice.csv", "freq_hz,velocity_mm_s\n200,18.5\n200,19\n", "line 2"),
-        ("not_a_number.csv", "freq_hz,velocity_mm_s\n150,fast\n200,18.5\n", "`fast` is not a number"),
-        ("no_motion.csv", "freq_hz,velocity_mm_s\n150,0\n200,18.5\n", "must be > 0"),
-        ("unknown.csv", "object,freq_hz,velocity_mm_s\nspoon,150,3\ndisk,200,18.5\n", "spoon"),
+    let good = out.join("good.csv");
+    std::fs::write(&good, "freq_hz,velocity_mm_s\n150,3.6\n200,18.5\n").unwrap();
+    // (file, text, what the error must say, whether it names the file)
+    let cases: [(&str, &str, &str, bool); 8] = [
+        ("no_header.csv", "150,3.6\n200,18.5\n", "header must name `freq_hz`", true),
+        ("header_only.csv", "freq_hz,velocity_mm_s\n", "no rows", true),
+        ("one_point.csv", "freq_hz,velocity_mm_s\n200,18.5\n", "at least 2", false),
+        ("twice.csv", "freq_hz,velocity_mm_s\n200,18.5\n200,19\n", "line 2", true),
+        ("not_a_number.csv", "freq_hz,velocity_mm_s\n150,fast\n200,18.5\n", "`fast` is not a number", true),
+        ("no_motion.csv", "freq_hz,velocity_mm_s\n150,0\n200,18.5\n", "must be > 0", true),
+        // a spreadsheet's byte-order mark does not hide the `object` column
+        ("unknown.csv", "\u{feff}object,freq_hz,velocity_mm_s\nspoon,150,3\ndisk,200,18.5\n", "spoon", true),
+        // the same point in two files: the second names the first
+        ("again.csv", "freq_hz,velocity_mm_s\n200,17\n250,40\n", "good.csv", true),
     ];
-    for (name, text, expected) in cases {
+    for (name, text, expected, names_file) in cases {
         let path = out.join(name);
         std::fs::write(&path, text).unwrap();
         let dir = out.join(format!("out-{name}"));
-        let stderr = vfm_refused(&["calibrate", "--frequency-targets", path.to_str().unwrap(), "--no-confirm", "--out", dir.to_str().unwrap()]);
-        assert!(stderr.contains(name) && stderr.contains(expected), "{name}: {stderr}");
+        let mut args = vec!["calibrate"];
+        if name == "again.csv" {
+            args.extend(["--frequency-targets", good.to_str().unwrap()]);
+        }
+        args.extend(["--frequency-targets", path.to_str().unwrap(), "--no-confirm", "--out", dir.to_str().unwrap()]);
+        let stderr = vfm_refused(&args);
+        assert!(stderr.contains(expected) && (!names_file || stderr.contains(name)), "{name}: {stderr}");
         assert!(!dir.exists(), "{name}: nothing written");
     }
 }

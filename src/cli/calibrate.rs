@@ -30,15 +30,17 @@ pub struct CalibrateArgs {
     /// curves of several objects (two of different mass separate the ERM from the plate best).
     #[arg(long)]
     pub frequency_targets: Vec<PathBuf>,
-    /// ERM frequency (Hz) and grip (N) the targets were measured at.
+    /// ERM frequency (Hz) the --targets speeds were measured at (the frequency curves carry their own).
     #[arg(long, default_value_t = 200.0)]
     pub freq_hz: f64,
-    /// Grip f_b (N) the targets were measured at [default: the embedded parameter file's mechanism.grip_preload_n, 0.5 N].
+    /// Grip f_b (N) the targets were measured at, the frequency curves' too (their files do not record
+    /// it) [default: the parameter file's mechanism.grip_preload_n, 0.5 N shipped].
     #[arg(long)]
     pub grip_n: Option<f64>,
-    /// Random steps per evaluation on the reduced model, and per evaluation of the search in MuJoCo.
+    /// Random steps per evaluation on the reduced model (friction and frequency curves alike).
     #[arg(long, default_value_t = 60)]
     pub steps: usize,
+    /// Random steps per evaluation in MuJoCo (the friction's search, the frequency curves' check).
     #[arg(long, default_value_t = 30)]
     pub confirm_steps: usize,
     /// MuJoCo evaluations per object when searching the friction from the reduced model's fit (1: confirm
@@ -69,11 +71,13 @@ pub struct CalibrateArgs {
     /// Skip the fig. 5.5 grip fit (friction only).
     #[arg(long)]
     pub no_inclination: bool,
-    /// Parameter file to start from (its mechanism is kept, its fitted values replaced) instead of the
-    /// embedded models/vfm/params.json.
+    /// Parameter file to start from (its mechanism is kept, the values fitted replaced: the frictions,
+    /// the fig. 5.5 grips, and with --frequency-targets the ERM's mass and the plate's stiffness) instead
+    /// of the embedded models/vfm/params.json.
     #[arg(long)]
     pub params: Option<PathBuf>,
-    /// Directory for params.json (the calibrated file), residuals.json/csv, grips.csv and report.md.
+    /// Directory for params.json (the calibrated file), residuals.json/csv, grips.csv, frequency.csv
+    /// (with --frequency-targets) and report.md.
     #[arg(long, default_value = "out/calibration")]
     pub out: PathBuf,
 }
@@ -252,7 +256,7 @@ fn inclination_report(fit: &InclinationFit) -> String {
 /// then MuJoCo's speeds at the values found (full scene, as `vfm experiment frequency` runs).
 fn fit_mechanism_to_curve(args: &CalibrateArgs, base: &str, curve: &[FrequencyTarget], grip_n: f64) -> anyhow::Result<MechanismFit> {
     let protocol = StepProtocol { steps: args.steps, seed: args.seed, ..StepProtocol::default() };
-    let bar = super::progress_bar(129, "fitting the ERM and the plate");
+    let bar = super::progress_bar(vfm::experiment::calibrate::MECHANISM_FIT_MAX_EVALUATIONS as u64, "fitting the ERM and the plate (at most)");
     let (mut fit, _) = fit_mechanism(curve, Mechanism::of_params(base)?, |m| {
         let speeds = reduced_frequency_speeds(base, m, grip_n, curve, &protocol);
         bar.inc(1);
@@ -288,10 +292,15 @@ fn fit_mechanism_to_curve(args: &CalibrateArgs, base: &str, curve: &[FrequencyTa
 }
 
 fn frequency_csv(fit: &MechanismFit) -> String {
-    let mut csv = String::from("object,freq_hz,target_mm_s,reduced_mm_s,mujoco_mm_s\n");
+    // mujoco_mm_s empty: not confirmed (`--no-confirm`), or the object left the grasp (the last column)
+    let mut csv = String::from("object,freq_hz,target_mm_s,reduced_mm_s,mujoco_mm_s,mujoco_left_grasp\n");
     for (i, t) in fit.targets.iter().enumerate() {
-        let mujoco = fit.mujoco_mm_s.as_ref().and_then(|v| v[i]).map(|v| format!("{v:.3}")).unwrap_or_default();
-        let _ = writeln!(csv, "{},{},{:.3},{:.3},{mujoco}", t.object, t.freq_hz, t.velocity_mm_s, fit.reduced_mm_s[i]);
+        let (mujoco, left) = match fit.mujoco_mm_s.as_ref().map(|v| v[i]) {
+            Some(Some(v)) => (format!("{v:.3}"), "false"),
+            Some(None) => (String::new(), "true"),
+            None => (String::new(), ""),
+        };
+        let _ = writeln!(csv, "{},{},{:.3},{:.3},{mujoco},{left}", t.object, t.freq_hz, t.velocity_mm_s, fit.reduced_mm_s[i]);
     }
     csv
 }
@@ -313,17 +322,27 @@ fn mechanism_report(fit: Option<&MechanismFit>) -> String {
         let _ = writeln!(table, "| {} | {} | {:.2} | {} | {mujoco} |", t.object, t.freq_hz, t.velocity_mm_s, rel(fit.reduced_mm_s[i]));
     }
     let g = |kg: f64| kg * 1e3;
-    let edge = if fit.at_search_edge {
-        "\n**At the edge of the search**: the best values lie on the coarse grid's outer ring or at the range's end (ERM 0.05–3 g, plate 1e3–2e5 N/m); \
-         the curve may want values beyond, or physics the twin lacks.\n"
-    } else {
-        ""
+    let mut edge = String::new();
+    if fit.at_search_edge {
+        edge += "\n\n**At the edge of the search**: the best values lie two octaves from the start or at the range's end (ERM 0.05–3 g, plate 1e3–2e5 N/m); \
+                 the curve may want values beyond (start from a file nearer them with `--params`), or physics the twin lacks.";
+    }
+    if fit.budget_exhausted {
+        edge += "\n\n**Not converged**: a pattern search stopped on its evaluation budget before its finest step.";
+    }
+    let against = match fit.mujoco_against_reduced() {
+        Some(d) => format!(
+            "MuJoCo runs the full scene, whose 2F-85 fingertip gives a little: here it reads {:+.0} % against the reduced model on average (README, \"The reduced-order model\"); \
+             \"left the grasp\": the random walk could not keep an object that fast in the grasp.",
+            d * 100.0
+        ),
+        None => String::new(),
     };
     let spread = if fit.equally_good_erm_kg.0 == fit.equally_good_erm_kg.1 && fit.equally_good_plate_n_m.0 == fit.equally_good_plate_n_m.1 {
-        "No other value probed comes within twice the best misfit".to_string()
+        "No other value probed comes within twice the best misfit (plus a 1 % RMS floor)".to_string()
     } else {
         format!(
-            "Equally good within the data (misfit within twice the best): ERM {:.4}–{:.4} g, plate {:.0}–{:.0} N/m (the ERM's force and the plate trade along a ridge; \
+            "Equally good within the data (misfit within twice the best plus a 1 % RMS floor): ERM {:.4}–{:.4} g, plate {:.0}–{:.0} N/m (the ERM's force and the plate trade along a ridge; \
              curves of two objects of different mass narrow it)",
             g(fit.equally_good_erm_kg.0),
             g(fit.equally_good_erm_kg.1),
@@ -334,8 +353,7 @@ fn mechanism_report(fit: Option<&MechanismFit>) -> String {
     format!(
         "## Fig. 5.4: the ERM and the bending plate\n\nFitted first (every friction and grip below is fitted with them) on the reduced model, {} evaluations: \
          ERM eccentric mass {:.4} g (was {:.4} g), plate stiffness {:.0} N/m (was {:.0} N/m); RMS speed residual {:.1} % (reduced model){}. {spread}. \
-         MuJoCo runs the full scene, whose 2F-85 fingertip gives a little: it reads ~4–8 % below the reduced model (README, \"The reduced-order model\"); \
-         \"left the grasp\": the random walk could not keep an object that fast in the grasp.{edge}\n\n\
+         {against}{edge}\n\n\
          | object | ERM (Hz) | target (mm/s) | reduced model (mm/s) | MuJoCo twin (mm/s) |\n|---|---|---|---|---|\n{table}\n",
         fit.evaluations,
         g(fit.fitted.erm_eccentric_mass_kg),
@@ -343,7 +361,11 @@ fn mechanism_report(fit: Option<&MechanismFit>) -> String {
         fit.fitted.plate_stiffness_n_m,
         fit.start.plate_stiffness_n_m,
         fit.rms_relative_residual() * 100.0,
-        fit.mujoco_rms_relative_residual().map(|r| format!(", {:.1} % in MuJoCo", r * 100.0)).unwrap_or_default(),
+        match (&fit.mujoco_mm_s, fit.mujoco_rms_relative_residual()) {
+            (Some(_), Some((r, n))) => format!(", {:.1} % in MuJoCo over the {n} of {} points whose object stayed in the grasp", r * 100.0, fit.targets.len()),
+            (Some(_), None) => ", none in MuJoCo: every object left the grasp".to_string(),
+            (None, _) => String::new(),
+        },
     )
 }
 
@@ -359,19 +381,22 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     let frequency_targets = if args.frequency_targets.is_empty() {
         None
     } else {
-        let mut curve: Vec<FrequencyTarget> = Vec::new();
+        let mut curve: Vec<(FrequencyTarget, &PathBuf)> = Vec::new();
         for path in &args.frequency_targets {
             for target in read_frequency_targets_csv(path)? {
-                anyhow::ensure!(
-                    !curve.iter().any(|t| t.object == target.object && t.freq_hz == target.freq_hz),
-                    "{}: {} at {} Hz already has a speed in an earlier --frequency-targets file",
-                    path.display(),
-                    target.object,
-                    target.freq_hz
-                );
-                curve.push(target);
+                if let Some((_, earlier)) = curve.iter().find(|(t, _)| t.object == target.object && t.freq_hz == target.freq_hz) {
+                    anyhow::bail!("{}: {} at {} Hz already has a speed in {}", path.display(), target.object, target.freq_hz, earlier.display());
+                }
+                curve.push((target, path));
             }
         }
+        // two values are fitted: a single point leaves a ridge of equally good pairs
+        anyhow::ensure!(
+            curve.len() >= 2,
+            "--frequency-targets: {} frequency point in all: the ERM and the plate need at least 2",
+            curve.len()
+        );
+        let curve: Vec<FrequencyTarget> = curve.into_iter().map(|(t, _)| t).collect();
         let files: Vec<String> = args.frequency_targets.iter().map(|p| p.display().to_string()).collect();
         Some((curve, format!("the frequency curves in {}", files.join(", "))))
     };
@@ -523,8 +548,17 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     if let Some(fit) = &inclination {
         super::write_atomically(&args.out.join("grips.csv"), grips_csv(fit).as_bytes())?;
     }
-    if let Some(fit) = &mechanism {
-        super::write_atomically(&args.out.join("frequency.csv"), frequency_csv(fit).as_bytes())?;
+    // a table this run did not produce is not left behind from an earlier one in the same directory
+    let stale = |name: &str| {
+        let path = args.out.join(name);
+        if path.exists() { std::fs::remove_file(&path) } else { Ok(()) }
+    };
+    match &mechanism {
+        Some(fit) => super::write_atomically(&args.out.join("frequency.csv"), frequency_csv(fit).as_bytes())?,
+        None => stale("frequency.csv")?,
+    }
+    if inclination.is_none() {
+        stale("grips.csv")?;
     }
     super::write_json_atomically(&args.out.join("residuals.json"), &Residuals { fits: &fits, operating_point: op, targets: what, inclination: inclination.as_ref(), mechanism: mechanism.as_ref() })?;
     super::write_atomically(&args.out.join("report.md"), report.as_bytes())?;

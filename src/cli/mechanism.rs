@@ -257,11 +257,12 @@ pub fn frequency(mut args: FrequencyArgs) -> anyhow::Result<()> {
         grip_n: args.rig.grip_preload_n()?,
         protocol,
     };
-    // the object named per row: `vfm calibrate --frequency-targets` reads this file as it stands
+    // the object named per row (as the files name it): `vfm calibrate --frequency-targets` reads this file as it stands
+    let object_name = args.rig.object.parse::<vfm::twin::ObjectKind>()?.to_string();
     let mut csv = String::from("object,freq_hz,velocity_mean_mm_s,velocity_std_mm_s,frames\n");
     let mut table = String::new();
     for p in &results.points {
-        let _ = writeln!(csv, "{},{},{:.4},{:.4},{}", results.object, p.freq_hz, p.velocity_mm_s.mean, p.velocity_mm_s.std, p.frames);
+        let _ = writeln!(csv, "{},{},{:.4},{:.4},{}", object_name, p.freq_hz, p.velocity_mm_s.mean, p.velocity_mm_s.std, p.frames);
         let _ = writeln!(table, "| {:.0} | {} |", p.freq_hz, p.velocity_mm_s);
     }
     let rising = results.points.windows(2).all(|w| w[1].velocity_mm_s.mean >= w[0].velocity_mm_s.mean);

@@ -1,6 +1,8 @@
-//! Calibration of the twin's unstated parameters against measured speeds: the pad-object friction
-//! of each object, fitted on the reduced-order model (cheap), to the thesis' Table 5.3 velocities by
-//! default or to a CSV of speeds measured on the real rig.
+//! Calibration of the twin's unstated parameters against measured speeds, fitted on the reduced-order
+//! model (cheap) and searched again in MuJoCo: the ERM's eccentric mass and the bending plate's
+//! stiffness to fig. 5.4 curves measured on the rig (the thesis gives none in numbers), the pad-object
+//! friction of each object to the thesis' Table 5.3 velocities by default or to a CSV of speeds
+//! measured on the real rig, and fig. 5.5's two grips to its thresholds.
 
 use std::path::{Path, PathBuf};
 
@@ -444,6 +446,8 @@ pub struct FrequencyTarget {
 pub fn read_frequency_targets_csv(path: &Path) -> Result<Vec<FrequencyTarget>, CalibrationError> {
     let text = std::fs::read_to_string(path).map_err(|e| CalibrationError::Unreadable { path: path.into(), reason: e.to_string() })?;
     let malformed = |line: usize, reason: String| CalibrationError::Malformed { path: path.into(), line, reason };
+    // a byte-order mark (a spreadsheet's re-save) would hide the first column's name
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let mut rows = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim())).filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
     let (header_line, header) = rows.next().ok_or_else(|| malformed(0, "empty: expected a header `freq_hz,velocity_mm_s` and rows".into()))?;
     let columns: Vec<&str> = header.split(',').map(str::trim).collect();
@@ -478,9 +482,8 @@ pub fn read_frequency_targets_csv(path: &Path) -> Result<Vec<FrequencyTarget>, C
         }
         targets.push((FrequencyTarget { object, freq_hz, velocity_mm_s }, line));
     }
-    // Two values are fitted: fewer points leave a ridge of equally good pairs.
-    if targets.len() < 2 {
-        return Err(malformed(0, format!("{} frequency point(s): the ERM and the plate need at least 2", targets.len())));
+    if targets.is_empty() {
+        return Err(malformed(header_line, "a header and no rows: no frequency point to fit".into()));
     }
     Ok(targets.into_iter().map(|(t, _)| t).collect())
 }
@@ -550,7 +553,7 @@ pub fn calibrated_mechanism_params(base: &str, fit: &MechanismFit, what: &str) -
         fit.targets.iter().map(|t| t.freq_hz).fold(f64::MAX, f64::min),
         fit.targets.iter().map(|t| t.freq_hz).fold(f64::MIN, f64::max),
         fit.rms_relative_residual() * 100.0,
-        fit.mujoco_rms_relative_residual().map(|r| format!(", {:.1} % in MuJoCo", r * 100.0)).unwrap_or_default()
+        fit.mujoco_rms_relative_residual().map(|(r, n)| format!(", {:.1} % in MuJoCo over {n} of {} points", r * 100.0, fit.targets.len())).unwrap_or_default()
     );
     let erm = &mut file.mechanism.erm_eccentric_mass_kg;
     erm.source = format!("{how}. Was {} kg: {}", erm.value, erm.source);
@@ -580,11 +583,13 @@ pub struct MechanismFit {
     /// The reduced model's speeds at the fitted values, one per target.
     pub reduced_mm_s: Vec<f64>,
     pub evaluations: usize,
-    /// The best value found lies on the search's outer ring or at the range's end: the curve may want
-    /// values beyond, and the fit is a bound, not a minimum.
+    /// The best value found lies beyond the coarse grid's reach (two octaves from the start) or at the
+    /// range's end: the curve may want values beyond, and the fit is a bound, not a minimum.
     pub at_search_edge: bool,
+    /// A pattern search stopped on its evaluation budget before its finest step: not converged.
+    pub budget_exhausted: bool,
     /// The spread of values the data do not tell apart: every probe whose misfit is within twice the
-    /// best's (plus 1e-4, a 1 % RMS floor), as (least, most) ERM mass (kg) and plate stiffness (N/m). The
+    /// best's plus 1e-4 (a 1 % RMS floor), as (least, most) ERM mass (kg) and plate stiffness (N/m). The
     /// ERM's force and the plate's stiffness trade along a ridge (the pad's swing goes as F0/k); curves
     /// of two objects of different mass narrow it, one object leaves it wide.
     pub equally_good_erm_kg: (f64, f64),
@@ -594,25 +599,41 @@ pub struct MechanismFit {
     pub mujoco_mm_s: Option<Vec<Option<f64>>>,
 }
 
-/// RMS of (speed / target − 1) over the targets with a speed.
-fn rms_relative(speeds: &[Option<f64>], targets: &[FrequencyTarget]) -> f64 {
+/// RMS of (speed / target − 1) over the targets with a speed, and how many had one (None: none had).
+fn rms_relative(speeds: &[Option<f64>], targets: &[FrequencyTarget]) -> Option<(f64, usize)> {
     let residuals: Vec<f64> = speeds.iter().zip(targets).filter_map(|(v, t)| v.map(|v| v / t.velocity_mm_s - 1.0)).collect();
-    (residuals.iter().map(|r| r * r).sum::<f64>() / residuals.len().max(1) as f64).sqrt()
+    (!residuals.is_empty()).then(|| ((residuals.iter().map(|r| r * r).sum::<f64>() / residuals.len() as f64).sqrt(), residuals.len()))
 }
 
 impl MechanismFit {
     pub fn rms_relative_residual(&self) -> f64 {
-        rms_relative(&self.reduced_mm_s.iter().map(|v| Some(*v)).collect::<Vec<_>>(), &self.targets)
+        rms_relative(&self.reduced_mm_s.iter().map(|v| Some(*v)).collect::<Vec<_>>(), &self.targets).map_or(f64::NAN, |(r, _)| r)
     }
 
-    pub fn mujoco_rms_relative_residual(&self) -> Option<f64> {
-        self.mujoco_mm_s.as_ref().map(|v| rms_relative(v, &self.targets))
+    /// MuJoCo's RMS relative residual and the number of targets it covers (those whose object stayed
+    /// in the grasp); None if not confirmed or no object stayed.
+    pub fn mujoco_rms_relative_residual(&self) -> Option<(f64, usize)> {
+        self.mujoco_mm_s.as_ref().and_then(|v| rms_relative(v, &self.targets))
+    }
+
+    /// MuJoCo against the reduced model at the fitted values: the mean of MuJoCo / reduced − 1 where
+    /// both have a speed.
+    pub fn mujoco_against_reduced(&self) -> Option<f64> {
+        let ratios: Vec<f64> = self.mujoco_mm_s.as_ref()?.iter().zip(&self.reduced_mm_s).filter_map(|(m, r)| m.map(|m| m / r - 1.0)).collect();
+        (!ratios.is_empty()).then(|| ratios.iter().sum::<f64>() / ratios.len() as f64)
     }
 }
 
+/// Most evaluations of one pattern search of [`fit_mechanism`].
+pub const PATTERN_SEARCH_BUDGET: usize = 120;
+
+/// At most how many evaluations [`fit_mechanism`] makes: the grid, and three pattern searches that may
+/// each pass their budget by one batch.
+pub const MECHANISM_FIT_MAX_EVALUATIONS: usize = 81 + 3 * (PATTERN_SEARCH_BUDGET + 8);
+
 /// Fits the ERM's eccentric mass and the plate's stiffness to a frequency curve: a 9 × 9 grid of
-/// factors 2^(i/2) (¼× to 4×) about `start`, then a pattern search from each of its three best,
-/// separate cells (the 8 neighbours in log scale, moving to the best if better, halving the step when
+/// factors 2^(i/2) (¼× to 4×) about `start`, then a pattern search from each of its three best local
+/// minima (the 8 neighbours in log scale, moving to the best if better, halving the step when
 /// none is, from 2^¼ down to 2^(1/64), ~1 %). A grid first, not a descent: the drift is a resonance,
 /// and the misfit has separate valleys either side of it and along the ridge on which the ERM's force
 /// and the plate trade. `speeds_at` gives the speed at every target.
@@ -648,29 +669,37 @@ pub fn fit_mechanism<E: Send>(
             .map(|(i, j)| centre.scaled(2f64.powf(f64::from(i) * step), 2f64.powf(f64::from(j) * step)))
             .collect()
     };
+    // the coarse grid, cell (i, j) at factors 2^(i/2) and 2^(j/2), i and j in −4..=4
+    let coarse = |i: i32, j: i32| start.scaled(2f64.powf(f64::from(i) * 0.5), 2f64.powf(f64::from(j) * 0.5));
     evaluate(grid(start, 0.5, 4), &mut probes)?;
-    let coarse = best_of(&probes).mechanism;
-    let ratio = |v: f64, c: f64| (v / c).log2().abs();
-    // on the coarse grid's outer ring: the minimum may lie beyond it
-    let edge = ratio(coarse.erm_eccentric_mass_kg, start.erm_eccentric_mass_kg) > 1.9 || ratio(coarse.plate_stiffness_n_m, start.plate_stiffness_n_m) > 1.9;
-    // The ridge holds more than one valley: a pattern search from each of the three best coarse cells
-    // that are not neighbours of a better one.
-    let mut ranked: Vec<MechanismProbe> = probes.clone();
-    ranked.sort_by(|a, b| a.misfit.total_cmp(&b.misfit));
-    let mut starts: Vec<Mechanism> = Vec::new();
-    for p in &ranked {
-        let apart = |m: &Mechanism| ratio(p.mechanism.erm_eccentric_mass_kg, m.erm_eccentric_mass_kg) > 0.6 || ratio(p.mechanism.plate_stiffness_n_m, m.plate_stiffness_n_m) > 0.6;
-        if starts.iter().all(apart) {
-            starts.push(p.mechanism);
-        }
-        if starts.len() == 3 {
-            break;
+    // The ridge holds more than one valley: a pattern search from each of the coarse grid's three best
+    // local minima (cells whose neighbours on the grid are all worse).
+    let misfit_of = |m: Mechanism, probes: &[MechanismProbe]| probes.iter().find(|p| p.mechanism == m).map_or(f64::INFINITY, |p| p.misfit);
+    let mut minima: Vec<(f64, Mechanism)> = Vec::new();
+    for i in -4..=4 {
+        for j in -4..=4 {
+            let (cell, here) = (coarse(i, j), misfit_of(coarse(i, j), &probes));
+            let neighbours = (i - 1..=i + 1).flat_map(|a| (j - 1..=j + 1).map(move |b| (a, b))).filter(|&(a, b)| (a, b) != (i, j) && a.abs() <= 4 && b.abs() <= 4);
+            let lowest = neighbours.map(|(a, b)| coarse(a, b)).filter(|n| *n != cell).all(|n| misfit_of(n, &probes) > here);
+            if lowest && !minima.iter().any(|(_, m)| *m == cell) {
+                minima.push((here, cell));
+            }
         }
     }
-    for first in starts {
+    minima.sort_by(|a, b| a.0.total_cmp(&b.0));
+    if minima.is_empty() {
+        minima.push((0.0, best_of(&probes).mechanism)); // a flat grid: start from its best
+    }
+    let mut budget_exhausted = false;
+    for &(_, first) in minima.iter().take(3) {
         let (mut centre, mut step) = (first, 0.25);
-        let budget = probes.len() + 120;
-        while step >= 1.0 / 64.0 && probes.len() < budget {
+        // each batch is at most 8 probes, so a search may pass its budget by up to 7
+        let budget = probes.len() + PATTERN_SEARCH_BUDGET;
+        while step >= 1.0 / 64.0 {
+            if probes.len() >= budget {
+                budget_exhausted = true;
+                break;
+            }
             evaluate(grid(centre, step, 1), &mut probes)?;
             // the best among this search's own neighbourhood: each start descends its own valley
             let local = grid(centre, step, 1);
@@ -692,7 +721,13 @@ pub fn fit_mechanism<E: Send>(
         fitted: best.mechanism,
         reduced_mm_s: best.speeds_mm_s.clone(),
         evaluations: probes.len(),
-        at_search_edge: edge || best.mechanism.at_range_edge(),
+        at_search_edge: {
+            let ratio = |v: f64, c: f64| (v / c).log2().abs();
+            ratio(best.mechanism.erm_eccentric_mass_kg, start.erm_eccentric_mass_kg) > 1.99
+                || ratio(best.mechanism.plate_stiffness_n_m, start.plate_stiffness_n_m) > 1.99
+                || best.mechanism.at_range_edge()
+        },
+        budget_exhausted,
         mujoco_mm_s: None,
     };
     Ok((fit, probes))
