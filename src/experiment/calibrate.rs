@@ -627,13 +627,13 @@ impl MechanismFit {
 /// Most evaluations of one pattern search of [`fit_mechanism`].
 pub const PATTERN_SEARCH_BUDGET: usize = 120;
 
-/// At most how many evaluations [`fit_mechanism`] makes: the grid, and three pattern searches that may
-/// each pass their budget by one batch.
-pub const MECHANISM_FIT_MAX_EVALUATIONS: usize = 81 + 3 * (PATTERN_SEARCH_BUDGET + 8);
+/// At most how many evaluations [`fit_mechanism`] makes: the grid, and up to six pattern searches that
+/// may each pass their budget by one batch.
+pub const MECHANISM_FIT_MAX_EVALUATIONS: usize = 81 + 6 * (PATTERN_SEARCH_BUDGET + 8);
 
 /// Fits the ERM's eccentric mass and the plate's stiffness to a frequency curve: a 9 × 9 grid of
 /// factors 2^(i/2) (¼× to 4×) about `start`, then a pattern search from each of its three best local
-/// minima (the 8 neighbours in log scale, moving to the best if better, halving the step when
+/// minima and its three best cells 0.6 octave apart (the 8 neighbours in log scale, moving to the best if better, halving the step when
 /// none is, from 2^¼ down to 2^(1/64), ~1 %). A grid first, not a descent: the drift is a resonance,
 /// and the misfit has separate valleys either side of it and along the ridge on which the ERM's force
 /// and the plate trade. `speeds_at` gives the speed at every target.
@@ -661,7 +661,6 @@ pub fn fit_mechanism<E: Send>(
         probes.extend(found);
         Ok(())
     };
-    let best_of = |probes: &[MechanismProbe]| probes.iter().min_by(|a, b| a.misfit.total_cmp(&b.misfit)).expect("one probe at least").clone();
     let start = start.written();
     let grid = |centre: Mechanism, step: f64, reach: i32| -> Vec<Mechanism> {
         (-reach..=reach)
@@ -673,7 +672,7 @@ pub fn fit_mechanism<E: Send>(
     let coarse = |i: i32, j: i32| start.scaled(2f64.powf(f64::from(i) * 0.5), 2f64.powf(f64::from(j) * 0.5));
     evaluate(grid(start, 0.5, 4), &mut probes)?;
     // The ridge holds more than one valley: a pattern search from each of the coarse grid's three best
-    // local minima (cells whose neighbours on the grid are all worse).
+    // local minima (cells whose neighbours on the grid are all worse) ...
     let misfit_of = |m: Mechanism, probes: &[MechanismProbe]| probes.iter().find(|p| p.mechanism == m).map_or(f64::INFINITY, |p| p.misfit);
     let mut minima: Vec<(f64, Mechanism)> = Vec::new();
     for i in -4..=4 {
@@ -687,11 +686,26 @@ pub fn fit_mechanism<E: Send>(
         }
     }
     minima.sort_by(|a, b| a.0.total_cmp(&b.0));
-    if minima.is_empty() {
-        minima.push((0.0, best_of(&probes).mechanism)); // a flat grid: start from its best
+    // and from the three best cells at least 0.6 octave apart: a narrow valley across the grid's lines
+    // need not hold a local minimum of the grid
+    let mut ranked: Vec<&MechanismProbe> = probes.iter().collect();
+    ranked.sort_by(|a, b| a.misfit.total_cmp(&b.misfit));
+    let ratio = |v: f64, c: f64| (v / c).log2().abs();
+    let apart = |a: &Mechanism, b: &Mechanism| ratio(a.erm_eccentric_mass_kg, b.erm_eccentric_mass_kg) > 0.6 || ratio(a.plate_stiffness_n_m, b.plate_stiffness_n_m) > 0.6;
+    let mut best_apart: Vec<Mechanism> = Vec::new();
+    for p in ranked {
+        if best_apart.len() < 3 && best_apart.iter().all(|m| apart(m, &p.mechanism)) {
+            best_apart.push(p.mechanism);
+        }
+    }
+    let mut starts: Vec<Mechanism> = minima.iter().take(3).map(|(_, m)| *m).collect();
+    for m in best_apart {
+        if !starts.contains(&m) {
+            starts.push(m);
+        }
     }
     let mut budget_exhausted = false;
-    for &(_, first) in minima.iter().take(3) {
+    for first in starts {
         let (mut centre, mut step) = (first, 0.25);
         // each batch is at most 8 probes, so a search may pass its budget by up to 7
         let budget = probes.len() + PATTERN_SEARCH_BUDGET;
