@@ -36,7 +36,7 @@ pub enum Command {
     Goto(control::GotoArgs),
     /// Track a path by follow-the-carrot.
     Track(control::TrackArgs),
-    /// Fit the unstated twin parameters (pad friction per object) to measured speeds.
+    /// Fit the unstated twin parameters to measured data: pad friction per object (Table 5.3 speeds), fig. 5.5's two grips, and with --frequency-targets the ERM and the bending plate (fig. 5.4 curves).
     Calibrate(calibrate::CalibrateArgs),
     /// The thesis' experiments.
     #[command(subcommand)]
