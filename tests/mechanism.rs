@@ -489,3 +489,17 @@ fn calibration_refuses_frequency_curves_it_cannot_fit() {
         assert!(!dir.exists(), "{name}: nothing written");
     }
 }
+
+/// A fig. 5.4 run on another object names it in every row of its points.csv, so that file read as a
+/// calibration target is that object's curve, not the disk's.
+#[test]
+fn frequency_points_name_their_object_for_the_calibration() {
+    use vfm::experiment::calibrate::read_frequency_targets_csv;
+    let out = std::env::temp_dir().join(format!("vfm-freq-object-{}", std::process::id()));
+    vfm_ok(&["experiment", "frequency", "--model", "reduced", "--object", "id_card", "--freqs", "200,250", "--steps", "3", "--out", out.to_str().unwrap()]);
+    let points = out.join("points.csv");
+    let text = std::fs::read_to_string(&points).unwrap();
+    assert!(text.starts_with("object,freq_hz,velocity_mean_mm_s,"), "{text}");
+    let targets = read_frequency_targets_csv(&points).unwrap();
+    assert_eq!(targets.iter().map(|t| (t.object, t.freq_hz)).collect::<Vec<_>>(), [(ObjectKind::IdCard, 200.0), (ObjectKind::IdCard, 250.0)]);
+}
