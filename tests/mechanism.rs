@@ -503,3 +503,38 @@ fn frequency_points_name_their_object_for_the_calibration() {
     let targets = read_frequency_targets_csv(&points).unwrap();
     assert_eq!(targets.iter().map(|t| (t.object, t.freq_hz)).collect::<Vec<_>>(), [(ObjectKind::IdCard, 200.0), (ObjectKind::IdCard, 250.0)]);
 }
+
+/// Thesis eq. 4.7 in the reduced model: the pad drives the object at the contact, so an object whose
+/// COM sits to the side of the drive turns, by about as much as MuJoCo's (the sense differs: exact
+/// Coulomb holds the spin in the sticking phases, MuJoCo's soft contact does not; README); driven
+/// through its COM it does not turn.
+#[test]
+fn reduced_model_turns_an_object_driven_off_its_com() {
+    let run = DriftRun { freq_hz: 200.0, spin: Spin::Ccw, steer_rad: 0.0, duration_s: 0.5, sample_hz: 200.0 };
+    let at = |start_mm: [f64; 2]| {
+        let config = TwinConfig { object_start_m: [start_mm[0] * 1e-3, start_mm[1] * 1e-3], ..finger(0.5) };
+        (run_drift(config.clone(), run, |_| {}).unwrap().rotation_deg, run_drift_reduced(config, run).unwrap().rotation_deg)
+    };
+    let (mujoco, reduced) = at([0.0, 8.0]);
+    assert!(mujoco.abs() > 1.0, "MuJoCo's disk turns {mujoco:.2}°");
+    assert!((reduced.abs() / mujoco.abs()) > 0.5 && (reduced.abs() / mujoco.abs()) < 2.0, "reduced {reduced:.2}° against MuJoCo's {mujoco:.2}°");
+    let (_, through_com) = at([0.0, 0.0]);
+    assert!(through_com.abs() < 0.01 * reduced.abs(), "driven through its COM it turns {through_com:.4}°");
+}
+
+/// Table 5.3's cardboard in the reduced model: the clamp's dent locks the contact (μ 5), and the drive's
+/// torque through the lever to the COM rectifies through the torsional stick-slip, so the board turns
+/// about the contact point and does not translate, as the thesis saw.
+#[test]
+fn reduced_model_turns_the_dented_cardboard_about_its_contact() {
+    let run = DriftRun { freq_hz: 200.0, spin: Spin::Ccw, steer_rad: 0.0, duration_s: 1.0, sample_hz: 50.0 };
+    let lever_m = 0.02; // COM 20 mm from the contact
+    let config = TwinConfig { scene: SceneKind::Finger, object: ObjectKind::Cardboard, grip: Grip::Force { newtons: 0.5 }, object_start_m: [0.0, lever_m], ..TwinConfig::default() };
+    let drift = run_drift_reduced(config, run).unwrap();
+    let end = drift.trajectory.last().unwrap();
+    assert!(end.yaw_deg.abs() > 5.0, "turned {:.2}° in 1 s", end.yaw_deg);
+    // the board's point that was at the contact, (0, −20 mm) from its COM in the board's frame
+    let (s, c) = end.yaw_deg.to_radians().sin_cos();
+    let contact_mm = [end.x_mm + s * lever_m * 1e3, end.y_mm - c * lever_m * 1e3];
+    assert!(contact_mm[0].hypot(contact_mm[1]) < 0.3, "the contact point moved to {contact_mm:?} mm (COM moved {:.2} mm/s)", drift.speed_mm_s);
+}

@@ -273,8 +273,9 @@ pub fn frequency(mut args: FrequencyArgs) -> anyhow::Result<()> {
         results.setup, results.model, results.object, results.grip_n, protocol.steps, protocol.step_s,
         if rising { "rises at every step of the sweep" } else { "does not rise monotonically" },
         if args.rig.runs_reduced() {
-            " The reduced model has no object rotation: on random steps it reads within ~5 % of MuJoCo's finger scene, whose disk turns \
-             as it is driven off its COM, and ~8 % above the full scene (the 2F-85's compliance) (README, \"The reduced-order model\")."
+            " The reduced model stands for MuJoCo's finger scene: over 200 random steps within 5 % of it from 200 Hz up, ~10 % above it at \
+             150–175 Hz (exact Coulomb locks the yaw's oscillation that MuJoCo's soft contact lets through), and ~4–8 % above the full scene, whose \
+             VFM mount moves with the arm (README, \"The reduced-order model\")."
         } else {
             ""
         }
@@ -618,11 +619,19 @@ pub fn objects(mut args: ObjectsArgs) -> anyhow::Result<()> {
     }
     let cardboard = match results.objects.iter().find(|o| o.name == "cardboard") {
         Some(o) => format!(
-            "The cardboard in the twin {} (grasped point {:.2} mm/s net, yaw {:.1} deg/s net); the thesis: it rotated about the contact point and did not translate. Missing for the rotation: with translation locked, nothing in the level twin applies a torque about the contact. \
-             The dent does let it turn about the contact when something does: tilted 30° with its COM 22 mm to the side, gravity swings it 87° about the contact \
-             in 0.6 s with the ERM on (68° with it off, held short by static torsional friction) while the contact point stays within 0.2 mm \
-             (`tests/mechanism.rs`); that is a settling under gravity, not the VFM turning it. ",
-            o.motion, o.net_velocity_mm_s.mean, o.net_rotation_deg_s.mean
+            "The cardboard in the twin {} (grasped point {:.2} mm/s net, yaw {:.1} deg/s net); the thesis: it rotated about the contact point and did not translate. {}",
+            o.motion, o.net_velocity_mm_s.mean, o.net_rotation_deg_s.mean,
+            if args.rig.runs_reduced() {
+                "The reduced model turns it as the thesis saw: the dent locks the contact, and the drive's torque through the lever to the COM rectifies \
+                 through the pad's torsional stick-slip (exact Coulomb: the torsion sticks while the normal force is high, slips while it is low). \
+                 MuJoCo's soft contact does not rectify it (README, \"The reduced-order model\"). "
+            } else {
+                "Missing for the rotation in MuJoCo: with translation locked, its soft torsional friction does not rectify the drive's torque about the contact; \
+                 the reduced model's exact Coulomb does (`--model reduced`: it rotates; README, \"The reduced-order model\"). \
+                 The dent does let it turn about the contact when something does: tilted 30° with its COM 22 mm to the side, gravity swings it 87° about the contact \
+                 in 0.6 s with the ERM on (68° with it off, held short by static torsional friction) while the contact point stays within 0.2 mm \
+                 (`tests/mechanism.rs`); that is a settling under gravity, not the VFM turning it. "
+            }
         ),
         None => String::new(),
     };

@@ -25,7 +25,7 @@ pub enum RigKind {
 pub enum PhysicsModel {
     /// The MuJoCo twin (the reference).
     Mujoco,
-    /// The reduced-order model: same protocols, >100x faster, no object rotation.
+    /// The reduced-order model: same protocols, >100x faster; exact Coulomb friction, the object's yaw included.
     Reduced,
 }
 

@@ -13,7 +13,7 @@ pub struct ReducedRig {
     frame_hz: f64,
     next_frame_s: f64,
     latest: PoseReading,
-    /// Controlled point on the object (m, object frame; the model keeps the object's yaw at 0).
+    /// Controlled point on the object (m, object frame).
     point_local_m: [f64; 2],
 }
 
@@ -27,7 +27,9 @@ impl ReducedRig {
 
     fn point(&self) -> PlanarPose {
         let p = self.model.object_pose();
-        PlanarPose { x_m: p.x_m + self.point_local_m[0], y_m: p.y_m + self.point_local_m[1], yaw_rad: 0.0 }
+        let (s, c) = p.yaw_rad.sin_cos();
+        let [x, y] = self.point_local_m;
+        PlanarPose { x_m: p.x_m + c * x - s * y, y_m: p.y_m + s * x + c * y, yaw_rad: p.yaw_rad }
     }
 
     pub fn model(&self) -> &ReducedModel {

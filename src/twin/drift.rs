@@ -218,7 +218,7 @@ pub fn run_drift_reduced(config: TwinConfig, run: DriftRun) -> Result<DriftSumma
     let mut trajectory = Vec::with_capacity(samples + 1);
     let record = |m: &ReducedModel, out: &mut Vec<TrajectorySample>| {
         let p = m.object_pose();
-        out.push(TrajectorySample { t_s: m.time_s(), x_mm: p.x_m * 1e3, y_mm: p.y_m * 1e3, yaw_deg: 0.0 });
+        out.push(TrajectorySample { t_s: m.time_s(), x_mm: p.x_m * 1e3, y_mm: p.y_m * 1e3, yaw_deg: p.yaw_rad.to_degrees() });
     };
     record(&model, &mut trajectory);
     for _ in 0..samples {
@@ -235,7 +235,7 @@ pub fn run_drift_reduced(config: TwinConfig, run: DriftRun) -> Result<DriftSumma
         mean_velocity_mm_s: [vx, vy],
         speed_mm_s: vx.hypot(vy),
         drift_direction_deg: vy.atan2(vx).to_degrees(),
-        rotation_deg: 0.0,
+        rotation_deg: model.object_pose().yaw_rad.to_degrees(),
         grip_n: newtons,
         mean_sleeve_force_n: newtons,
         inclination_deg: config.inclination_deg,

@@ -1,7 +1,9 @@
 //! The reduced-order model of the mechanism (thesis §4.1.2 plus the pad's mass and suspension, which
 //! the drift needs): the pad on its bending-plate spring along ξ, the object in the plane, exact
 //! Coulomb stick-slip (one friction impulse per step, stick or slip), gravity projected on the object
-//! plane, the shaft turning as the twin's servo turns it, and the normal direction as
+//! plane, the object's yaw (driven at the contact, off its COM: thesis eq. 4.7) with the pad's
+//! torsional friction in one elliptic cone with the sliding friction (eq. 4.8, as MuJoCo's condim-4
+//! contact), the shaft turning as the twin's servo turns it, and the normal direction as
 //! the pad on its sleeve spring and the object between the pad and the ball, with unilateral contacts
 //! as stiff as the twin's (a rigid preloaded normal misses the pad's lift-off, which carries the drift). Its parameters are read from the compiled MuJoCo model, so the two
 //! backends cannot drift apart; it runs hundreds of times faster than MuJoCo for fits and sweeps.
@@ -37,8 +39,15 @@ pub struct ReducedParams {
     pub steer_inertia_kg_m2: f64,
     pub steer_damping_n_m_s: f64,
     pub object_mass_kg: f64,
+    /// The object's moment of inertia about its COM's normal axis (kg m²): driven at the contact, off its
+    /// COM, it turns (thesis eq. 4.7).
+    pub object_yaw_inertia_kg_m2: f64,
     /// Pad-object Coulomb friction coefficient.
     pub friction: f64,
+    /// Torsional friction length (m): the pad's patch resists the object's spin with up to this times
+    /// the normal force (thesis eq. 4.8), in one elliptic cone with the sliding friction, as MuJoCo's
+    /// condim-4 contact has it.
+    pub torsional_friction_m: f64,
     /// Sleeve normal stiffness (N/m) and damping (N s/m).
     pub sleeve_stiffness_n_m: f64,
     pub sleeve_damping_n_s_m: f64,
@@ -83,7 +92,9 @@ impl ReducedParams {
             steer_damping_n_m_s: m.dof_damping()[m.jnt_dofadr()[motor] as usize]
                 + m.dof_damping()[m.jnt_dofadr()[shaft] as usize] / (BEVEL_GEAR_RATIO * BEVEL_GEAR_RATIO),
             object_mass_kg: m.body_mass()[body(OBJECT_BODY)?],
+            object_yaw_inertia_kg_m2: inertia_about_axis(m, body(OBJECT_BODY)?, m.jnt_axis()[joint(OBJECT_JOINTS[3])?]),
             friction: scene.object.contact.tangential,
+            torsional_friction_m: scene.object.contact.torsional_m,
             sleeve_stiffness_n_m: m.actuator_gainprm()[sleeve][0],
             sleeve_damping_n_s_m: -m.actuator_biasprm()[sleeve][2],
             contact_time_s: 1e-4,
@@ -104,6 +115,10 @@ pub struct ReducedModel {
     pad_v_m_s: f64,
     object_m: [f64; 2],
     object_v_m_s: [f64; 2],
+    object_yaw_rad: f64,
+    object_yaw_rate_rad_s: f64,
+    /// The last slip's trust-region shift: the next slip's Newton search starts there.
+    slip_shift: f64,
     erm_phase_rad: f64,
     erm_omega_rad_s: f64,
     erm_command_rad_s: f64,
@@ -132,6 +147,9 @@ impl ReducedModel {
             pad_v_m_s: 0.0,
             object_m: [0.0, 0.0],
             object_v_m_s: [0.0, 0.0],
+            object_yaw_rad: 0.0,
+            object_yaw_rate_rad_s: 0.0,
+            slip_shift: 0.0,
             erm_phase_rad: 0.0,
             erm_omega_rad_s: 0.0,
             erm_command_rad_s: 0.0,
@@ -212,7 +230,7 @@ impl ReducedModel {
     }
 
     pub fn object_pose(&self) -> PlanarPose {
-        PlanarPose { x_m: self.object_m[0], y_m: self.object_m[1], yaw_rad: 0.0 }
+        PlanarPose { x_m: self.object_m[0], y_m: self.object_m[1], yaw_rad: self.object_yaw_rad }
     }
 
     /// One step of semi-implicit Euler with the friction's impulse chosen exactly at the step.
@@ -237,32 +255,27 @@ impl ReducedModel {
         let g_plane = [self.gravity_o[0], self.gravity_o[1]];
         let g_xi = g_plane[0] * xi_hat[0] + g_plane[1] * xi_hat[1];
         let normal_n = self.step_normal(f_zeta, dt);
-        let limit_n = p.friction * normal_n;
         let spring_n = -p.plate_stiffness_n_m * self.pad_xi_m - p.plate_damping_n_s_m * self.pad_v_m_s;
         let pad_drive_n = spring_n + f_xi + p.pad_mass_kg * g_xi;
 
         // Exact Coulomb friction as an impulse per step (Moreau's time-stepping): predict the velocities
-        // without friction, then the impulse that would make the pad and object move together; within
-        // the friction cone (μ f_N dt) they stick, else they slip with the full impulse μ f_N dt against
-        // the relative velocity it leaves. The pad moves only along ξ (the shaft holds it across), so
-        // an impulse changes the relative velocity by W_ξ = 1/m_pad + 1/M along ξ and W_η = 1/M across.
+        // without friction, then the impulse that would make the pad and the object's point under it move
+        // together, spin included; inside the friction cone they stick, else they slip with the impulse on
+        // the cone against the relative velocity it leaves (maximal dissipation). The pad moves only along
+        // ξ (the shaft holds it across) and does not spin (the sleeve tip is held against the steering);
+        // the object is driven at the contact, off its COM, so the impulse also turns it.
         let pad_v = self.pad_v_m_s + pad_drive_n / p.pad_mass_kg * dt;
         let object_v = [self.object_v_m_s[0] + g_plane[0] * dt, self.object_v_m_s[1] + g_plane[1] * dt];
-        let rel = [pad_v * xi_hat[0] - object_v[0], pad_v * xi_hat[1] - object_v[1]];
-        let (rel_xi, rel_eta) = (rel[0] * xi_hat[0] + rel[1] * xi_hat[1], -rel[0] * xi_hat[1] + rel[1] * xi_hat[0]);
-        let w = [1.0 / p.pad_mass_kg + 1.0 / p.object_mass_kg, 1.0 / p.object_mass_kg];
-        let cone = limit_n * dt;
-        let (impulse_xi, impulse_eta) = if normal_n > 0.0 && (rel_xi / w[0]).hypot(rel_eta / w[1]) <= cone {
-            (rel_xi / w[0], rel_eta / w[1])
-        } else if cone > 0.0 && rel_xi.hypot(rel_eta) > 0.0 {
-            slip_impulse([rel_xi, rel_eta], w, cone)
-        } else {
-            (0.0, 0.0)
-        };
-        self.pad_v_m_s = pad_v - impulse_xi / p.pad_mass_kg;
+        let omega = self.object_yaw_rate_rad_s;
+        // the contact (the pad's tip, on the shaft's axis) from the object's COM
+        let lever = [self.pad_xi_m * xi_hat[0] - self.object_m[0], self.pad_xi_m * xi_hat[1] - self.object_m[1]];
+        let contact = Contact::new(&p, xi_hat, lever);
+        let rel = [pad_v * xi_hat[0] - (object_v[0] - omega * lever[1]), pad_v * xi_hat[1] - (object_v[1] + omega * lever[0]), -omega];
+        let impulse = contact.friction_impulse(rel, normal_n * dt, &mut self.slip_shift);
+        self.pad_v_m_s = pad_v - (impulse[0] * xi_hat[0] + impulse[1] * xi_hat[1]) / p.pad_mass_kg;
         self.pad_xi_m += self.pad_v_m_s * dt;
-        let impulse = [impulse_xi * xi_hat[0] - impulse_eta * xi_hat[1], impulse_xi * xi_hat[1] + impulse_eta * xi_hat[0]];
         self.object_v_m_s = [object_v[0] + impulse[0] / p.object_mass_kg, object_v[1] + impulse[1] / p.object_mass_kg];
+        self.object_yaw_rate_rad_s = omega + (lever[0] * impulse[1] - lever[1] * impulse[0] + impulse[2]) / p.object_yaw_inertia_kg_m2;
         self.integrate_object(dt);
         self.time_s += dt;
     }
@@ -270,6 +283,7 @@ impl ReducedModel {
     fn integrate_object(&mut self, dt: f64) {
         self.object_m[0] += self.object_v_m_s[0] * dt;
         self.object_m[1] += self.object_v_m_s[1] * dt;
+        self.object_yaw_rad += self.object_yaw_rate_rad_s * dt;
     }
 
     pub fn step_n(&mut self, n: usize) {
@@ -283,38 +297,95 @@ impl ReducedModel {
     }
 }
 
-/// The slip impulse (on the object, in the shaft's frame [ξ, η]) of magnitude `cone` against the
-/// relative velocity it leaves, rel − W·J: J = κ·rel/(1 + κ·W) componentwise, with κ ≥ 0 such that
-/// |J| = cone (|J| grows with κ, up to the sticking impulse, which exceeds `cone` here). Newton's method
-/// on |J(κ)|², kept inside a bracket.
-fn slip_impulse(rel: [f64; 2], w: [f64; 2], cone: f64) -> (f64, f64) {
-    // along one axis (the usual case: a straight drive) the answer is the full cone along it
-    if rel[1].abs() <= 1e-9 * rel[0].abs() {
-        return (cone * rel[0].signum(), 0.0);
+/// The pad-object contact of one step, in contact space (frame O's x, y and the spin about z): the
+/// relative velocity (pad minus the object's point under it; spin: the pad's, zero, minus the object's)
+/// changes by −W·λ for an impulse λ on the object. Solved scaled by the elliptic cone's coefficients
+/// (μ, μ, μ_t, as MuJoCo's condim-4 contact): with λ = diag(μ)·x the cone is the ball |x| ≤ f_N·dt and
+/// the operator H = diag(μ)·W·diag(μ) symmetric.
+struct Contact {
+    /// H's upper triangle: (0,0), (0,1), (0,2), (1,1), (1,2), (2,2).
+    h: [f64; 6],
+    mu: [f64; 3],
+}
+
+/// (H + s·I)⁻¹ for the symmetric H given by its upper triangle, as its upper triangle (the adjugate over
+/// the determinant: this runs on every physics step, so by hand); None if singular.
+fn inverse_shifted(h: &[f64; 6], s: f64) -> Option<[f64; 6]> {
+    let (a, b, c, d, e, f) = (h[0] + s, h[1], h[2], h[3] + s, h[4], h[5] + s);
+    let (c00, c01, c02) = (d * f - e * e, c * e - b * f, b * e - c * d);
+    let det = a * c00 + b * c01 + c * c02;
+    if det.abs() <= f64::MIN_POSITIVE {
+        return None;
     }
-    if rel[0].abs() <= 1e-9 * rel[1].abs() {
-        return (0.0, cone * rel[1].signum());
+    let inv = 1.0 / det;
+    Some([c00 * inv, c01 * inv, c02 * inv, (a * f - c * c) * inv, (b * c - a * e) * inv, (a * d - b * b) * inv])
+}
+
+/// The symmetric matrix given by its upper triangle, times `v`.
+fn symmetric_times(k: &[f64; 6], v: [f64; 3]) -> [f64; 3] {
+    [k[0] * v[0] + k[1] * v[1] + k[2] * v[2], k[1] * v[0] + k[3] * v[1] + k[4] * v[2], k[2] * v[0] + k[4] * v[1] + k[5] * v[2]]
+}
+
+impl Contact {
+    fn new(p: &ReducedParams, xi_hat: [f64; 2], lever: [f64; 2]) -> Self {
+        let (inv_m, inv_i, inv_pad) = (1.0 / p.object_mass_kg, 1.0 / p.object_yaw_inertia_kg_m2, 1.0 / p.pad_mass_kg);
+        let (dx, dy) = (lever[0], lever[1]);
+        let (cx, cy) = (xi_hat[0], xi_hat[1]);
+        let (mu, mu_t) = (p.friction, p.torsional_friction_m.max(1e-9));
+        // W (the pad's inverse mass along ξ plus the object's at the contact, through the lever), scaled
+        let h = [
+            (inv_m + dy * dy * inv_i + inv_pad * cx * cx) * mu * mu,
+            (-dx * dy * inv_i + inv_pad * cx * cy) * mu * mu,
+            -dy * inv_i * mu * mu_t,
+            (inv_m + dx * dx * inv_i + inv_pad * cy * cy) * mu * mu,
+            dx * inv_i * mu * mu_t,
+            inv_i * mu_t * mu_t,
+        ];
+        Self { h, mu: [mu, mu, mu_t] }
     }
-    let impulse = |k: f64| [k * rel[0] / (1.0 + k * w[0]), k * rel[1] / (1.0 + k * w[1])];
-    let excess = |k: f64| {
-        let j = impulse(k);
-        let slope = 2.0 * (j[0] * rel[0] / (1.0 + k * w[0]).powi(2) + j[1] * rel[1] / (1.0 + k * w[1]).powi(2));
-        (j[0] * j[0] + j[1] * j[1] - cone * cone, slope)
-    };
-    // the isotropic answer as the start; its κ (cone / |rel| at zero W) is a lower bound
-    let (mut lo, mut hi) = (0.0, f64::INFINITY);
-    let mut k = cone / rel[0].hypot(rel[1]);
-    for _ in 0..60 {
-        let (f, slope) = excess(k);
-        if f.abs() <= 1e-12 * cone * cone {
-            break;
+
+    /// The friction impulse on the object for relative velocity `rel` and normal impulse `normal` (f_N·dt):
+    /// the sticking impulse W⁻¹·rel where it lies inside the cone, else the impulse on the cone against the
+    /// relative velocity it leaves (maximal dissipation): x = (H + s·I)⁻¹·g with g = diag(μ)·rel and s > 0
+    /// such that |x| = f_N·dt, the trust-region equation. Newton's method on 1/(f_N·dt) − 1/|x(s)|, convex and
+    /// nearly linear in s (Moré and Sorensen): from either side its first step lands at or past the root,
+    /// and it converges from there in one to three more. `last_shift` carries s from slip to slip.
+    fn friction_impulse(&self, rel: [f64; 3], normal: f64, last_shift: &mut f64) -> [f64; 3] {
+        if normal <= 0.0 {
+            return [0.0; 3];
         }
-        if f < 0.0 { lo = k } else { hi = k }
-        let newton = k - f / slope;
-        k = if newton > lo && newton < hi { newton } else if hi.is_finite() { 0.5 * (lo + hi) } else { 2.0 * k };
+        let g = [rel[0] * self.mu[0], rel[1] * self.mu[1], rel[2] * self.mu[2]];
+        let norm_of = |x: &[f64; 3]| (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
+        let Some(k) = inverse_shifted(&self.h, 0.0) else { return [0.0; 3] };
+        let mut x = symmetric_times(&k, g);
+        if norm_of(&x) <= normal {
+            return [x[0] * self.mu[0], x[1] * self.mu[1], x[2] * self.mu[2]]; // sticks
+        }
+        // Slips: Newton from the last slip's shift where that is a closer start (slips run for many steps
+        // in a row with nearly the same answer), else from s = 0.
+        let mut s = 0.0;
+        let mut k = k;
+        if *last_shift > 0.0 {
+            if let Some(warm) = inverse_shifted(&self.h, *last_shift) {
+                s = *last_shift;
+                k = warm;
+                x = symmetric_times(&k, g);
+            }
+        }
+        for _ in 0..30 {
+            let norm = norm_of(&x);
+            if (norm - normal).abs() <= 1e-9 * normal {
+                break; // on the cone
+            }
+            let w = symmetric_times(&k, x);
+            s = (s + (norm * norm / (x[0] * w[0] + x[1] * w[1] + x[2] * w[2])) * (norm - normal) / normal).max(0.0);
+            let Some(next) = inverse_shifted(&self.h, s) else { break };
+            k = next;
+            x = symmetric_times(&k, g);
+        }
+        *last_shift = s;
+        [x[0] * self.mu[0], x[1] * self.mu[1], x[2] * self.mu[2]]
     }
-    let j = impulse(k);
-    (j[0], j[1])
 }
 
 /// A body's moment of inertia (kg m²) about an axis through its COM given in the body's frame.
