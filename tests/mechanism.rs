@@ -284,9 +284,11 @@ fn objects_experiment_cardboard_does_not_translate_but_the_id_card_does() {
 }
 
 /// The dent holds the cardboard's contact point but lets it turn: tilted 30° with its COM 22 mm to the
-/// side of the contact, gravity's lever swings it about the contact (further with the ERM shaking the
-/// contact loose, towards hanging straight downhill) while the contact point stays where it was; level,
-/// with the drive along that lever, it does not turn at all.
+/// side of the contact, gravity's lever swings it about the contact, short of hanging straight downhill
+/// (static torsional friction), with the ERM on or off, while the contact point stays where it was;
+/// level, with the drive along that lever, it does not turn at all; level, with the COM to the side of
+/// the drive, the drive's torque about the contact turns it there (Table 5.3: "only rotating about the
+/// contact point").
 #[test]
 fn cardboard_turns_about_its_dent_under_gravity_without_translating() {
     use vfm::twin::Twin;
@@ -309,10 +311,22 @@ fn cardboard_turns_about_its_dent_under_gravity_without_translating() {
     let (still, still_moved_mm) = turn(30.0, false);
     let (level, _) = turn(0.0, true);
     // downhill is +y in frame O: the COM swings from +x towards +y (yaw +90° is hanging straight down)
-    assert!(shaken > 75.0 && shaken < 95.0, "30°, ERM on: turned {shaken:.1}°");
-    assert!(still > 30.0 && still < shaken, "30°, ERM off: static torsional friction stops it short ({still:.1}° vs {shaken:.1}°)");
+    for (yaw, erm) in [(shaken, "on"), (still, "off")] {
+        assert!(yaw > 30.0 && yaw < 85.0, "30°, ERM {erm}: turned {yaw:.1}° (static torsional friction stops it short of 90°)");
+    }
     assert!(shaken_moved_mm < 0.5 && still_moved_mm < 0.5, "the dent holds the contact: moved {shaken_moved_mm:.2} / {still_moved_mm:.2} mm");
     assert!(level.abs() < 0.5, "level, drive along the lever: turned {level:.2}°");
+    // level, COM 20 mm to the side of the drive along x: the drive's torque about the contact turns it
+    let config = TwinConfig { scene: SceneKind::Finger, object: ObjectKind::Cardboard, object_start_m: [0.0, 0.02], ..TwinConfig::default() };
+    let mut twin = Twin::new(config).unwrap();
+    let start = twin.object_pose_o();
+    twin.set_erm(200.0, Spin::Ccw);
+    twin.step_n(twin.steps_for(1.0)).unwrap();
+    let end = twin.object_pose_o();
+    let yaw = end.yaw_rad - start.yaw_rad;
+    let contact_mm = [(end.x_m + 0.02 * yaw.sin()) * 1e3, (end.y_m - 0.02 * yaw.cos()) * 1e3];
+    assert!(yaw.to_degrees().abs() > 5.0, "level, COM aside: turned {:.2}° in 1 s", yaw.to_degrees());
+    assert!(contact_mm[0].hypot(contact_mm[1]) < 0.5, "level, COM aside: the contact point moved to {contact_mm:?} mm");
 }
 
 /// A flag the sweep would override, a setting that measures nothing, or a target file that names an
@@ -505,8 +519,7 @@ fn frequency_points_name_their_object_for_the_calibration() {
 }
 
 /// Thesis eq. 4.7 in the reduced model: the pad drives the object at the contact, so an object whose
-/// COM sits to the side of the drive turns, by about as much as MuJoCo's (the sense differs: exact
-/// Coulomb holds the spin in the sticking phases, MuJoCo's soft contact does not; README); driven
+/// COM sits to the side of the drive turns, the same way as MuJoCo's and by about as much; driven
 /// through its COM it does not turn.
 #[test]
 fn reduced_model_turns_an_object_driven_off_its_com() {
@@ -517,7 +530,7 @@ fn reduced_model_turns_an_object_driven_off_its_com() {
     };
     let (mujoco, reduced) = at([0.0, 8.0]);
     assert!(mujoco.abs() > 1.0, "MuJoCo's disk turns {mujoco:.2}°");
-    assert!((reduced.abs() / mujoco.abs()) > 0.5 && (reduced.abs() / mujoco.abs()) < 2.0, "reduced {reduced:.2}° against MuJoCo's {mujoco:.2}°");
+    assert!(reduced.signum() == mujoco.signum() && (reduced / mujoco) > 0.5 && (reduced / mujoco) < 2.0, "reduced {reduced:.2}° against MuJoCo's {mujoco:.2}°");
     let (_, through_com) = at([0.0, 0.0]);
     assert!(through_com.abs() < 0.01 * reduced.abs(), "driven through its COM it turns {through_com:.4}°");
 }

@@ -59,6 +59,8 @@ fn the_disk_turns_only_when_the_pad_force_misses_its_centre_of_mass() {
     let centred = drift(full_scene(0.5, 0.0), 200.0, Spin::Ccw, 0.0, RUN_S);
     // COM 10 mm to the side of O: the pad's force along +x acts at O, lever arm (O - COM) = (0, ∓10 mm),
     // torque (O - COM) x f = ±10 mm * f about z (eq. 4.7's lever arm): the disk turns one way or the other.
+    // Which way: the pad's tip holds the spin while the surfaces stick, so the slip phases, whose impulse
+    // points back (−x), turn it: clockwise with the COM at +y, as the reduced model's exact Coulomb does.
     let turn_with_com_at = |y_mm: f64| {
         let mut config = full_scene(0.5, 0.0);
         config.object_start_m = [0.0, y_mm * 1e-3];
@@ -66,8 +68,8 @@ fn the_disk_turns_only_when_the_pad_force_misses_its_centre_of_mass() {
     };
     let (left, right) = (turn_with_com_at(10.0), turn_with_com_at(-10.0));
     assert!(centred.rotation_deg.abs() < 0.01, "centred rotation {:.4}°", centred.rotation_deg);
-    assert!(left > 0.05 && left > 20.0 * centred.rotation_deg.abs(), "COM at +10 mm: {left:.4}°");
-    assert!(right < -0.05, "COM at -10 mm turns the other way: {right:.4}°");
+    assert!(left < -0.05 && left.abs() > 20.0 * centred.rotation_deg.abs(), "COM at +10 mm: {left:.4}°");
+    assert!(right > 0.05, "COM at -10 mm turns the other way: {right:.4}°");
 }
 
 #[test]

@@ -3,8 +3,10 @@
   <equality>
     <!-- bevel gear: shaft angle = motor angle / 2 -->
     <joint name="vfm_bevel_gear" joint1="vfm_steer" joint2="vfm_steer_motor" polycoef="0 0.5 0 0 0" solref="0.0005 1"/>
-    <!-- the sleeve tip stays with the base while the shaft turns: twist = -θ -->
-    <joint name="vfm_sleeve_fixed_to_base" joint1="vfm_sleeve_twist" joint2="vfm_steer" polycoef="0 -1 0 0 0" solref="0.0005 1"/>
+    <!-- the sleeve tip stays with the base while the shaft turns: twist = -θ. As stiff as MuJoCo allows
+         (time constant twice the timestep, impedance 0.9999): the tip's inertia is ~1e-10 kg m², and a
+         softer hold lets the pad's torsional friction spin the tip with the object (CHANGELOG) -->
+    <joint name="vfm_sleeve_fixed_to_base" joint1="vfm_sleeve_twist" joint2="vfm_steer" polycoef="0 -1 0 0 0" solref="4e-5 1" solimp="0.9999 0.9999 0.001"/>
   </equality>
   <actuator>
     <!-- steering: the firmware's PI loop on the motor encoder, seen by the twin as a position servo on the
