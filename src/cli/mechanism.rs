@@ -273,9 +273,8 @@ pub fn frequency(mut args: FrequencyArgs) -> anyhow::Result<()> {
         results.setup, results.model, results.object, results.grip_n, protocol.steps, protocol.step_s,
         if rising { "rises at every step of the sweep" } else { "does not rise monotonically" },
         if args.rig.runs_reduced() {
-            " The reduced model stands for MuJoCo's finger scene: over 200 random steps within 5 % of it from 200 Hz up, ~10 % above it at \
-             150–175 Hz (exact Coulomb locks the yaw's oscillation that MuJoCo's soft contact lets through), and ~4–8 % above the full scene, whose \
-             VFM mount moves with the arm (README, \"The reduced-order model\")."
+            " The reduced model stands for MuJoCo's finger scene (README, \"The reduced-order model\", for how close), and reads a few % above \
+             the full scene, whose VFM mount moves with the arm."
         } else {
             ""
         }
@@ -621,16 +620,14 @@ pub fn objects(mut args: ObjectsArgs) -> anyhow::Result<()> {
         Some(o) => format!(
             "The cardboard in the twin {} (grasped point {:.2} mm/s net, yaw {:.1} deg/s net); the thesis: it rotated about the contact point and did not translate. {}",
             o.motion, o.net_velocity_mm_s.mean, o.net_rotation_deg_s.mean,
-            if args.rig.runs_reduced() {
-                "The reduced model turns it as the thesis saw: the dent locks the contact, and the drive's torque through the lever to the COM rectifies \
-                 through the pad's torsional stick-slip (exact Coulomb: the torsion sticks while the normal force is high, slips while it is low). \
-                 MuJoCo's soft contact does not rectify it (README, \"The reduced-order model\"). "
+            if o.motion == "rotates" {
+                "The twin turns it as the thesis saw: the dent locks the contact, and the drive's torque through the lever to the COM rectifies \
+                 through the pad's torsional stick-slip (the torsion sticks while the normal force is high, slips while it is low; README, \"The reduced-order model\"). "
             } else {
-                "Missing for the rotation in MuJoCo: with translation locked, its soft torsional friction does not rectify the drive's torque about the contact; \
-                 the reduced model's exact Coulomb does (`--model reduced`: it rotates; README, \"The reduced-order model\"). \
-                 The dent does let it turn about the contact when something does: tilted 30° with its COM 22 mm to the side, gravity swings it 87° about the contact \
-                 in 0.6 s with the ERM on (68° with it off, held short by static torsional friction) while the contact point stays within 0.2 mm \
-                 (`tests/mechanism.rs`); that is a settling under gravity, not the VFM turning it. "
+                "Missing for the rotation here: the drive's torque about the contact, through the lever to the COM, did not rectify over these steps. \
+                 The dent does let it turn about the contact: tilted 30° with its COM 22 mm to the side, gravity swings it ~68° about the contact \
+                 in 0.6 s while the contact point stays within 0.5 mm, and level with its COM 20 mm to the side of the drive it turns ~14° in 1 s \
+                 (`tests/mechanism.rs`). "
             }
         ),
         None => String::new(),
