@@ -253,6 +253,24 @@ fn inclination_report(fit: &InclinationFit) -> String {
     )
 }
 
+/// One random-step run of `object` in MuJoCo (full scene, ground truth) with the parameter file
+/// `params_json`: the MuJoCo check of every fit here. The outer error is the set-up's, the inner the run's
+/// (an object that leaves the grasp may be a result, not a failure).
+fn mujoco_random_steps(
+    object: ObjectKind,
+    freq_hz: f64,
+    grip_n: f64,
+    params_json: String,
+    protocol: &StepProtocol,
+) -> anyhow::Result<Result<vfm::experiment::mechanism::VelocityResult, vfm::rig::RigError>> {
+    let mut rig_args = RigArgs::for_object(object, PhysicsModel::Mujoco, freq_hz, grip_n, None);
+    rig_args.params_json = Some(params_json);
+    let settings = rig_args.settings(None)?;
+    let mut rig = AnyRig::build(&rig_args)?;
+    let protocol = protocol_within_grasp(&rig_args.model_source()?, object, protocol)?;
+    Ok(random_step_velocity(rig.as_rig(), &protocol, &settings, None))
+}
+
 /// The ERM's mass and the plate's stiffness fitted to measured frequency curves on the reduced model,
 /// then MuJoCo's speeds at the values found (full scene, as `vfm experiment frequency` runs).
 fn fit_mechanism_to_curve(args: &CalibrateArgs, base: &str, curve: &[FrequencyTarget], grip_n: f64) -> anyhow::Result<MechanismFit> {
@@ -271,12 +289,7 @@ fn fit_mechanism_to_curve(args: &CalibrateArgs, base: &str, curve: &[FrequencyTa
         let speeds: Vec<anyhow::Result<Option<f64>>> = curve
             .par_iter()
             .map(|target| {
-                let mut rig_args = RigArgs::for_object(target.object, PhysicsModel::Mujoco, target.freq_hz, grip_n, None);
-                rig_args.params_json = Some(params.clone());
-                let settings = rig_args.settings(None)?;
-                let mut rig = AnyRig::build(&rig_args)?;
-                let protocol = protocol_within_grasp(&rig_args.model_source()?, target.object, &confirm)?;
-                let v = match random_step_velocity(rig.as_rig(), &protocol, &settings, None) {
+                let v = match mujoco_random_steps(target.object, target.freq_hz, grip_n, params.clone(), &confirm)? {
                     Ok(v) => Some(v.velocity_mm_s.mean),
                     // too fast for the random walk to stay in the grasp: recorded, not fatal
                     Err(vfm::rig::RigError::Twin(vfm::twin::TwinError::ObjectLost { .. })) => None,
@@ -447,12 +460,7 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
                 // (μ, net speed per step) of every probe: whether the object translates at the friction chosen
                 let mut net_speeds: Vec<(f64, f64)> = Vec::new();
                 let speed_at = |mu: f64| -> anyhow::Result<f64> {
-                    let mut rig_args = RigArgs::for_object(fit.object, PhysicsModel::Mujoco, args.freq_hz, grip_n, None);
-                    rig_args.params_json = Some(params_with_friction(&base, fit.object, mu)?);
-                    let settings = rig_args.settings(None)?;
-                    let mut rig = AnyRig::build(&rig_args)?;
-                    let protocol = protocol_within_grasp(&rig_args.model_source()?, fit.object, &confirm)?;
-                    let v = random_step_velocity(rig.as_rig(), &protocol, &settings, None)?;
+                    let v = mujoco_random_steps(fit.object, args.freq_hz, grip_n, params_with_friction(&base, fit.object, mu)?, &confirm)??;
                     net_speeds.push((mu, v.net_velocity_mm_s.mean));
                     bar.inc(1);
                     Ok(v.velocity_mm_s.mean)

@@ -714,9 +714,9 @@ pub fn fit_mechanism<E: Send>(
                 budget_exhausted = true;
                 break;
             }
-            evaluate(grid(centre, step, 1), &mut probes)?;
-            // the best among this search's own neighbourhood: each start descends its own valley
             let local = grid(centre, step, 1);
+            evaluate(local.clone(), &mut probes)?;
+            // the best among this search's own neighbourhood: each start descends its own valley
             let best = probes.iter().filter(|p| local.contains(&p.mechanism)).min_by(|a, b| a.misfit.total_cmp(&b.misfit)).expect("evaluated").mechanism;
             if best == centre {
                 step /= 2.0;
@@ -736,7 +736,6 @@ pub fn fit_mechanism<E: Send>(
         reduced_mm_s: best.speeds_mm_s.clone(),
         evaluations: probes.len(),
         at_search_edge: {
-            let ratio = |v: f64, c: f64| (v / c).log2().abs();
             ratio(best.mechanism.erm_eccentric_mass_kg, start.erm_eccentric_mass_kg) > 1.99
                 || ratio(best.mechanism.plate_stiffness_n_m, start.plate_stiffness_n_m) > 1.99
                 || best.mechanism.at_range_edge()
