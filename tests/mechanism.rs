@@ -551,3 +551,36 @@ fn reduced_model_turns_the_dented_cardboard_about_its_contact() {
     let contact_mm = [end.x_mm + s * lever_m * 1e3, end.y_mm - c * lever_m * 1e3];
     assert!(contact_mm[0].hypot(contact_mm[1]) < 0.3, "the contact point moved to {contact_mm:?} mm (COM moved {:.2} mm/s)", drift.speed_mm_s);
 }
+
+/// Where the fit cannot reach a target the report names the physics the twin lacks, with its numbers
+/// (the issue: "not a tuned-away number"): the ruler's speed is set by the pad-and-object resonance on
+/// the plate, not by friction, and the thesis' plates slow as M⁻²; a paper sheet that holds is a
+/// rigid stand-in for a flexible sheet. An object that was matched gets no such note.
+#[test]
+fn calibration_report_names_the_missing_physics_of_the_targets_it_misses() {
+    use vfm::experiment::calibrate::{loaded_plate_resonance_hz, missing_physics, FrictionFit, FrictionProbe};
+    let fit = |object, target_mm_s, mujoco_mm_s: f64, net_mm_s| FrictionFit {
+        object,
+        friction: 0.5,
+        target_mm_s,
+        predicted_mm_s: mujoco_mm_s,
+        relative_residual: mujoco_mm_s / target_mm_s - 1.0,
+        mujoco_mm_s: Some(mujoco_mm_s),
+        mujoco_friction: Some(0.5),
+        mujoco_probes: vec![FrictionProbe { friction: 0.5, speed_mm_s: mujoco_mm_s }, FrictionProbe { friction: 1.5, speed_mm_s: mujoco_mm_s - 0.4 }],
+        mujoco_net_mm_s: Some(net_mm_s),
+    };
+    let fits = [
+        fit(ObjectKind::UtilityKnife, 9.7, 9.74, 6.3),
+        fit(ObjectKind::Ruler, 1.95, 17.4, 12.4),
+        fit(ObjectKind::PaperSheet, 1.41, 1.58, 0.16),
+    ];
+    let notes = missing_physics(&fits, &ModelSource::Embedded, 200.0).unwrap();
+    assert_eq!(notes.len(), 2, "{notes:#?}");
+    let ruler = loaded_plate_resonance_hz(&ModelSource::Embedded, ObjectKind::Ruler).unwrap();
+    let knife = loaded_plate_resonance_hz(&ModelSource::Embedded, ObjectKind::UtilityKnife).unwrap();
+    assert!((ruler - 200.0).abs() < (knife - 200.0).abs(), "the ruler's loaded resonance {ruler:.0} Hz lies nearer the ERM than the knife's {knife:.0}");
+    assert!(notes[0].starts_with("ruler:") && notes[0].contains(&format!("{ruler:.0} Hz")) && notes[0].contains("= 1.95 mm/s"), "{}", notes[0]);
+    assert!(notes[0].contains("17.0–17.4 mm/s in MuJoCo"), "{}", notes[0]);
+    assert!(notes[1].starts_with("paper_sheet:") && notes[1].contains("flexibility"), "{}", notes[1]);
+}

@@ -543,6 +543,13 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
             vfm::experiment::mechanism::TRANSLATES_ABOVE_MM_S
         );
     }
+    let missing = vfm::experiment::calibrate::missing_physics(&fits, &source, args.freq_hz)?;
+    if !missing.is_empty() {
+        let _ = write!(reach_note, "\nWhat the twin lacks for the targets it does not meet:\n\n");
+        for note in &missing {
+            let _ = writeln!(reach_note, "- {note}");
+        }
+    }
     let report = format!(
         "# Calibration of the twin's unstated parameters\n\n{}## Table 5.3: the pad friction\n\nTargets: {what}; {} Hz, f_b = {} N, {} random steps (reduced model), {} (MuJoCo). \
          The friction is fitted on the reduced model, then searched again in MuJoCo from there (the reference; the file gets MuJoCo's value).\n\n\

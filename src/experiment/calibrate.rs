@@ -157,6 +157,88 @@ impl FrictionFit {
     }
 }
 
+/// The pad's resonance along ξ with `object` stuck to it, on the bending plate (Hz):
+/// √(k_ξ / (m_pad + M)) / 2π. In the twin the drift is this resonance driven by the ERM, so where it
+/// sits against the ERM's frequency sets how fast an object drifts, whatever its friction.
+pub fn loaded_plate_resonance_hz(source: &ModelSource, object: ObjectKind) -> Result<f64, CalibrationError> {
+    let p = ReducedParams::from_model(source, object)?;
+    Ok((p.plate_stiffness_n_m / (p.pad_mass_kg + p.object_mass_kg)).sqrt() / std::f64::consts::TAU)
+}
+
+/// Sheets this thin or thinner bend under the pad and the ball; the twin's objects are rigid plates.
+const FLEXIBLE_SHEET_MAX_THICKNESS_MM: f64 = 0.05;
+
+/// For each object whose target the fit did not match (out of reach, or matched without motion): the
+/// physics the twin lacks, with the numbers that show it, measured on `source` (the file fitted). The
+/// issue asks for this instead of a tuned-away number.
+pub fn missing_physics(fits: &[FrictionFit], source: &ModelSource, freq_hz: f64) -> Result<Vec<String>, CalibrationError> {
+    let mut notes = Vec::new();
+    let matched: Vec<&FrictionFit> = fits.iter().filter(|f| f.out_of_reach().is_none() && !f.holds_in_mujoco()).collect();
+    for fit in fits {
+        let (thickness_mm, mass_g) = fit.object.thesis_thickness_mm_and_mass_g();
+        if fit.holds_in_mujoco() && thickness_mm <= FLEXIBLE_SHEET_MAX_THICKNESS_MM {
+            notes.push(format!(
+                "{}: its flexibility. The twin's {thickness_mm} mm sheet is a rigid plate, which the pad's \
+                 vibration does not break loose at any friction searched; the real sheet bends around the pad \
+                 and the ball and moves as a membrane, which no rigid body reproduces.",
+                fit.object
+            ));
+            continue;
+        }
+        let speeds = if fit.mujoco_probes.is_empty() { vec![fit.predicted_mm_s] } else { fit.mujoco_probes.iter().map(|p| p.speed_mm_s).collect() };
+        let too_fast = fit.out_of_reach().is_some() && speeds.iter().all(|&v| v > fit.target_mm_s);
+        if !too_fast {
+            if let Some(reach) = fit.out_of_reach() {
+                notes.push(format!("{}: out of reach ({reach}); the twin's drive does not reach its speed at any friction.", fit.object));
+            }
+            continue;
+        }
+        let own = loaded_plate_resonance_hz(source, fit.object)?;
+        let drift = match &fit.mujoco_friction {
+            Some(_) => {
+                let (lo, hi) = speeds.iter().fold((f64::MAX, f64::MIN), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+                format!("{lo:.1}–{hi:.1} mm/s in MuJoCo")
+            }
+            None => format!("{:.1} mm/s at best on the reduced model (μ {:.3})", fit.predicted_mm_s, fit.friction),
+        };
+        let mut others = Vec::new();
+        for other in &matched {
+            others.push(format!("{} {:.0} Hz", other.object, loaded_plate_resonance_hz(source, other.object)?));
+        }
+        // The thesis' rigid plates slow with the square of their mass (knife -> ruler to the digit): what
+        // the nearest matched object's speed says this one should do.
+        let scaling = matched
+            .iter()
+            .min_by(|a, b| {
+                let d = |f: &FrictionFit| (f.object.thesis_thickness_mm_and_mass_g().1 / mass_g).ln().abs();
+                d(a).total_cmp(&d(b))
+            })
+            .map(|r| {
+                let m_ref = r.object.thesis_thickness_mm_and_mass_g().1;
+                format!(
+                    " The thesis' rigid plates slow with the square of their mass: {}'s {:.2} mm/s × ({m_ref} / {mass_g})² \
+                     = {:.2} mm/s (target {:.2}).",
+                    r.object,
+                    r.target_mm_s,
+                    r.target_mm_s * (m_ref / mass_g).powi(2),
+                    fit.target_mm_s
+                )
+            })
+            .unwrap_or_default();
+        notes.push(format!(
+            "{}: the finger's dependence on the object's mass. In the twin the drift is the resonance of the pad and \
+             the object stuck to it on the bending plate along ξ, √(k_ξ/(m_pad + M))/2π: {own:.0} Hz with its \
+             {mass_g} g against the ERM's {freq_hz} Hz ({}), so it drifts at {drift} whatever its friction, \
+             which acts only while it slips.{scaling} The twin's single plate resonance does not give that \
+             (the thesis' unknown map Γ of the finger's structure, eq. 4.4); a fig. 5.4 curve measured on the \
+             rig (`--frequency-targets`) refits the ERM and the plate.",
+            fit.object,
+            if others.is_empty() { "no matched object to compare".into() } else { others.join(", ") },
+        ));
+    }
+    Ok(notes)
+}
+
 /// One evaluation of the search in MuJoCo.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FrictionProbe {
