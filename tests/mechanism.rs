@@ -112,7 +112,7 @@ fn uphill_drive_climbs_a_gentle_slope_and_loses_to_gravity_on_a_steep_one_with_a
     let uphill = |inclination_deg: f64, grip_n: f64| {
         let params = ReducedParams::from_model(&ModelSource::Embedded, ObjectKind::Disk).unwrap();
         let model = ReducedModel::new(params, grip_n, inclination_deg);
-        let g = model.gravity_o;
+        let g = model.gravity_o();
         let down = [g[0] / g[0].hypot(g[1]), g[1] / g[0].hypot(g[1])];
         let mut rig = SafeRig::new(ReducedRig::new(model, 30.0, [0.0, 0.0]));
         uphill_velocity_mm_s(&mut rig, down, 0.5, &RunSettings::default()).unwrap().expect("tracked")

@@ -324,7 +324,10 @@ impl AnyRig {
         let g = match self {
             AnyRig::Hardware(_) => return None,
             AnyRig::Twin(rig) => rig.inner().twin().gravity_in_plane_o(),
-            AnyRig::Reduced(rig) => [rig.inner().model().gravity_o[0], rig.inner().model().gravity_o[1]],
+            AnyRig::Reduced(rig) => {
+                let g = rig.inner().model().gravity_o();
+                [g[0], g[1]]
+            }
             AnyRig::VirtualFinger(rig) => rig.inner().world().twin().gravity_in_plane_o(),
         };
         let n = g[0].hypot(g[1]);

@@ -69,7 +69,7 @@ impl Clock for ReducedRig {
         self.model.time_s()
     }
     fn wait_until(&mut self, t_s: f64) -> Result<(), RigError> {
-        let half = 0.5 * self.model.timestep_s;
+        let half = 0.5 * self.model.timestep_s();
         while self.model.time_s() + half < t_s {
             self.model.step();
             if self.model.time_s() + half >= self.next_frame_s {

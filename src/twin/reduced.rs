@@ -105,11 +105,14 @@ impl ReducedParams {
 /// The state and inputs of the reduced model.
 #[derive(Debug, Clone)]
 pub struct ReducedModel {
-    pub params: ReducedParams,
+    /// Fixed at construction (the step's constants are derived from them once): read them through
+    /// [`Self::params`], [`Self::grip_n`], [`Self::gravity_o`] and [`Self::timestep_s`].
+    params: ReducedParams,
     /// Grip preload f_b (N) and gravity (m/s²) in frame O: in-plane x, y and along the normal z.
-    pub grip_n: f64,
-    pub gravity_o: [f64; 3],
-    pub timestep_s: f64,
+    grip_n: f64,
+    gravity_o: [f64; 3],
+    timestep_s: f64,
+    k: StepConstants,
     time_s: f64,
     pad_xi_m: f64,
     pad_v_m_s: f64,
@@ -121,6 +124,9 @@ pub struct ReducedModel {
     slip_shift: f64,
     erm_phase_rad: f64,
     erm_omega_rad_s: f64,
+    /// θ's (sin, cos), and the θ they are of.
+    steer_sin_cos: (f64, f64),
+    steer_sin_cos_at: f64,
     erm_command_rad_s: f64,
     steer_rad: f64,
     steer_rate_rad_s: f64,
@@ -137,10 +143,12 @@ impl ReducedModel {
     /// Object plane tilted by `inclination_deg` about O's x axis, as the arm tilts it.
     pub fn new(params: ReducedParams, grip_n: f64, inclination_deg: f64) -> Self {
         let a = inclination_deg.to_radians();
+        let gravity_o = [0.0, 9.81 * a.sin(), -9.81 * a.cos()];
         Self {
             params,
             grip_n,
-            gravity_o: [0.0, 9.81 * a.sin(), -9.81 * a.cos()],
+            gravity_o,
+            k: StepConstants::new(&params, grip_n, gravity_o),
             timestep_s: 1e-5,
             time_s: 0.0,
             pad_xi_m: 0.0,
@@ -152,6 +160,8 @@ impl ReducedModel {
             slip_shift: 0.0,
             erm_phase_rad: 0.0,
             erm_omega_rad_s: 0.0,
+            steer_sin_cos: (0.0, 1.0),
+            steer_sin_cos_at: 0.0,
             erm_command_rad_s: 0.0,
             steer_rad: 0.0,
             steer_rate_rad_s: 0.0,
@@ -164,26 +174,27 @@ impl ReducedModel {
         }
     }
 
-    fn weight_along_normal_n(&self, mass_kg: f64) -> f64 {
-        -mass_kg * self.gravity_o[2]
+    pub fn params(&self) -> &ReducedParams {
+        &self.params
     }
 
-    fn contact_stiffness(&self, mass_kg: f64) -> (f64, f64) {
-        let tau = self.params.contact_time_s;
-        (mass_kg / (tau * tau), 2.0 * mass_kg / tau)
+    pub fn grip_n(&self) -> f64 {
+        self.grip_n
+    }
+
+    /// Gravity in frame O (m/s²): in-plane x, y and along the normal z.
+    pub fn gravity_o(&self) -> [f64; 3] {
+        self.gravity_o
+    }
+
+    pub fn timestep_s(&self) -> f64 {
+        self.timestep_s
     }
 
     /// Normal-direction step; returns the pad-object normal force (N).
     fn step_normal(&mut self, f_zeta: f64, dt: f64) -> f64 {
         let p = self.params;
-        let w_obj = self.weight_along_normal_n(p.object_mass_kg);
-        let w_pad = self.weight_along_normal_n(p.pad_mass_kg);
-        let m_pair = p.pad_mass_kg * p.object_mass_kg / (p.pad_mass_kg + p.object_mass_kg);
-        let (k_p, c_p) = self.contact_stiffness(m_pair);
-        let (k_w, c_w) = self.contact_stiffness(p.object_mass_kg);
-        // Rest: the pad-object contact carries f_b + the object's weight, the ball f_b.
-        let rest_pad_pen = (self.grip_n + w_obj) / k_p;
-        let rest_ball_pen = self.grip_n / k_w;
+        let StepConstants { w_obj, w_pad, k_p, c_p, k_w, c_w, rest_pad_pen, rest_ball_pen, .. } = self.k;
         let pad_pen = rest_pad_pen + self.pad_zeta_m - self.object_zeta_m;
         let ball_pen = rest_ball_pen + self.object_zeta_m;
         let n_pad = if pad_pen > 0.0 { (k_p * pad_pen + c_p * (self.pad_zeta_v - self.object_zeta_v)).max(0.0) } else { 0.0 };
@@ -240,7 +251,14 @@ impl ReducedModel {
         // ERM: first-order spin-up; its reaction on the pad (the eccentric mass at arm l, angle φ about η).
         let alpha = (self.erm_command_rad_s - self.erm_omega_rad_s) / p.spin_up_s;
         self.erm_omega_rad_s += alpha * dt;
-        self.erm_phase_rad = (self.erm_phase_rad + self.erm_omega_rad_s * dt) % std::f64::consts::TAU;
+        // (one wrap instead of libm's fmod on the hot path: a step turns the rotor far less than a turn,
+        // and the subtraction is exact there, so the phase is the same to the bit)
+        self.erm_phase_rad += self.erm_omega_rad_s * dt;
+        if self.erm_phase_rad >= std::f64::consts::TAU {
+            self.erm_phase_rad -= std::f64::consts::TAU;
+        } else if self.erm_phase_rad <= -std::f64::consts::TAU {
+            self.erm_phase_rad += std::f64::consts::TAU;
+        }
         let (s, c) = self.erm_phase_rad.sin_cos();
         let w2 = self.erm_omega_rad_s * self.erm_omega_rad_s;
         let f_xi = p.erm_mass_kg * p.erm_arm_m * (w2 * c + alpha * s);
@@ -251,7 +269,12 @@ impl ReducedModel {
         let motor_accel = (servo - p.steer_damping_n_m_s * motor_rate) / p.steer_inertia_kg_m2;
         self.steer_rate_rad_s += motor_accel / BEVEL_GEAR_RATIO * dt;
         self.steer_rad += self.steer_rate_rad_s * dt;
-        let xi_hat = [self.steer_rad.cos(), self.steer_rad.sin()];
+        // (the shaft is still most of the time: its direction is recomputed only when it turned)
+        if self.steer_rad != self.steer_sin_cos_at {
+            self.steer_sin_cos_at = self.steer_rad;
+            self.steer_sin_cos = self.steer_rad.sin_cos();
+        }
+        let xi_hat = [self.steer_sin_cos.1, self.steer_sin_cos.0];
         let g_plane = [self.gravity_o[0], self.gravity_o[1]];
         let g_xi = g_plane[0] * xi_hat[0] + g_plane[1] * xi_hat[1];
         let normal_n = self.step_normal(f_zeta, dt);
@@ -269,7 +292,7 @@ impl ReducedModel {
         let omega = self.object_yaw_rate_rad_s;
         // the contact (the pad's tip, on the shaft's axis) from the object's COM
         let lever = [self.pad_xi_m * xi_hat[0] - self.object_m[0], self.pad_xi_m * xi_hat[1] - self.object_m[1]];
-        let contact = Contact::new(&p, xi_hat, lever);
+        let contact = Contact::new(&self.k, xi_hat, lever);
         let rel = [pad_v * xi_hat[0] - (object_v[0] - omega * lever[1]), pad_v * xi_hat[1] - (object_v[1] + omega * lever[0]), -omega];
         let impulse = contact.friction_impulse(rel, normal_n * dt, &mut self.slip_shift);
         self.pad_v_m_s = pad_v - (impulse[0] * xi_hat[0] + impulse[1] * xi_hat[1]) / p.pad_mass_kg;
@@ -294,6 +317,53 @@ impl ReducedModel {
 
     pub fn steps_for(&self, duration_s: f64) -> usize {
         (duration_s / self.timestep_s).round().max(0.0) as usize
+    }
+}
+
+/// What every step needs of the parameters, derived once at construction: the divisions off the hot
+/// path (each the same expression it replaces, so the model steps the same to the bit).
+#[derive(Debug, Clone, Copy)]
+struct StepConstants {
+    inv_m: f64,
+    inv_i: f64,
+    inv_pad: f64,
+    mu: f64,
+    mu_t: f64,
+    /// Weights along the normal (N); the contacts' stiffness (N/m) and damping (N s/m) as the twin's
+    /// solref (pad-object on their pair's mass, ball-object on the object's); their rest penetrations (m).
+    w_obj: f64,
+    w_pad: f64,
+    k_p: f64,
+    c_p: f64,
+    k_w: f64,
+    c_w: f64,
+    rest_pad_pen: f64,
+    rest_ball_pen: f64,
+}
+
+impl StepConstants {
+    fn new(p: &ReducedParams, grip_n: f64, gravity_o: [f64; 3]) -> Self {
+        let tau = p.contact_time_s;
+        let contact = |mass_kg: f64| (mass_kg / (tau * tau), 2.0 * mass_kg / tau);
+        let m_pair = p.pad_mass_kg * p.object_mass_kg / (p.pad_mass_kg + p.object_mass_kg);
+        let ((k_p, c_p), (k_w, c_w)) = (contact(m_pair), contact(p.object_mass_kg));
+        let w_obj = -p.object_mass_kg * gravity_o[2];
+        Self {
+            inv_m: 1.0 / p.object_mass_kg,
+            inv_i: 1.0 / p.object_yaw_inertia_kg_m2,
+            inv_pad: 1.0 / p.pad_mass_kg,
+            mu: p.friction,
+            mu_t: p.torsional_friction_m.max(1e-9),
+            w_obj,
+            w_pad: -p.pad_mass_kg * gravity_o[2],
+            k_p,
+            c_p,
+            k_w,
+            c_w,
+            // Rest: the pad-object contact carries f_b + the object's weight, the ball f_b.
+            rest_pad_pen: (grip_n + w_obj) / k_p,
+            rest_ball_pen: grip_n / k_w,
+        }
     }
 }
 
@@ -327,11 +397,11 @@ fn symmetric_times(k: &[f64; 6], v: [f64; 3]) -> [f64; 3] {
 }
 
 impl Contact {
-    fn new(p: &ReducedParams, xi_hat: [f64; 2], lever: [f64; 2]) -> Self {
-        let (inv_m, inv_i, inv_pad) = (1.0 / p.object_mass_kg, 1.0 / p.object_yaw_inertia_kg_m2, 1.0 / p.pad_mass_kg);
+    fn new(k: &StepConstants, xi_hat: [f64; 2], lever: [f64; 2]) -> Self {
+        let (inv_m, inv_i, inv_pad) = (k.inv_m, k.inv_i, k.inv_pad);
         let (dx, dy) = (lever[0], lever[1]);
         let (cx, cy) = (xi_hat[0], xi_hat[1]);
-        let (mu, mu_t) = (p.friction, p.torsional_friction_m.max(1e-9));
+        let (mu, mu_t) = (k.mu, k.mu_t);
         // W (the pad's inverse mass along ξ plus the object's at the contact, through the lever), scaled
         let h = [
             (inv_m + dy * dy * inv_i + inv_pad * cx * cx) * mu * mu,
