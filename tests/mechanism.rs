@@ -61,6 +61,20 @@ fn reduced_model_agrees_with_mujoco_within_5_percent() {
     }
 }
 
+/// The same agreement on settled drives (1 s, past the spin-up transient that a 0.4 s run still holds),
+/// across the frequency and the grips at which the pad stays in contact (from 0.17 N: fig. 5.5's higher
+/// grip; below it MuJoCo's convex contact opens while sliding, README "The reduced-order model").
+#[test]
+fn reduced_model_agrees_with_mujoco_within_5_percent_on_settled_drives() {
+    for (freq_hz, grip_n) in [(150.0, 0.5), (175.0, 0.17), (175.0, 1.0), (200.0, 0.5)] {
+        let settled = DriftRun { duration_s: 1.0, sample_hz: 500.0, ..run(freq_hz, Spin::Ccw) };
+        let mujoco = run_drift(finger(grip_n), settled, |_| {}).unwrap().speed_mm_s;
+        let reduced = run_drift_reduced(finger(grip_n), settled).unwrap().speed_mm_s;
+        let error = (reduced / mujoco - 1.0).abs();
+        assert!(error < 0.05, "{freq_hz} Hz, {grip_n} N over 1 s: MuJoCo {mujoco:.2}, reduced {reduced:.2} mm/s ({:.1} %)", error * 100.0);
+    }
+}
+
 /// Gravity projected on the object plane: driven straight uphill (downhill is +y in frame O), the
 /// reduced model climbs as fast as MuJoCo does, within 5 %, on slopes up to 80° at a firm grip.
 #[test]
