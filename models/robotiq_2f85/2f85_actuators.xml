@@ -3,9 +3,13 @@
      far stiffer than the VFM's sleeve (grip force comes from the sleeve, not from servo error). -->
 <mujoco>
   <equality>
-    <connect name="right_four_bar" body1="right_spring_link" body2="right_follower" anchor="0 0 0.0571" solref="0.0005 1"/>
-    <connect name="left_four_bar" body1="left_spring_link" body2="left_follower" anchor="0 0 0.0571" solref="0.0005 1"/>
-    <joint name="fingers_mirror" joint1="left_driver" joint2="right_driver" polycoef="0 1 0 0 0" solref="0.0005 1"/>
+    <!-- The four-bar's pins and the drive that mirrors the fingers are rigid on the real gripper. At
+         solref 0.5 ms with the default impedance they were springs that the ERM's 150-250 Hz shook: the
+         full scene drifted 4-6 % slower than the finger scene with a fixed mount. Held as stiffly as the
+         sleeve tip (time constant twice the timestep, impedance 0.9999; models/CHANGELOG.md). -->
+    <connect name="right_four_bar" body1="right_spring_link" body2="right_follower" anchor="0 0 0.0571" solref="4e-5 1" solimp="0.9999 0.9999 0.001"/>
+    <connect name="left_four_bar" body1="left_spring_link" body2="left_follower" anchor="0 0 0.0571" solref="4e-5 1" solimp="0.9999 0.9999 0.001"/>
+    <joint name="fingers_mirror" joint1="left_driver" joint2="right_driver" polycoef="0 1 0 0 0" solref="4e-5 1" solimp="0.9999 0.9999 0.001"/>
   </equality>
   <actuator>
     <general name="gripper" joint="right_driver" ctrlrange="0 255" forcerange="-15 15"
