@@ -62,8 +62,8 @@ fn reduced_model_agrees_with_mujoco_within_5_percent() {
 }
 
 /// The same agreement on settled drives (1 s, past the spin-up transient that a 0.4 s run still holds),
-/// across the frequency and the grips at which the pad stays in contact (from 0.17 N: fig. 5.5's higher
-/// grip; below it MuJoCo's convex contact opens while sliding, README "The reduced-order model").
+/// across the frequency and the grips from fig. 5.5's higher one (0.17 N) up; below it the drift feels how
+/// MuJoCo's convex contact opens while sliding, where exact Coulomb does not (README, "The reduced-order model").
 #[test]
 fn reduced_model_agrees_with_mujoco_within_5_percent_on_settled_drives() {
     for (freq_hz, grip_n) in [(150.0, 0.5), (175.0, 0.17), (175.0, 1.0), (200.0, 0.5)] {
@@ -597,4 +597,18 @@ fn calibration_report_names_the_missing_physics_of_the_targets_it_misses() {
     assert!(notes[0].starts_with("ruler:") && notes[0].contains(&format!("{ruler:.0} Hz")) && notes[0].contains("= 1.95 mm/s"), "{}", notes[0]);
     assert!(notes[0].contains("17.0–17.4 mm/s in MuJoCo"), "{}", notes[0]);
     assert!(notes[1].starts_with("paper_sheet:") && notes[1].contains("flexibility"), "{}", notes[1]);
+
+    // Too slow at every friction, speeds either side of the target, a thick object that holds, and a
+    // fit on the reduced model alone: each gets a note that says which, and none claims what it did not measure.
+    let mut reduced_only = fit(ObjectKind::Ruler, 1.95, 18.8, 12.0);
+    (reduced_only.mujoco_mm_s, reduced_only.mujoco_friction, reduced_only.mujoco_probes, reduced_only.mujoco_net_mm_s) = (None, None, vec![], None);
+    let mut straddles = fit(ObjectKind::IdCard, 12.95, 30.0, 20.0);
+    straddles.mujoco_probes = vec![FrictionProbe { friction: 0.2, speed_mm_s: 30.0 }, FrictionProbe { friction: 0.3, speed_mm_s: 0.5 }];
+    let fits = [fit(ObjectKind::UtilityKnife, 9.7, 2.0, 1.2), straddles, fit(ObjectKind::Paperboard, 1.84, 1.6, 0.1), reduced_only];
+    let notes = missing_physics(&fits, &ModelSource::Embedded, 200.0).unwrap();
+    assert_eq!(notes.len(), 4, "{notes:#?}");
+    assert!(notes[0].starts_with("utility_knife:") && notes[0].contains("slower than its target") && notes[0].contains("no object matched"), "{}", notes[0]);
+    assert!(notes[1].starts_with("id_card:") && notes[1].contains("jumps across the target"), "{}", notes[1]);
+    assert!(notes[2].starts_with("paperboard:") && notes[2].contains("holds") && !notes[2].contains("flexibility"), "{}", notes[2]);
+    assert!(notes[3].starts_with("ruler:") && notes[3].contains("reduced model's closest friction") && !notes[3].contains("MuJoCo"), "{}", notes[3]);
 }

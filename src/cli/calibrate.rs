@@ -495,6 +495,8 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         };
         params = with_inclination_grips(&params, low, high, &what)?;
     }
+    // (before anything is written: a report that cannot be made leaves no half of its outputs)
+    let missing = vfm::experiment::calibrate::missing_physics(&fits, &source, args.freq_hz)?;
     let params_path = args.out.join("params.json");
     super::write_atomically(&params_path, params.as_bytes())?;
 
@@ -543,7 +545,6 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
             vfm::experiment::mechanism::TRANSLATES_ABOVE_MM_S
         );
     }
-    let missing = vfm::experiment::calibrate::missing_physics(&fits, &source, args.freq_hz)?;
     if !missing.is_empty() {
         let _ = write!(reach_note, "\nWhat the twin lacks for the targets it does not meet:\n\n");
         for note in &missing {

@@ -168,6 +168,9 @@ pub fn loaded_plate_resonance_hz(source: &ModelSource, object: ObjectKind) -> Re
 /// Sheets this thin or thinner bend under the pad and the ball; the twin's objects are rigid plates.
 const FLEXIBLE_SHEET_MAX_THICKNESS_MM: f64 = 0.05;
 
+/// Table 5.3's stiff thin plates, whose speeds the thesis measured falling with their mass.
+const RIGID_PLATES: [ObjectKind; 3] = [ObjectKind::UtilityKnife, ObjectKind::Ruler, ObjectKind::IdCard];
+
 /// For each object whose target the fit did not match (out of reach, or matched without motion): the
 /// physics the twin lacks, with the numbers that show it, measured on `source` (the file fitted). The
 /// issue asks for this instead of a tuned-away number.
@@ -176,39 +179,61 @@ pub fn missing_physics(fits: &[FrictionFit], source: &ModelSource, freq_hz: f64)
     let matched: Vec<&FrictionFit> = fits.iter().filter(|f| f.out_of_reach().is_none() && !f.holds_in_mujoco()).collect();
     for fit in fits {
         let (thickness_mm, mass_g) = fit.object.thesis_thickness_mm_and_mass_g();
-        if fit.holds_in_mujoco() && thickness_mm <= FLEXIBLE_SHEET_MAX_THICKNESS_MM {
+        if fit.holds_in_mujoco() {
+            notes.push(if thickness_mm <= FLEXIBLE_SHEET_MAX_THICKNESS_MM {
+                format!(
+                    "{}: its flexibility. The twin's {thickness_mm} mm sheet is a rigid plate, which the pad's \
+                     vibration does not break loose at the friction written; the real sheet bends around the pad \
+                     and the ball and moves as a membrane, which no rigid body reproduces.",
+                    fit.object
+                )
+            } else {
+                format!(
+                    "{}: it holds in the twin at the friction written (net {:.2} mm/s per step) where the rig moved it; \
+                     the drive does not break its stick at this grip, and the report cannot name a term that would.",
+                    fit.object,
+                    fit.mujoco_net_mm_s.unwrap_or_default()
+                )
+            });
+            continue;
+        }
+        let Some(reach) = fit.out_of_reach() else { continue };
+        // MuJoCo's probes where it was searched, else the reduced model's closest point only
+        let speeds: Vec<f64> = if fit.mujoco_probes.is_empty() { vec![fit.predicted_mm_s] } else { fit.mujoco_probes.iter().map(|p| p.speed_mm_s).collect() };
+        let (too_fast, too_slow) = (speeds.iter().all(|&v| v > fit.target_mm_s), speeds.iter().all(|&v| v < fit.target_mm_s));
+        let own = loaded_plate_resonance_hz(source, fit.object)?;
+        let resonance = format!(
+            "In the twin the drift is the resonance of the pad and the object stuck to it on the bending plate along ξ, \
+             √(k_ξ/(m_pad + M))/2π: {own:.0} Hz with its {mass_g} g against the ERM's {freq_hz} Hz ({})",
+            {
+                let mut others = Vec::new();
+                for other in &matched {
+                    others.push(format!("{} {:.0} Hz", other.object, loaded_plate_resonance_hz(source, other.object)?));
+                }
+                if others.is_empty() { "no object matched to compare".to_string() } else { others.join(", ") }
+            }
+        );
+        if !too_fast && !too_slow {
             notes.push(format!(
-                "{}: its flexibility. The twin's {thickness_mm} mm sheet is a rigid plate, which the pad's \
-                 vibration does not break loose at any friction searched; the real sheet bends around the pad \
-                 and the ball and moves as a membrane, which no rigid body reproduces.",
-                fit.object
+                "{}: out of reach ({reach}): its speed jumps across the target between frictions searched, between \
+                 sticking and sliding, so no friction within ±{:.0} % was found; a finer search may find a fit on that \
+                 cliff, not a mechanism. {resonance}.",
+                fit.object,
+                REACH_TOLERANCE * 100.0
             ));
             continue;
         }
-        let speeds = if fit.mujoco_probes.is_empty() { vec![fit.predicted_mm_s] } else { fit.mujoco_probes.iter().map(|p| p.speed_mm_s).collect() };
-        let too_fast = fit.out_of_reach().is_some() && speeds.iter().all(|&v| v > fit.target_mm_s);
-        if !too_fast {
-            if let Some(reach) = fit.out_of_reach() {
-                notes.push(format!("{}: out of reach ({reach}); the twin's drive does not reach its speed at any friction.", fit.object));
-            }
-            continue;
-        }
-        let own = loaded_plate_resonance_hz(source, fit.object)?;
-        let drift = match &fit.mujoco_friction {
-            Some(_) => {
-                let (lo, hi) = speeds.iter().fold((f64::MAX, f64::MIN), |(lo, hi), &v| (lo.min(v), hi.max(v)));
-                format!("{lo:.1}–{hi:.1} mm/s in MuJoCo")
-            }
-            None => format!("{:.1} mm/s at best on the reduced model (μ {:.3})", fit.predicted_mm_s, fit.friction),
+        let drift = if fit.mujoco_probes.is_empty() {
+            format!("{:.1} mm/s at the reduced model's closest friction (μ {:.3})", fit.predicted_mm_s, fit.friction)
+        } else {
+            let (lo, hi) = speeds.iter().fold((f64::MAX, f64::MIN), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+            format!("{lo:.1}–{hi:.1} mm/s in MuJoCo at every friction searched")
         };
-        let mut others = Vec::new();
-        for other in &matched {
-            others.push(format!("{} {:.0} Hz", other.object, loaded_plate_resonance_hz(source, other.object)?));
-        }
-        // The thesis' rigid plates slow with the square of their mass (knife -> ruler to the digit): what
-        // the nearest matched object's speed says this one should do.
+        // How the thesis' rigid plates slow with their mass (knife -> ruler as M⁻², to the digit): what the
+        // matched rigid plate nearest in mass says this object should do.
         let scaling = matched
             .iter()
+            .filter(|f| RIGID_PLATES.contains(&f.object))
             .min_by(|a, b| {
                 let d = |f: &FrictionFit| (f.object.thesis_thickness_mm_and_mass_g().1 / mass_g).ln().abs();
                 d(a).total_cmp(&d(b))
@@ -216,8 +241,8 @@ pub fn missing_physics(fits: &[FrictionFit], source: &ModelSource, freq_hz: f64)
             .map(|r| {
                 let m_ref = r.object.thesis_thickness_mm_and_mass_g().1;
                 format!(
-                    " The thesis' rigid plates slow with the square of their mass: {}'s {:.2} mm/s × ({m_ref} / {mass_g})² \
-                     = {:.2} mm/s (target {:.2}).",
+                    " Scaled from {}'s target as M⁻² (how the thesis' knife, ruler and ID card slow with their mass): \
+                     {:.2} mm/s × ({m_ref} / {mass_g})² = {:.2} mm/s (target {:.2}).",
                     r.object,
                     r.target_mm_s,
                     r.target_mm_s * (m_ref / mass_g).powi(2),
@@ -226,14 +251,13 @@ pub fn missing_physics(fits: &[FrictionFit], source: &ModelSource, freq_hz: f64)
             })
             .unwrap_or_default();
         notes.push(format!(
-            "{}: the finger's dependence on the object's mass. In the twin the drift is the resonance of the pad and \
-             the object stuck to it on the bending plate along ξ, √(k_ξ/(m_pad + M))/2π: {own:.0} Hz with its \
-             {mass_g} g against the ERM's {freq_hz} Hz ({}), so it drifts at {drift} whatever its friction, \
-             which acts only while it slips.{scaling} The twin's single plate resonance does not give that \
-             (the thesis' unknown map Γ of the finger's structure, eq. 4.4); a fig. 5.4 curve measured on the \
+            "{}: the finger's dependence on the object's mass. {resonance}, so it drifts {} its target, at {drift}: \
+             friction acts only while it slips and does not move that resonance.{scaling} A single plate \
+             resonance ties the drift to where the mass puts it, not to a steady fall with mass (the thesis' \
+             unknown map Γ of the finger's structure, eq. 4.4, is what is missing); a fig. 5.4 curve measured on the \
              rig (`--frequency-targets`) refits the ERM and the plate.",
             fit.object,
-            if others.is_empty() { "no matched object to compare".into() } else { others.join(", ") },
+            if too_fast { "faster than" } else { "slower than" },
         ));
     }
     Ok(notes)

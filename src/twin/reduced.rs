@@ -270,7 +270,7 @@ impl ReducedModel {
         self.steer_rate_rad_s += motor_accel / BEVEL_GEAR_RATIO * dt;
         self.steer_rad += self.steer_rate_rad_s * dt;
         // (the shaft is still most of the time: its direction is recomputed only when it turned)
-        if self.steer_rad != self.steer_sin_cos_at {
+        if self.steer_rad.to_bits() != self.steer_sin_cos_at.to_bits() {
             self.steer_sin_cos_at = self.steer_rad;
             self.steer_sin_cos = self.steer_rad.sin_cos();
         }
