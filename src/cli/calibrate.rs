@@ -232,7 +232,7 @@ fn inclination_report(fit: &InclinationFit) -> String {
         Some(true) => format!(
             "At twice the fitted higher grip the disk climbs at {:.0}° too: in the twin the loss above {:.0}° is that grip giving way to gravity, \
              not the ERM's drive running out as in the thesis (with a weaker ERM, ~0.21 g instead of 0.3, the twin's drive does run out above 60°, \
-             but only within ~2.5 % of that mass and at the cost of Table 5.3's ID card: README, \"What fig. 5.5 needs of the twin\").",
+             but only within about ±2.5 % of that mass and at the cost of Table 5.3's ID card: README, \"What fig. 5.5 needs of the twin\").",
             fit.thresholds.stop_above_deg + fit.thresholds.margin_deg,
             fit.thresholds.stop_above_deg
         ),
