@@ -273,8 +273,8 @@ pub fn frequency(mut args: FrequencyArgs) -> anyhow::Result<()> {
         results.setup, results.model, results.object, results.grip_n, protocol.steps, protocol.step_s,
         if rising { "rises at every step of the sweep" } else { "does not rise monotonically" },
         if args.rig.runs_reduced() {
-            " The reduced model stands for MuJoCo's finger scene (README, \"The reduced-order model\", for how close), and reads a few % above \
-             the full scene, whose VFM mount moves with the arm."
+            " The reduced model stands for MuJoCo's finger scene (fixed fixtures); README, \"The reduced-order model\", for how close it comes \
+             to the finger scene and to the full scene."
         } else {
             ""
         }
