@@ -346,7 +346,7 @@ fn mechanism_report(fit: Option<&MechanismFit>) -> String {
     }
     let against = match fit.mujoco_against_reduced() {
         Some(d) => format!(
-            "MuJoCo runs the full scene, whose 2F-85 fingertip gives a little: here it reads {:+.0} % against the reduced model on average (README, \"The reduced-order model\"); \
+            "MuJoCo runs the full scene (the arm and the gripper around the finger): here it reads {:+.0} % against the reduced model on average (README, \"The reduced-order model\"); \
              \"left the grasp\": the random walk could not keep an object that fast in the grasp.",
             d * 100.0
         ),
