@@ -116,3 +116,17 @@ fn a_diverging_simulation_stops_with_a_clear_error() {
         other => panic!("expected a divergence error, got {other:?}"),
     }
 }
+
+/// The finger drives the disk as fast on the arm as on a fixed mount: the Gen3 and the 2F-85 around it
+/// are not springs that soak up the ERM's vibration (the 2F-85's linkage equalities once were: the full
+/// scene drifted 5-6 % slower, models/CHANGELOG.md 2026-12-17).
+#[test]
+fn the_arm_and_gripper_do_not_soak_up_the_drive() {
+    use vfm::twin::{Grip, SceneKind, TwinConfig};
+    for freq_hz in [175.0, 200.0] {
+        let on_arm = drift(full_scene(0.5, 0.0), freq_hz, Spin::Ccw, 0.0, 0.6).speed_mm_s;
+        let fixed = TwinConfig { scene: SceneKind::Finger, grip: Grip::Force { newtons: 0.5 }, ..TwinConfig::default() };
+        let fixed = drift(fixed, freq_hz, Spin::Ccw, 0.0, 0.6).speed_mm_s;
+        assert!((on_arm / fixed - 1.0).abs() < 0.03, "{freq_hz} Hz: on the arm {on_arm:.2}, fixed mount {fixed:.2} mm/s");
+    }
+}
