@@ -177,6 +177,14 @@ const RIGID_PLATES: [ObjectKind; 3] = [ObjectKind::UtilityKnife, ObjectKind::Rul
 pub fn missing_physics(fits: &[FrictionFit], source: &ModelSource, freq_hz: f64) -> Result<Vec<String>, CalibrationError> {
     let mut notes = Vec::new();
     let matched: Vec<&FrictionFit> = fits.iter().filter(|f| f.out_of_reach().is_none() && !f.holds_in_mujoco()).collect();
+    // each resonance compiles the object's scene: once per object, and only if some target is out of reach
+    let mut resonances: Vec<(ObjectKind, f64)> = Vec::new();
+    if fits.iter().any(|f| f.out_of_reach().is_some() && !f.holds_in_mujoco()) {
+        for fit in fits {
+            resonances.push((fit.object, loaded_plate_resonance_hz(source, fit.object)?));
+        }
+    }
+    let resonance_of = |object: ObjectKind| resonances.iter().find(|(o, _)| *o == object).map_or(f64::NAN, |(_, hz)| *hz);
     for fit in fits {
         let (thickness_mm, mass_g) = fit.object.thesis_thickness_mm_and_mass_g();
         if fit.holds_in_mujoco() {
@@ -201,17 +209,12 @@ pub fn missing_physics(fits: &[FrictionFit], source: &ModelSource, freq_hz: f64)
         // MuJoCo's probes where it was searched, else the reduced model's closest point only
         let speeds: Vec<f64> = if fit.mujoco_probes.is_empty() { vec![fit.predicted_mm_s] } else { fit.mujoco_probes.iter().map(|p| p.speed_mm_s).collect() };
         let (too_fast, too_slow) = (speeds.iter().all(|&v| v > fit.target_mm_s), speeds.iter().all(|&v| v < fit.target_mm_s));
-        let own = loaded_plate_resonance_hz(source, fit.object)?;
+        let own = resonance_of(fit.object);
+        let others: Vec<String> = matched.iter().map(|o| format!("{} {:.0} Hz", o.object, resonance_of(o.object))).collect();
         let resonance = format!(
             "In the twin the drift is the resonance of the pad and the object stuck to it on the bending plate along ξ, \
              √(k_ξ/(m_pad + M))/2π: {own:.0} Hz with its {mass_g} g against the ERM's {freq_hz} Hz ({})",
-            {
-                let mut others = Vec::new();
-                for other in &matched {
-                    others.push(format!("{} {:.0} Hz", other.object, loaded_plate_resonance_hz(source, other.object)?));
-                }
-                if others.is_empty() { "no object matched to compare".to_string() } else { others.join(", ") }
-            }
+            if others.is_empty() { "no object matched to compare".to_string() } else { others.join(", ") }
         );
         if !too_fast && !too_slow {
             notes.push(format!(

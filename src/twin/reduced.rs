@@ -105,8 +105,8 @@ impl ReducedParams {
 /// The state and inputs of the reduced model.
 #[derive(Debug, Clone)]
 pub struct ReducedModel {
-    /// Fixed at construction (the step's constants are derived from them once): read them through
-    /// [`Self::params`], [`Self::grip_n`], [`Self::gravity_o`] and [`Self::timestep_s`].
+    /// Fixed at construction (the step's constants are derived from them once); gravity and the
+    /// timestep are read through [`Self::gravity_o`] and [`Self::timestep_s`].
     params: ReducedParams,
     /// Grip preload f_b (N) and gravity (m/s²) in frame O: in-plane x, y and along the normal z.
     grip_n: f64,
@@ -172,14 +172,6 @@ impl ReducedModel {
             object_zeta_v: 0.0,
             pad_normal_n: 0.0,
         }
-    }
-
-    pub fn params(&self) -> &ReducedParams {
-        &self.params
-    }
-
-    pub fn grip_n(&self) -> f64 {
-        self.grip_n
     }
 
     /// Gravity in frame O (m/s²): in-plane x, y and along the normal z.
