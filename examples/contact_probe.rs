@@ -1,5 +1,6 @@
 //! The pad-object normal force through the ERM's cycle at a grip, MuJoCo's finger scene beside the
 //! reduced model: how often the pad lifts off, and what it presses with. `-- FREQ_HZ GRIP_N...`
+//! (env `VFM_DURATION_S`, `VFM_MODELS`)
 use vfm::twin::reduced::{ReducedModel, ReducedParams};
 use vfm::twin::{Grip, ModelSource, ObjectKind, SceneKind, Spin, Twin, TwinConfig};
 
@@ -17,13 +18,15 @@ fn main() -> anyhow::Result<()> {
     let freq_hz = args[0];
     // `VFM_MODELS=DIR` runs MuJoCo on a models/ copy (e.g. another timestep)
     let source = std::env::var_os("VFM_MODELS").map(|d| ModelSource::Dir(d.into())).unwrap_or_default();
+    // `VFM_DURATION_S=S` measures over S seconds instead of 0.5
+    let duration_s: f64 = std::env::var("VFM_DURATION_S").ok().map(|s| s.parse()).transpose()?.unwrap_or(0.5);
     for &grip_n in &args[1..] {
         let config = TwinConfig { scene: SceneKind::Finger, grip: Grip::Force { newtons: grip_n }, models: source.clone(), ..TwinConfig::default() };
         let mut twin = Twin::new(config)?;
         twin.set_erm(freq_hz, Spin::Ccw);
         twin.step_n(twin.steps_for(0.3))?;
         let (mut fm, mut xm) = (Vec::new(), Vec::new());
-        for _ in 0..twin.steps_for(0.5) {
+        for _ in 0..twin.steps_for(duration_s) {
             twin.step_n(1)?;
             fm.push(twin.pad_normal_force_n());
             xm.push(twin.object_pose_o().x_m);
@@ -33,12 +36,12 @@ fn main() -> anyhow::Result<()> {
         r.set_erm(freq_hz, Spin::Ccw);
         r.step_n(r.steps_for(0.3));
         let (mut fr, mut xr) = (Vec::new(), Vec::new());
-        for _ in 0..r.steps_for(0.5) {
+        for _ in 0..r.steps_for(duration_s) {
             r.step_n(1);
             fr.push(r.pad_normal_n());
             xr.push(r.object_pose().x_m);
         }
-        println!("{freq_hz} Hz, {grip_n} N\n  MuJoCo:  {}\n  reduced: {}", stats(&fm, &xm, twin.timestep_s()), stats(&fr, &xr, 1e-5));
+        println!("{freq_hz} Hz, {grip_n} N\n  MuJoCo:  {}\n  reduced: {}", stats(&fm, &xm, twin.timestep_s()), stats(&fr, &xr, r.timestep_s()));
     }
     Ok(())
 }

@@ -62,8 +62,7 @@ fn reduced_model_agrees_with_mujoco_within_5_percent() {
 }
 
 /// The same agreement on settled drives (1 s, past the spin-up transient that a 0.4 s run still holds),
-/// across the frequency and the grips from fig. 5.5's higher one (0.17 N) up; below it the drift feels how
-/// MuJoCo's convex contact opens while sliding, where exact Coulomb does not (README, "The reduced-order model").
+/// across the frequency and the grips from fig. 5.5's higher one (0.17 N) up; the lighter grips are below.
 #[test]
 fn reduced_model_agrees_with_mujoco_within_5_percent_on_settled_drives() {
     for (freq_hz, grip_n) in [(150.0, 0.5), (175.0, 0.17), (175.0, 1.0), (200.0, 0.5)] {
@@ -72,6 +71,23 @@ fn reduced_model_agrees_with_mujoco_within_5_percent_on_settled_drives() {
         let reduced = run_drift_reduced(finger(grip_n), settled).unwrap().speed_mm_s;
         let error = (reduced / mujoco - 1.0).abs();
         assert!(error < 0.05, "{freq_hz} Hz, {grip_n} N over 1 s: MuJoCo {mujoco:.2}, reduced {reduced:.2} mm/s ({:.1} %)", error * 100.0);
+    }
+}
+
+/// At the light grips the pad leaves the object for half the ERM's cycle and the disk hops between the pad
+/// and the ball: there the ball's mount (the passive fixture on its servo) takes part, and the reduced model,
+/// which carries it, agrees within 5 %. With the ball held rigid it drifted 31 % (225 Hz, 0.1 N) and 47 %
+/// (250 Hz, 0.13 N) too fast.
+#[test]
+fn reduced_model_agrees_with_mujoco_within_5_percent_at_light_grips_where_the_object_hops() {
+    for (freq_hz, grip_n) in [(200.0, 0.05), (225.0, 0.1), (250.0, 0.13)] {
+        // started 15 mm back: at 30 mm/s the disk would leave the grasp within the run from the centre
+        let config = TwinConfig { object_start_m: [-0.015, 0.0], ..finger(grip_n) };
+        let settled = DriftRun { duration_s: 0.6, sample_hz: 500.0, ..run(freq_hz, Spin::Ccw) };
+        let mujoco = run_drift(config.clone(), settled, |_| {}).unwrap().speed_mm_s;
+        let reduced = run_drift_reduced(config, settled).unwrap().speed_mm_s;
+        let error = (reduced / mujoco - 1.0).abs();
+        assert!(error < 0.05, "{freq_hz} Hz, {grip_n} N: MuJoCo {mujoco:.2}, reduced {reduced:.2} mm/s ({:.1} %)", error * 100.0);
     }
 }
 

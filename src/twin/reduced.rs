@@ -4,7 +4,8 @@
 //! plane, the object's yaw (driven at the contact, off its COM: thesis eq. 4.7) with the pad's
 //! torsional friction in one elliptic cone with the sliding friction (eq. 4.8, as MuJoCo's condim-4
 //! contact), the shaft turning as the twin's servo turns it, and the normal direction as
-//! the pad on its sleeve spring and the object between the pad and the ball, with unilateral contacts
+//! the pad on its sleeve spring and the object between the pad and the ball (the ball on its mount's
+//! servo), with unilateral contacts
 //! as stiff as the twin's (a rigid preloaded normal misses the pad's lift-off, which carries the drift). Its parameters are read from the compiled MuJoCo model, so the two
 //! backends cannot drift apart; it runs hundreds of times faster than MuJoCo for fits and sweeps.
 
@@ -53,6 +54,12 @@ pub struct ReducedParams {
     pub sleeve_damping_n_s_m: f64,
     /// Contact time constant (s), as the twin's solref.
     pub contact_time_s: f64,
+    /// The passive finger's mount along the normal as the finger scene holds it (its opening slide's
+    /// position servo): the moving mass (kg), the servo's stiffness (N/m) and its damping with the slide's
+    /// (N s/m). The ball rides on it; held rigid, the light grips drift up to 50 % too fast (README).
+    pub ball_mount_mass_kg: f64,
+    pub ball_mount_stiffness_n_m: f64,
+    pub ball_mount_damping_n_s_m: f64,
 }
 
 impl ReducedParams {
@@ -74,6 +81,10 @@ impl ReducedParams {
             .ok_or_else(|| TwinError::MissingName { kind: "actuator", name: STEER_ACTUATOR.into() })?;
         let (motor, shaft) = (joint(STEER_MOTOR_JOINT)?, joint(STEER_SHAFT_JOINT)?);
         let motor_body = m.jnt_bodyid()[motor] as usize;
+        let mount = joint(PASSIVE_OPENING)?;
+        let mount_servo = m.name_to_id(MjtObjBase::mjOBJ_ACTUATOR, PASSIVE_OPENING)
+            .ok_or_else(|| TwinError::MissingName { kind: "actuator", name: PASSIVE_OPENING.into() })?;
+        let mount_mass = m.body_subtreemass()[m.jnt_bodyid()[mount] as usize] + m.dof_armature()[m.jnt_dofadr()[mount] as usize];
         let erm_act = m.name_to_id(MjtObjBase::mjOBJ_ACTUATOR, ERM_ACTUATOR)
             .ok_or_else(|| TwinError::MissingName { kind: "actuator", name: ERM_ACTUATOR.into() })?;
         Ok(Self {
@@ -98,6 +109,9 @@ impl ReducedParams {
             sleeve_stiffness_n_m: m.actuator_gainprm()[sleeve][0],
             sleeve_damping_n_s_m: -m.actuator_biasprm()[sleeve][2],
             contact_time_s: 1e-4,
+            ball_mount_mass_kg: mount_mass,
+            ball_mount_stiffness_n_m: m.actuator_gainprm()[mount_servo][0],
+            ball_mount_damping_n_s_m: -m.actuator_biasprm()[mount_servo][2] + m.dof_damping()[m.jnt_dofadr()[mount] as usize],
         })
     }
 }
@@ -136,6 +150,9 @@ pub struct ReducedModel {
     pad_zeta_v: f64,
     object_zeta_m: f64,
     object_zeta_v: f64,
+    /// The ball's mount, away from the object (m), and its velocity.
+    mount_m: f64,
+    mount_v: f64,
     pad_normal_n: f64,
 }
 
@@ -170,6 +187,8 @@ impl ReducedModel {
             pad_zeta_v: 0.0,
             object_zeta_m: 0.0,
             object_zeta_v: 0.0,
+            mount_m: 0.0,
+            mount_v: 0.0,
             pad_normal_n: 0.0,
         }
     }
@@ -188,12 +207,16 @@ impl ReducedModel {
         let p = self.params;
         let StepConstants { w_obj, w_pad, k_p, c_p, k_w, c_w, rest_pad_pen, rest_ball_pen, .. } = self.k;
         let pad_pen = rest_pad_pen + self.pad_zeta_m - self.object_zeta_m;
-        let ball_pen = rest_ball_pen + self.object_zeta_m;
+        let ball_pen = rest_ball_pen + self.object_zeta_m - self.mount_m;
         let n_pad = if pad_pen > 0.0 { (k_p * pad_pen + c_p * (self.pad_zeta_v - self.object_zeta_v)).max(0.0) } else { 0.0 };
-        let n_ball = if ball_pen > 0.0 { (k_w * ball_pen + c_w * self.object_zeta_v).max(0.0) } else { 0.0 };
+        let n_ball = if ball_pen > 0.0 { (k_w * ball_pen + c_w * (self.object_zeta_v - self.mount_v)).max(0.0) } else { 0.0 };
         let sleeve = self.grip_n + w_obj + w_pad - p.sleeve_stiffness_n_m * self.pad_zeta_m - p.sleeve_damping_n_s_m * self.pad_zeta_v;
         self.pad_zeta_v += (sleeve + f_zeta - n_pad - w_pad) / p.pad_mass_kg * dt;
         self.object_zeta_v += (n_pad - n_ball - w_obj) / p.object_mass_kg * dt;
+        // the mount about its loaded rest: its servo already holds f_b there (the twin corrects the preload
+        // until the ball carries f_b), so only the ball force's swing about f_b moves it
+        self.mount_v += (n_ball - self.grip_n - p.ball_mount_stiffness_n_m * self.mount_m - p.ball_mount_damping_n_s_m * self.mount_v) * self.k.inv_mount * dt;
+        self.mount_m += self.mount_v * dt;
         self.pad_zeta_m += self.pad_zeta_v * dt;
         self.object_zeta_m += self.object_zeta_v * dt;
         self.pad_normal_n = n_pad;
@@ -319,6 +342,7 @@ struct StepConstants {
     inv_m: f64,
     inv_i: f64,
     inv_pad: f64,
+    inv_mount: f64,
     mu: f64,
     mu_t: f64,
     /// Weights along the normal (N); the contacts' stiffness (N/m) and damping (N s/m) as the twin's
@@ -344,6 +368,7 @@ impl StepConstants {
             inv_m: 1.0 / p.object_mass_kg,
             inv_i: 1.0 / p.object_yaw_inertia_kg_m2,
             inv_pad: 1.0 / p.pad_mass_kg,
+            inv_mount: 1.0 / p.ball_mount_mass_kg,
             mu: p.friction,
             mu_t: p.torsional_friction_m.max(1e-9),
             w_obj,
