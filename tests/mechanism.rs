@@ -182,6 +182,28 @@ fn the_grip_search_finds_the_grip_that_slides_between_the_two_angles() {
     assert!(!fit.reached && fit.grip_n.is_some_and(|g| (0.19..=0.2).contains(&g)), "{fit:?}");
 }
 
+/// Where the disk hops, whether it climbs is not monotonic in the grip: at 30° MuJoCo's disk climbed at
+/// 0.049 N, lost at 0.051 and 0.052 N and climbed again at 0.055 N. The bisection's edges then come out
+/// inverted, and the search scans above them for a grip that climbs at 25° and loses at 30°.
+#[test]
+fn the_grip_search_finds_a_window_where_the_climb_is_not_monotonic_in_the_grip() {
+    let climbs = |grip: f64, angle_deg: f64| {
+        let up = if angle_deg < 27.0 { grip > 0.0485 } else { grip > 0.0488 && !(0.0500..0.0535).contains(&grip) };
+        Ok::<bool, std::convert::Infallible>(up)
+    };
+    // started where the reduced model put it, the bisection at 30° lands on the lone climbing grip below the window
+    let fit = fit_threshold_grip(25.0, 30.0, Some(0.035), 0.03, 12, climbs).unwrap();
+    let (lower, upper) = (fit.window_n.0.unwrap(), fit.window_n.1.unwrap());
+    assert!(lower > upper, "the edges come out inverted here: {fit:?}");
+    let grip = fit.grip_n.unwrap();
+    assert!(fit.reached && fit.found_by_scan, "{fit:?}");
+    assert!((0.0500..0.0535).contains(&grip), "{grip} climbs at 25° and loses at 30°");
+    assert!(climbs(grip, 25.0).unwrap() && !climbs(grip, 30.0).unwrap());
+    // A monotonic drive still gets the window's middle, no scan.
+    let fit = fit_threshold_grip(25.0, 30.0, Some(0.035), 0.03, 12, |g, a| Ok::<bool, std::convert::Infallible>(g > if a < 27.0 { 0.04 } else { 0.06 })).unwrap();
+    assert!(fit.reached && !fit.found_by_scan && (0.04..0.06).contains(&fit.grip_n.unwrap()), "{fit:?}");
+}
+
 /// `vfm calibrate` fits the fig. 5.5 grips (reduced model here: `--no-confirm`), and the inclination
 /// sweep run with the file it writes shows the thesis' thresholds: the low grip slides above 25°,
 /// the higher grip drives the disk to 60° and not above.

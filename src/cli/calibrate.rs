@@ -155,6 +155,7 @@ fn inclination_thresholds(args: &CalibrateArgs) -> anyhow::Result<InclinationThr
 
 fn fit_inclination(args: &CalibrateArgs, t: InclinationThresholds, params_json: &str) -> anyhow::Result<InclinationFit> {
     let mujoco_drives = if args.no_confirm { 0 } else { 2 * (2 * args.mujoco_evaluations.max(1) + 2) + 1 };
+    // (the bar's length leaves out the scan above inverted edges, up to 2 × SCAN_GRIPS drives, rarely run)
     let bar = super::progress_bar((2 * (2 * args.grip_evaluations + 2) + mujoco_drives) as u64, "fitting the fig. 5.5 grips");
     let search = |model: PhysicsModel, threshold: f64, start: Option<f64>, evaluations: usize| {
         fit_threshold_grip(threshold, threshold + t.margin_deg, start, 0.03, evaluations, |grip, angle| {
@@ -211,6 +212,10 @@ fn inclination_report(fit: &InclinationFit) -> String {
     let grip = |f: &GripFit| {
         let edge = |e: Option<f64>| e.map(|g| format!("{g:.3}")).unwrap_or_else(|| "?".into());
         match f.grip_n {
+            Some(g) if f.found_by_scan => format!(
+                "{g:.3} N (edges inverted, {}° from {} N, {}° to {} N: found by a scan above them)",
+                f.climbs_deg, edge(f.window_n.0), f.fails_deg, edge(f.window_n.1)
+            ),
             Some(g) => format!("{g:.3} N (window {}–{} N)", edge(f.window_n.0), edge(f.window_n.1)),
             None => "none in range".into(),
         }
@@ -245,7 +250,8 @@ fn inclination_report(fit: &InclinationFit) -> String {
     format!(
         "\n## Fig. 5.5 thresholds: the two grips\n\nThe thesis does not state its grips (no force feedback). Each is searched by straight uphill drives of the {} \
          ({} s, continuous motion above 1 mm/s): on the reduced model, then in MuJoCo from there (the file gets MuJoCo's value). \
-         The grip written is the geometric middle of the window between the grip that starts to climb at the lower angle and the most that still loses at the upper one. \
+         The grip written is the geometric middle of the window between the grip that starts to climb at the lower angle and the most that still loses at the upper one; \
+         where those edges come out inverted (the hopping disk's climb is not monotonic in the grip), the least of a few grips above them that does both. \
          Where the grip is a fraction of the object's weight the two models part: MuJoCo's pad contact opens while the surfaces slide \
          (its convex contact model), the reduced model's keeps exact Coulomb complementarity (README, \"The reduced-order model\").\n\n\
          | grip | target | reduced model | MuJoCo | both angles |\n|---|---|---|---|---|\n{table}\n{why}\n",

@@ -432,8 +432,17 @@ pub struct GripFit {
     pub grip_n: Option<f64>,
     /// Whether the fitted grip was checked to climb at `climbs_deg` and lose at `fails_deg`.
     pub reached: bool,
+    /// Whether the grip was found by the scan of [`SCAN_GRIPS`] grips above inverted edges, not as the
+    /// window's middle.
+    pub found_by_scan: bool,
     pub probes: Vec<GripProbe>,
 }
+
+/// Grips tried, each at both angles, when the two edges come out inverted (the least grip that climbs at
+/// the lower angle above the most that loses at the upper one): where the disk hops, at a grip of a few
+/// times its weight, whether it climbs is not monotonic in the grip (MuJoCo's disk at 30°: climbs at
+/// 0.049 N, loses at 0.051 and 0.052, climbs at 0.055), so a window can lie just above the edges.
+pub const SCAN_GRIPS: usize = 6;
 
 /// Grip range of the search (N): from a touch to a firm hold of a 15 g disk.
 pub const GRIP_RANGE_N: (f64, f64) = (0.01, 1.0);
@@ -508,15 +517,31 @@ pub fn fit_threshold_grip<E>(
     };
     let (upper, _) = climb_boundary(fails_deg, start, relative_tolerance, max_evaluations, &mut probe)?;
     let (_, lower) = climb_boundary(climbs_deg, upper.or(start), relative_tolerance, max_evaluations, &mut probe)?;
-    let (grip_n, reached) = match (lower, upper) {
+    let (grip_n, reached, found_by_scan) = match (lower, upper) {
         (Some(lo), Some(hi)) if lo < hi => {
             let grip = (lo * hi).sqrt();
             let reached = probe(grip, climbs_deg)? && !probe(grip, fails_deg)?;
-            (Some(grip), reached)
+            (Some(grip), reached, false)
         }
-        _ => (upper.or(lower), false),
+        (Some(lo), Some(hi)) => {
+            // inverted edges: scan up from the lower edge to 1.25× the higher, ascending (the least grip wins)
+            let (from, to) = (lo.min(hi), lo.max(hi) * 1.25);
+            let mut found = None;
+            for k in 1..=SCAN_GRIPS {
+                let grip = from * (to / from).powf(k as f64 / SCAN_GRIPS as f64);
+                if !probe(grip, fails_deg)? && probe(grip, climbs_deg)? {
+                    found = Some(grip);
+                    break;
+                }
+            }
+            match found {
+                Some(grip) => (Some(grip), true, true),
+                None => (upper.or(lower), false, false),
+            }
+        }
+        _ => (upper.or(lower), false, false),
     };
-    Ok(GripFit { climbs_deg, fails_deg, window_n: (lower, upper), grip_n, reached, probes })
+    Ok(GripFit { climbs_deg, fails_deg, window_n: (lower, upper), grip_n, reached, found_by_scan, probes })
 }
 
 /// The parameter file with the fitted fig. 5.5 grips written in (those fitted; the rest kept).
