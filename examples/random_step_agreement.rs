@@ -2,7 +2,7 @@
 //! |yaw rate| per frequency, for one object.
 //! `cargo run --release --example random_step_agreement -- [OBJECT] [STEPS] [FREQS...]`
 //! (`VFM_PARAMS=FILE` runs both on another parameter file, `VFM_GRIP_N=1.0` at another grip,
-//! `VFM_CAMERA_HZ=29` at another frame rate)
+//! `VFM_CAMERA_HZ=29` at another frame rate, `VFM_MODELS=DIR` on a models/ copy, e.g. another timestep)
 use vfm::experiment::mechanism::{random_step_velocity, StepProtocol};
 use vfm::rig::{PoseMode, ReducedRig, RunSettings, SafeRig, TwinRig};
 use vfm::twin::reduced::{ReducedModel, ReducedParams};
@@ -14,9 +14,10 @@ fn main() -> anyhow::Result<()> {
     let steps: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(60);
     let freqs: Vec<f64> = args.map(|s| s.parse()).collect::<Result<_, _>>()?;
     let freqs = if freqs.is_empty() { vec![150.0, 200.0, 250.0] } else { freqs };
+    let models = std::env::var_os("VFM_MODELS").map(|d| ModelSource::Dir(d.into())).unwrap_or_default();
     let source = match std::env::var_os("VFM_PARAMS") {
-        Some(path) => ModelSource::Embedded.with_params_file(path.as_ref())?,
-        None => ModelSource::Embedded,
+        Some(path) => models.with_params_file(path.as_ref())?,
+        None => models,
     };
     let camera_hz: f64 = std::env::var("VFM_CAMERA_HZ").ok().map(|g| g.parse()).transpose()?.unwrap_or(30.0);
     let grip_n: f64 = std::env::var("VFM_GRIP_N").ok().map(|g| g.parse()).transpose()?.unwrap_or(0.5);

@@ -1,5 +1,6 @@
 //! The reduced-order model of the mechanism (thesis §4.1.2 plus the pad's mass and suspension, which
-//! the drift needs): the pad on its bending-plate spring along ξ, the object in the plane, exact
+//! the drift needs): the pad on its bending-plate spring along ξ and the sleeve's shear along η (both
+//! turning with the shaft), the object in the plane, exact
 //! Coulomb stick-slip (one friction impulse per step, stick or slip), gravity projected on the object
 //! plane, the object's yaw (driven at the contact, off its COM: thesis eq. 4.7) with the pad's
 //! torsional friction in one elliptic cone with the sliding friction (eq. 4.8, as MuJoCo's condim-4
@@ -29,6 +30,11 @@ pub struct ReducedParams {
     /// Bending-plate stiffness (N/m) and damping (N s/m) along ξ.
     pub plate_stiffness_n_m: f64,
     pub plate_damping_n_s_m: f64,
+    /// The sleeve's shear stiffness (N/m) and damping (N s/m) along η, across the plate: with an object
+    /// stuck to the pad it is a second lightly damped mode in the plane, the old drive's motion across a
+    /// new θ ringing out on it (150 Hz random steps: −11 % per frame without it).
+    pub shear_stiffness_n_m: f64,
+    pub shear_damping_n_s_m: f64,
     /// ERM spin-up time constant (s).
     pub spin_up_s: f64,
     /// The steering motor as the twin has it: its position servo (gain N m/rad, damping N m s/rad,
@@ -75,6 +81,7 @@ impl ReducedParams {
         };
         let rotor = body("vfm_erm_rotor")?;
         let xi = joint(PAD_JOINTS[0])?;
+        let eta = joint(PAD_JOINTS[1])?;
         let sleeve = m.name_to_id(MjtObjBase::mjOBJ_ACTUATOR, SLEEVE_ACTUATOR)
             .ok_or_else(|| TwinError::MissingName { kind: "actuator", name: SLEEVE_ACTUATOR.into() })?;
         let steer = m.name_to_id(MjtObjBase::mjOBJ_ACTUATOR, STEER_ACTUATOR)
@@ -93,6 +100,8 @@ impl ReducedParams {
             erm_arm_m: m.body_ipos()[rotor][0].hypot(m.body_ipos()[rotor][2]),
             plate_stiffness_n_m: m.jnt_stiffness()[xi],
             plate_damping_n_s_m: m.dof_damping()[m.jnt_dofadr()[xi] as usize],
+            shear_stiffness_n_m: m.jnt_stiffness()[eta],
+            shear_damping_n_s_m: m.dof_damping()[m.jnt_dofadr()[eta] as usize],
             spin_up_s: m.actuator_dynprm()[erm_act][0],
             steer_kp: m.actuator_gainprm()[steer][0],
             steer_kv: -m.actuator_biasprm()[steer][2],
@@ -130,6 +139,9 @@ pub struct ReducedModel {
     time_s: f64,
     pad_xi_m: f64,
     pad_v_m_s: f64,
+    /// The pad's shear along η (m) and its velocity.
+    pad_eta_m: f64,
+    pad_eta_v_m_s: f64,
     object_m: [f64; 2],
     object_v_m_s: [f64; 2],
     object_yaw_rad: f64,
@@ -170,6 +182,8 @@ impl ReducedModel {
             time_s: 0.0,
             pad_xi_m: 0.0,
             pad_v_m_s: 0.0,
+            pad_eta_m: 0.0,
+            pad_eta_v_m_s: 0.0,
             object_m: [0.0, 0.0],
             object_v_m_s: [0.0, 0.0],
             object_yaw_rad: 0.0,
@@ -282,7 +296,8 @@ impl ReducedModel {
         let (motor_err, motor_rate) = (BEVEL_GEAR_RATIO * (self.steer_command_rad - self.steer_rad), BEVEL_GEAR_RATIO * self.steer_rate_rad_s);
         let servo = (p.steer_kp * motor_err - p.steer_kv * motor_rate).clamp(-p.steer_torque_limit_n_m, p.steer_torque_limit_n_m);
         let motor_accel = (servo - p.steer_damping_n_m_s * motor_rate) / p.steer_inertia_kg_m2;
-        self.steer_rate_rad_s += motor_accel / BEVEL_GEAR_RATIO * dt;
+        let steer_accel = motor_accel / BEVEL_GEAR_RATIO;
+        self.steer_rate_rad_s += steer_accel * dt;
         self.steer_rad += self.steer_rate_rad_s * dt;
         // (the shaft is still most of the time: its direction is recomputed only when it turned)
         if self.steer_rad.to_bits() != self.steer_sin_cos_at.to_bits() {
@@ -290,28 +305,48 @@ impl ReducedModel {
             self.steer_sin_cos = self.steer_rad.sin_cos();
         }
         let xi_hat = [self.steer_sin_cos.1, self.steer_sin_cos.0];
+        let eta_hat = [-xi_hat[1], xi_hat[0]];
         let g_plane = [self.gravity_o[0], self.gravity_o[1]];
         let g_xi = g_plane[0] * xi_hat[0] + g_plane[1] * xi_hat[1];
+        let g_eta = g_plane[0] * eta_hat[0] + g_plane[1] * eta_hat[1];
         let normal_n = self.step_normal(f_zeta, dt);
         let spring_n = -p.plate_stiffness_n_m * self.pad_xi_m - p.plate_damping_n_s_m * self.pad_v_m_s;
         let pad_drive_n = spring_n + f_xi + p.pad_mass_kg * g_xi;
+        let shear_n = -p.shear_stiffness_n_m * self.pad_eta_m - p.shear_damping_n_s_m * self.pad_eta_v_m_s + p.pad_mass_kg * g_eta;
+        // ξ and η turn with the shaft: while it turns (rate Ω), the pad's coordinates feel the rotating
+        // frame's Coriolis, Euler and centrifugal terms; the Coriolis ones carry the ξ vibration of the pad
+        // and of the eccentric mass whirling on it (its offset l(cos φ, −sin φ) in ξ, ζ) into the η mode,
+        // which rings after every turn (MuJoCo, whose slides sit on the shaft, has them)
+        let (omega_s, (xi, eta)) = (self.steer_rate_rad_s, (self.pad_xi_m, self.pad_eta_m));
+        let (xi_v, eta_v) = (self.pad_v_m_s, self.pad_eta_v_m_s);
+        let (erm_xi, erm_xi_v) = (p.erm_mass_kg * p.erm_arm_m * c, -p.erm_mass_kg * p.erm_arm_m * self.erm_omega_rad_s * s);
+        let frame_xi = 2.0 * omega_s * p.pad_mass_kg * eta_v + steer_accel * p.pad_mass_kg * eta + omega_s * omega_s * (p.pad_mass_kg * xi + erm_xi);
+        let frame_eta = -2.0 * omega_s * (p.pad_mass_kg * xi_v + erm_xi_v) - steer_accel * (p.pad_mass_kg * xi + erm_xi) + omega_s * omega_s * p.pad_mass_kg * eta;
+        let (pad_drive_n, shear_n) = (pad_drive_n + frame_xi, shear_n + frame_eta);
 
         // Exact Coulomb friction as an impulse per step (Moreau's time-stepping): predict the velocities
         // without friction, then the impulse that would make the pad and the object's point under it move
         // together, spin included; inside the friction cone they stick, else they slip with the impulse on
-        // the cone against the relative velocity it leaves (maximal dissipation). The pad moves only along
-        // ξ (the shaft holds it across) and does not spin (the sleeve tip is held against the steering);
-        // the object is driven at the contact, off its COM, so the impulse also turns it.
-        let pad_v = self.pad_v_m_s + pad_drive_n / p.pad_mass_kg * dt;
+        // the cone against the relative velocity it leaves (maximal dissipation). The pad moves along ξ on
+        // the plate and along η on the sleeve's shear, and does not spin (the sleeve tip is held against the
+        // steering); the object is driven at the contact, off its COM, so the impulse also turns it.
+        let pad_v = self.pad_v_m_s + pad_drive_n * self.k.inv_pad * dt;
+        let pad_eta_v = self.pad_eta_v_m_s + shear_n * self.k.inv_pad * dt;
+        // the pad's velocity in frame O: its slides' plus the shaft's turn carrying it
+        let (world_xi_v, world_eta_v) = (pad_v - omega_s * eta, pad_eta_v + omega_s * xi);
+        let pad_v_o = [world_xi_v * xi_hat[0] + world_eta_v * eta_hat[0], world_xi_v * xi_hat[1] + world_eta_v * eta_hat[1]];
         let object_v = [self.object_v_m_s[0] + g_plane[0] * dt, self.object_v_m_s[1] + g_plane[1] * dt];
         let omega = self.object_yaw_rate_rad_s;
         // the contact (the pad's tip, on the shaft's axis) from the object's COM
-        let lever = [self.pad_xi_m * xi_hat[0] - self.object_m[0], self.pad_xi_m * xi_hat[1] - self.object_m[1]];
-        let contact = Contact::new(&self.k, xi_hat, lever);
-        let rel = [pad_v * xi_hat[0] - (object_v[0] - omega * lever[1]), pad_v * xi_hat[1] - (object_v[1] + omega * lever[0]), -omega];
+        let pad_o = [self.pad_xi_m * xi_hat[0] + self.pad_eta_m * eta_hat[0], self.pad_xi_m * xi_hat[1] + self.pad_eta_m * eta_hat[1]];
+        let lever = [pad_o[0] - self.object_m[0], pad_o[1] - self.object_m[1]];
+        let contact = Contact::new(&self.k, lever);
+        let rel = [pad_v_o[0] - (object_v[0] - omega * lever[1]), pad_v_o[1] - (object_v[1] + omega * lever[0]), -omega];
         let impulse = contact.friction_impulse(rel, normal_n * dt, &mut self.slip_shift);
-        self.pad_v_m_s = pad_v - (impulse[0] * xi_hat[0] + impulse[1] * xi_hat[1]) / p.pad_mass_kg;
+        self.pad_v_m_s = pad_v - (impulse[0] * xi_hat[0] + impulse[1] * xi_hat[1]) * self.k.inv_pad;
+        self.pad_eta_v_m_s = pad_eta_v - (impulse[0] * eta_hat[0] + impulse[1] * eta_hat[1]) * self.k.inv_pad;
         self.pad_xi_m += self.pad_v_m_s * dt;
+        self.pad_eta_m += self.pad_eta_v_m_s * dt;
         self.object_v_m_s = [object_v[0] + impulse[0] / p.object_mass_kg, object_v[1] + impulse[1] / p.object_mass_kg];
         self.object_yaw_rate_rad_s = omega + (lever[0] * impulse[1] - lever[1] * impulse[0] + impulse[2]) / p.object_yaw_inertia_kg_m2;
         self.integrate_object(dt);
@@ -414,17 +449,17 @@ fn symmetric_times(k: &[f64; 6], v: [f64; 3]) -> [f64; 3] {
 }
 
 impl Contact {
-    fn new(k: &StepConstants, xi_hat: [f64; 2], lever: [f64; 2]) -> Self {
+    fn new(k: &StepConstants, lever: [f64; 2]) -> Self {
         let (inv_m, inv_i, inv_pad) = (k.inv_m, k.inv_i, k.inv_pad);
         let (dx, dy) = (lever[0], lever[1]);
-        let (cx, cy) = (xi_hat[0], xi_hat[1]);
         let (mu, mu_t) = (k.mu, k.mu_t);
-        // W (the pad's inverse mass along ξ plus the object's at the contact, through the lever), scaled
+        // W (the pad's inverse mass in the plane, along ξ and η alike, plus the object's at the contact,
+        // through the lever), scaled
         let h = [
-            (inv_m + dy * dy * inv_i + inv_pad * cx * cx) * mu * mu,
-            (-dx * dy * inv_i + inv_pad * cx * cy) * mu * mu,
+            (inv_m + dy * dy * inv_i + inv_pad) * mu * mu,
+            -dx * dy * inv_i * mu * mu,
             -dy * inv_i * mu * mu_t,
-            (inv_m + dx * dx * inv_i + inv_pad * cy * cy) * mu * mu,
+            (inv_m + dx * dx * inv_i + inv_pad) * mu * mu,
             dx * inv_i * mu * mu_t,
             inv_i * mu_t * mu_t,
         ];
