@@ -457,16 +457,19 @@ fn reduced_model_keeps_its_drift_through_a_small_turn_of_the_shaft() {
     assert!((after / before - 1.0).abs() < 0.1, "before the turn {before:.1}, after {after:.1} mm/s");
 }
 
-/// The thesis' protocol itself: over the same 60 random steps (finger scene, ground truth) the reduced
-/// model's mean speed is within 5 % of MuJoCo's at 200 and 250 Hz, turns of the shaft included.
+/// The thesis' protocol itself: over fig. 5.4's 200 random steps (finger scene, ground truth) the reduced
+/// model's mean speed is within 5 % of MuJoCo's at 150, 200 and 250 Hz, turns of the shaft included. At
+/// 150 Hz it read −9 % until the reduced model had the sleeve's shear along η turning with the shaft (the
+/// mode a turn rings, through the Coriolis force of the vibrating pad and eccentric mass); at 250 Hz
+/// MuJoCo's 20 µs step runs the drift ~3 % fast (straight, 0.5 N: 59.8 mm/s against 58.0 at 5 µs).
 #[test]
 fn reduced_model_agrees_with_mujoco_on_the_random_steps() {
     use vfm::experiment::mechanism::random_step_velocity;
     use vfm::rig::{PoseMode, ReducedRig, RunSettings, SafeRig, TwinRig};
     use vfm::twin::reduced::{ReducedModel, ReducedParams};
     use vfm::twin::Twin;
-    let protocol = StepProtocol { steps: 60, ..StepProtocol::default() };
-    for freq_hz in [200.0, 250.0] {
+    let protocol = StepProtocol { steps: 200, ..StepProtocol::default() };
+    for freq_hz in [150.0, 200.0, 250.0] {
         let settings = RunSettings { freq_hz, ..RunSettings::default() };
         let mut twin = SafeRig::new(TwinRig::new(Twin::new(finger(0.5)).unwrap(), PoseMode::Truth, 30.0, [0.0, 0.0]));
         let mujoco = random_step_velocity(&mut twin, &protocol, &settings, None).unwrap().velocity_mm_s.mean;
