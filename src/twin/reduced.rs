@@ -22,7 +22,7 @@ use super::TwinError;
 /// Physical parameters (SI units).
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct ReducedParams {
-    /// Mass moving with the pad along ξ: pad, sleeve tip and ERM rotor (kg).
+    /// Mass moving with the pad along ξ, η and ζ: pad, sleeve tip and ERM rotor (kg).
     pub pad_mass_kg: f64,
     /// Eccentric mass (kg) and its arm (m).
     pub erm_mass_kg: f64,
@@ -317,12 +317,17 @@ impl ReducedModel {
         // frame's Coriolis, Euler and centrifugal terms; the Coriolis ones carry the ξ vibration of the pad
         // and of the eccentric mass whirling on it (its offset l(cos φ, −sin φ) in ξ, ζ) into the η mode,
         // which rings after every turn (MuJoCo, whose slides sit on the shaft, has them)
+        // (zero while the shaft is still, most of the time: skipped then)
         let (omega_s, (xi, eta)) = (self.steer_rate_rad_s, (self.pad_xi_m, self.pad_eta_m));
-        let (xi_v, eta_v) = (self.pad_v_m_s, self.pad_eta_v_m_s);
-        let (erm_xi, erm_xi_v) = (p.erm_mass_kg * p.erm_arm_m * c, -p.erm_mass_kg * p.erm_arm_m * self.erm_omega_rad_s * s);
-        let frame_xi = 2.0 * omega_s * p.pad_mass_kg * eta_v + steer_accel * p.pad_mass_kg * eta + omega_s * omega_s * (p.pad_mass_kg * xi + erm_xi);
-        let frame_eta = -2.0 * omega_s * (p.pad_mass_kg * xi_v + erm_xi_v) - steer_accel * (p.pad_mass_kg * xi + erm_xi) + omega_s * omega_s * p.pad_mass_kg * eta;
-        let (pad_drive_n, shear_n) = (pad_drive_n + frame_xi, shear_n + frame_eta);
+        let (pad_drive_n, shear_n) = if omega_s == 0.0 && steer_accel == 0.0 {
+            (pad_drive_n, shear_n)
+        } else {
+            let (xi_v, eta_v) = (self.pad_v_m_s, self.pad_eta_v_m_s);
+            let (erm_xi, erm_xi_v) = (p.erm_mass_kg * p.erm_arm_m * c, -p.erm_mass_kg * p.erm_arm_m * self.erm_omega_rad_s * s);
+            let frame_xi = 2.0 * omega_s * p.pad_mass_kg * eta_v + steer_accel * p.pad_mass_kg * eta + omega_s * omega_s * (p.pad_mass_kg * xi + erm_xi);
+            let frame_eta = -2.0 * omega_s * (p.pad_mass_kg * xi_v + erm_xi_v) - steer_accel * (p.pad_mass_kg * xi + erm_xi) + omega_s * omega_s * p.pad_mass_kg * eta;
+            (pad_drive_n + frame_xi, shear_n + frame_eta)
+        };
 
         // Exact Coulomb friction as an impulse per step (Moreau's time-stepping): predict the velocities
         // without friction, then the impulse that would make the pad and the object's point under it move
@@ -337,7 +342,7 @@ impl ReducedModel {
         let pad_v_o = [world_xi_v * xi_hat[0] + world_eta_v * eta_hat[0], world_xi_v * xi_hat[1] + world_eta_v * eta_hat[1]];
         let object_v = [self.object_v_m_s[0] + g_plane[0] * dt, self.object_v_m_s[1] + g_plane[1] * dt];
         let omega = self.object_yaw_rate_rad_s;
-        // the contact (the pad's tip, on the shaft's axis) from the object's COM
+        // the contact (the pad's tip, on the shaft's axis but for the pad's deflection) from the object's COM
         let pad_o = [self.pad_xi_m * xi_hat[0] + self.pad_eta_m * eta_hat[0], self.pad_xi_m * xi_hat[1] + self.pad_eta_m * eta_hat[1]];
         let lever = [pad_o[0] - self.object_m[0], pad_o[1] - self.object_m[1]];
         let contact = Contact::new(&self.k, lever);
@@ -381,7 +386,9 @@ struct StepConstants {
     mu: f64,
     mu_t: f64,
     /// Weights along the normal (N); the contacts' stiffness (N/m) and damping (N s/m) as the twin's
-    /// solref (pad-object on their pair's mass, ball-object on the object's); their rest penetrations (m).
+    /// solref (pad-object on their pair's mass, ball-object on the object's: on the object-and-mount pair's,
+    /// as MuJoCo scales its reference, the hopping light grips agree worse, 250 Hz / 0.1 N +41 % against +9 %,
+    /// a spring and damper being only MuJoCo's reference, not its constraint); their rest penetrations (m).
     w_obj: f64,
     w_pad: f64,
     k_p: f64,
