@@ -290,8 +290,9 @@ impl ReducedModel {
         }
         let (s, c) = self.erm_phase_rad.sin_cos();
         let w2 = self.erm_omega_rad_s * self.erm_omega_rad_s;
-        let f_xi = p.erm_mass_kg * p.erm_arm_m * (w2 * c + alpha * s);
-        let f_zeta = -p.erm_mass_kg * p.erm_arm_m * (w2 * s - alpha * c);
+        let erm_moment = self.k.erm_moment;
+        let f_xi = erm_moment * (w2 * c + alpha * s);
+        let f_zeta = -erm_moment * (w2 * s - alpha * c);
         // the steering motor's servo on the motor angle, its torque limited, the joints' damping outside it
         let (motor_err, motor_rate) = (BEVEL_GEAR_RATIO * (self.steer_command_rad - self.steer_rad), BEVEL_GEAR_RATIO * self.steer_rate_rad_s);
         let servo = (p.steer_kp * motor_err - p.steer_kv * motor_rate).clamp(-p.steer_torque_limit_n_m, p.steer_torque_limit_n_m);
@@ -323,7 +324,7 @@ impl ReducedModel {
             (pad_drive_n, shear_n)
         } else {
             let (xi_v, eta_v) = (self.pad_v_m_s, self.pad_eta_v_m_s);
-            let (erm_xi, erm_xi_v) = (p.erm_mass_kg * p.erm_arm_m * c, -p.erm_mass_kg * p.erm_arm_m * self.erm_omega_rad_s * s);
+            let (erm_xi, erm_xi_v) = (erm_moment * c, -erm_moment * self.erm_omega_rad_s * s);
             let frame_xi = 2.0 * omega_s * p.pad_mass_kg * eta_v + steer_accel * p.pad_mass_kg * eta + omega_s * omega_s * (p.pad_mass_kg * xi + erm_xi);
             let frame_eta = -2.0 * omega_s * (p.pad_mass_kg * xi_v + erm_xi_v) - steer_accel * (p.pad_mass_kg * xi + erm_xi) + omega_s * omega_s * p.pad_mass_kg * eta;
             (pad_drive_n + frame_xi, shear_n + frame_eta)
@@ -383,6 +384,8 @@ struct StepConstants {
     inv_i: f64,
     inv_pad: f64,
     inv_mount: f64,
+    /// The eccentric mass times its arm (kg m): its force, and its share of the rotating frame's terms.
+    erm_moment: f64,
     mu: f64,
     mu_t: f64,
     /// Weights along the normal (N); the contacts' stiffness (N/m) and damping (N s/m) as the twin's
@@ -411,6 +414,7 @@ impl StepConstants {
             inv_i: 1.0 / p.object_yaw_inertia_kg_m2,
             inv_pad: 1.0 / p.pad_mass_kg,
             inv_mount: 1.0 / p.ball_mount_mass_kg,
+            erm_moment: p.erm_mass_kg * p.erm_arm_m,
             mu: p.friction,
             mu_t: p.torsional_friction_m.max(1e-9),
             w_obj,
