@@ -8,12 +8,16 @@ fn main() {
     let lib_dir = match std::env::var("MUJOCO_DYNAMIC_LINK_DIR") {
         Ok(dir) => std::path::PathBuf::from(dir),
         Err(_) => {
-            let manifest_dir = std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR");
+            let manifest_dir =
+                std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR");
             std::path::Path::new(&manifest_dir).join(".mujoco/lib")
         }
     };
     if !lib_dir.join("libmujoco.so").exists() {
-        panic!("MuJoCo 3.17.0 is missing from {}: run scripts/setup.sh first", lib_dir.display());
+        panic!(
+            "MuJoCo 3.17.0 is missing from {}: run scripts/setup.sh first",
+            lib_dir.display()
+        );
     }
     println!("cargo::rustc-link-arg=-Wl,-rpath,{}", lib_dir.display());
 }

@@ -1,34 +1,56 @@
 //! The controllers, the run loop and the rigs: law (4.20), carrot switching, the stop radius, goals
 //! reached in the twin and through the serial path, the via-origin advantage, and the safety rules.
 
-use std::cell::Cell;
-
-use vfm::control::{steering_towards, CarrotController, Command, Controller, GoalController, Observation, Path, GOAL_TOLERANCE_M};
-use vfm::rig::{
-    run_controller, Clock, Finger, FingerTelemetry, PoseMode, PoseReading, PoseSource, Rig, RigError, RunSettings, SafeRig,
-    TwinRig, VirtualFingerRig,
+use vfm_core::control::{
+    steering_towards, CarrotController, Command, Controller, GoalController, Observation, Path,
+    GOAL_TOLERANCE_M,
 };
-use vfm::twin::sim::PlanarPose;
-use vfm::twin::{Spin, Twin, TwinConfig};
+use vfm_core::fake::{FakeRig, FakeRigSettings};
+use vfm_core::PlanarPose;
+use vfm_core::Spin;
+use vfm_core::{run_controller, Clock, Finger, PoseSource, RunSettings, SafeRig};
+use vfm_hw::VirtualFingerRig;
+use vfm_twin::{PoseMode, TwinRig};
+use vfm_twin::{Twin, TwinConfig};
 
 fn seen(x_mm: f64, y_mm: f64) -> Observation {
-    Observation { time_s: 0.0, point_m: Some([x_mm * 1e-3, y_mm * 1e-3]) }
+    Observation {
+        time_s: 0.0,
+        point_m: Some([x_mm * 1e-3, y_mm * 1e-3]),
+    }
 }
 
 #[test]
 fn law_4_20_steers_from_the_object_towards_the_goal() {
-    let cases = [([0.0, 0.0], [1.0, 0.0], 0.0), ([0.0, 0.0], [0.0, 1.0], 90.0), ([1.0, 1.0], [0.0, 0.0], -135.0), ([0.0, 0.0], [-1.0, 0.0], 180.0)];
+    let cases = [
+        ([0.0, 0.0], [1.0, 0.0], 0.0),
+        ([0.0, 0.0], [0.0, 1.0], 90.0),
+        ([1.0, 1.0], [0.0, 0.0], -135.0),
+        ([0.0, 0.0], [-1.0, 0.0], 180.0),
+    ];
     for (from, goal, expected_deg) in cases {
         let theta = steering_towards(from, goal).to_degrees();
-        assert!((theta - expected_deg).abs() < 1e-9, "{from:?} -> {goal:?}: {theta}");
+        assert!(
+            (theta - expected_deg).abs() < 1e-9,
+            "{from:?} -> {goal:?}: {theta}"
+        );
     }
 }
 
 #[test]
 fn goal_controller_stops_the_erm_within_2_mm_and_never_drives_blind() {
     let mut c = GoalController::direct([10e-3, 0.0], GOAL_TOLERANCE_M);
-    assert_eq!(c.step(&seen(0.0, 0.0)), Command { steer_rad: 0.0, erm_on: true });
-    let blind = c.step(&Observation { time_s: 0.1, point_m: None });
+    assert_eq!(
+        c.step(&seen(0.0, 0.0)),
+        Command {
+            steer_rad: 0.0,
+            erm_on: true
+        }
+    );
+    let blind = c.step(&Observation {
+        time_s: 0.1,
+        point_m: None,
+    });
     assert!(!blind.erm_on, "not tracked must stop the ERM");
     assert!(c.step(&seen(7.9, 0.0)).erm_on, "2.1 mm away still drives");
     assert!(!c.step(&seen(8.1, 0.0)).erm_on, "1.9 mm away stops");
@@ -39,53 +61,101 @@ fn goal_controller_stops_the_erm_within_2_mm_and_never_drives_blind() {
 fn via_origin_goes_through_the_origin_first() {
     let mut c = GoalController::via_origin([10e-3, 10e-3], GOAL_TOLERANCE_M);
     let first = c.step(&seen(0.0, -10.0));
-    assert!((first.steer_rad.to_degrees() - 90.0).abs() < 1e-9, "heads for the origin first");
+    assert!(
+        (first.steer_rad.to_degrees() - 90.0).abs() < 1e-9,
+        "heads for the origin first"
+    );
     let second = c.step(&seen(0.5, 0.5));
-    assert!((second.steer_rad.to_degrees() - 45.0).abs() < 1e-9 && second.erm_on, "then for the goal, without stopping");
+    assert!(
+        (second.steer_rad.to_degrees() - 45.0).abs() < 1e-9 && second.erm_on,
+        "then for the goal, without stopping"
+    );
 }
 
 #[test]
 fn carrot_moves_to_the_next_point_once_the_current_is_reached() {
-    let path = Path { name: "line".into(), points_m: vec![[0.0, 0.0], [5e-3, 0.0], [10e-3, 0.0]], closed: false };
+    let path = Path {
+        name: "line".into(),
+        points_m: vec![[0.0, 0.0], [5e-3, 0.0], [10e-3, 0.0]],
+        closed: false,
+    };
     let mut c = CarrotController::new(&path, GOAL_TOLERANCE_M);
     c.step(&seen(-5.0, 0.0));
     assert_eq!(c.carrot_index(), 0);
     c.step(&seen(-1.0, 0.0));
-    assert_eq!(c.carrot_index(), 1, "within 2 mm of the first point: the second becomes the goal");
+    assert_eq!(
+        c.carrot_index(),
+        1,
+        "within 2 mm of the first point: the second becomes the goal"
+    );
     c.step(&seen(5.5, 0.0));
     assert_eq!(c.carrot_index(), 2);
-    assert!(!c.step(&seen(9.0, 0.0)).erm_on && c.finished(), "the last point reached ends the run");
+    assert!(
+        !c.step(&seen(9.0, 0.0)).erm_on && c.finished(),
+        "the last point reached ends the run"
+    );
 }
 
 #[test]
 fn bad_path_input_is_reported_clearly() {
-    assert!(Path::parse("zigzag").unwrap_err().to_string().contains("unknown path `zigzag`"));
-    assert!(Path::parse("/nonexistent/p.csv").unwrap_err().to_string().contains("cannot read path file"));
+    assert!(Path::parse("zigzag")
+        .unwrap_err()
+        .to_string()
+        .contains("unknown path `zigzag`"));
+    assert!(Path::parse("/nonexistent/p.csv")
+        .unwrap_err()
+        .to_string()
+        .contains("cannot read path file"));
     let file = std::env::temp_dir().join(format!("vfm-path-{}.csv", std::process::id()));
     std::fs::write(&file, "x_mm,y_mm\n0,0\n1,oops\n").unwrap();
     let error = Path::parse(file.to_str().unwrap()).unwrap_err().to_string();
     assert!(error.contains("line 3"), "{error}");
     std::fs::write(&file, "x_mm,y_mm\n0,0\n3,4\n").unwrap();
-    assert_eq!(Path::parse(file.to_str().unwrap()).unwrap().points_m, vec![[0.0, 0.0], [3e-3, 4e-3]]);
+    assert_eq!(
+        Path::parse(file.to_str().unwrap()).unwrap().points_m,
+        vec![[0.0, 0.0], [3e-3, 4e-3]]
+    );
     std::fs::remove_file(file).ok();
 }
 
 fn twin_rig(start_mm: [f64; 2]) -> TwinRig {
-    let config = TwinConfig { object_start_m: [start_mm[0] * 1e-3, start_mm[1] * 1e-3], ..TwinConfig::default() };
-    TwinRig::new(Twin::new(config).unwrap(), PoseMode::Truth, 30.0, [0.0, 0.0])
+    let config = TwinConfig {
+        object_start_m: [start_mm[0] * 1e-3, start_mm[1] * 1e-3],
+        ..TwinConfig::default()
+    };
+    TwinRig::new(
+        Twin::new(config).unwrap(),
+        PoseMode::Truth,
+        30.0,
+        [0.0, 0.0],
+    )
 }
 
 fn settings(timeout_s: f64) -> RunSettings {
-    RunSettings { timeout_s, ..RunSettings::default() }
+    RunSettings {
+        timeout_s,
+        ..RunSettings::default()
+    }
 }
 
 #[test]
 fn twin_reaches_a_goal_within_2_mm() {
     let mut rig = SafeRig::new(twin_rig([0.0, 0.0]));
     let goal = [10e-3, -5e-3];
-    let report = run_controller(&mut rig, &mut GoalController::direct(goal, GOAL_TOLERANCE_M), goal, &settings(5.0), |_| {}).unwrap();
+    let report = run_controller(
+        &mut rig,
+        &mut GoalController::direct(goal, GOAL_TOLERANCE_M),
+        goal,
+        &settings(5.0),
+        |_| {},
+    )
+    .unwrap();
     assert!(report.reached);
-    assert!(report.final_true_error_mm.unwrap() < 2.0, "final error {:?} mm", report.final_true_error_mm);
+    assert!(
+        report.final_true_error_mm.unwrap() < 2.0,
+        "final error {:?} mm",
+        report.final_true_error_mm
+    );
     assert!(!rig.erm_running(), "the ERM is off at the end of a run");
 }
 
@@ -94,65 +164,21 @@ fn via_origin_turns_the_object_less_than_going_direct() {
     let run = |via: bool| {
         let mut rig = SafeRig::new(twin_rig([8.0, 8.0]));
         let goal = [8e-3, -8e-3];
-        let mut c = if via { GoalController::via_origin(goal, GOAL_TOLERANCE_M) } else { GoalController::direct(goal, GOAL_TOLERANCE_M) };
+        let mut c = if via {
+            GoalController::via_origin(goal, GOAL_TOLERANCE_M)
+        } else {
+            GoalController::direct(goal, GOAL_TOLERANCE_M)
+        };
         let report = run_controller(&mut rig, &mut c, goal, &settings(6.0), |_| {}).unwrap();
         assert!(report.reached);
         report.orientation_change_deg
     };
     let (direct, via) = (run(false), run(true));
     eprintln!("orientation change: direct {direct:.3}°, via origin {via:.3}°");
-    assert!(via < 0.8 * direct, "via origin {via:.2}° vs direct {direct:.2}°");
-}
-
-/// A finger whose shaft turns at 600°/s towards the command (about the real one's speed), with the
-/// object seen at rest at `object_m`; it records how far the shaft was from the command whenever the
-/// ERM was switched on.
-struct SlowShaft {
-    object_m: [f64; 2],
-    now: f64,
-    shaft_rad: f64,
-    command_rad: f64,
-    worst_erm_on_error_deg: f64,
-}
-impl Finger for SlowShaft {
-    fn steer(&mut self, theta_rad: f64) -> Result<(), RigError> {
-        self.command_rad = theta_rad;
-        Ok(())
-    }
-    fn set_erm(&mut self, _: f64, _: Spin) -> Result<(), RigError> {
-        self.worst_erm_on_error_deg = self.worst_erm_on_error_deg.max((self.shaft_rad - self.command_rad).abs().to_degrees());
-        Ok(())
-    }
-    fn stop_erm(&mut self) -> Result<(), RigError> {
-        Ok(())
-    }
-    fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
-        Ok(FingerTelemetry { steer_rad: self.shaft_rad, ..FingerTelemetry::default() })
-    }
-}
-impl PoseSource for SlowShaft {
-    fn latest_pose(&mut self) -> Result<PoseReading, RigError> {
-        Ok(PoseReading::Tracked { pose: PlanarPose { x_m: self.object_m[0], y_m: self.object_m[1], yaw_rad: 0.0 }, stamp_s: self.now })
-    }
-    fn frame_hz(&self) -> f64 {
-        30.0
-    }
-}
-impl Clock for SlowShaft {
-    fn now_s(&self) -> f64 {
-        self.now
-    }
-    fn wait_until(&mut self, t_s: f64) -> Result<(), RigError> {
-        let max_turn = 600f64.to_radians() * (t_s - self.now).max(0.0);
-        self.shaft_rad += (self.command_rad - self.shaft_rad).clamp(-max_turn, max_turn);
-        self.now = t_s;
-        Ok(())
-    }
-}
-impl Rig for SlowShaft {
-    fn name(&self) -> &'static str {
-        "fake"
-    }
+    assert!(
+        via < 0.8 * direct,
+        "via origin {via:.2}° vs direct {direct:.2}°"
+    );
 }
 
 #[test]
@@ -160,157 +186,158 @@ fn the_erm_waits_until_the_shaft_points_where_commanded() {
     // The goal (O) lies at -153° or +153° from the object and the shaft starts at 0°: vibrating during
     // the swing would push the object sideways, off the line through its COM, and turn it.
     let worst_error_deg = |object_m: [f64; 2], tolerance: Option<f64>| {
-        let mut rig = SlowShaft { object_m, now: 0.0, shaft_rad: 0.0, command_rad: 0.0, worst_erm_on_error_deg: 0.0 };
-        let settings = RunSettings { erm_steer_tolerance_deg: tolerance, ..settings(0.5) };
-        run_controller(&mut rig, &mut GoalController::direct([0.0, 0.0], GOAL_TOLERANCE_M), [0.0, 0.0], &settings, |_| {}).unwrap();
-        rig.worst_erm_on_error_deg
+        // The shaft turns at 600°/s towards the command (about the real one's speed); the object stays put.
+        let object_start = PlanarPose {
+            x_m: object_m[0],
+            y_m: object_m[1],
+            yaw_rad: 0.0,
+        };
+        let mut rig = FakeRig::new(FakeRigSettings {
+            object_start,
+            shaft_rate_rad_s: Some(600f64.to_radians()),
+            ..Default::default()
+        });
+        let settings = RunSettings {
+            erm_steer_tolerance_deg: tolerance,
+            ..settings(0.5)
+        };
+        run_controller(
+            &mut rig,
+            &mut GoalController::direct([0.0, 0.0], GOAL_TOLERANCE_M),
+            [0.0, 0.0],
+            &settings,
+            |_| {},
+        )
+        .unwrap();
+        rig.worst_erm_on_steer_error_deg()
     };
     for object_m in [[10e-3, 5e-3], [10e-3, -5e-3]] {
         let waiting = worst_error_deg(object_m, Some(10.0));
-        assert!(waiting <= 10.0, "object at {object_m:?}: the ERM ran with the shaft {waiting:.1}° from the command");
+        assert!(
+            waiting <= 10.0,
+            "object at {object_m:?}: the ERM ran with the shaft {waiting:.1}° from the command"
+        );
     }
-    assert!(worst_error_deg([10e-3, 5e-3], None) > 150.0, "without the wait the ERM starts at once");
-}
-
-/// A camera that sees a still object with ±1° of yaw noise, alternating frame by frame.
-struct NoisyYaw {
-    now: f64,
-    frame: u32,
-}
-impl Finger for NoisyYaw {
-    fn steer(&mut self, _: f64) -> Result<(), RigError> {
-        Ok(())
-    }
-    fn set_erm(&mut self, _: f64, _: Spin) -> Result<(), RigError> {
-        Ok(())
-    }
-    fn stop_erm(&mut self) -> Result<(), RigError> {
-        Ok(())
-    }
-    fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
-        Ok(FingerTelemetry::default())
-    }
-}
-impl PoseSource for NoisyYaw {
-    fn latest_pose(&mut self) -> Result<PoseReading, RigError> {
-        let yaw_rad = if self.frame.is_multiple_of(2) { 1f64.to_radians() } else { -1f64.to_radians() };
-        Ok(PoseReading::Tracked { pose: PlanarPose { x_m: 0.0, y_m: 0.0, yaw_rad }, stamp_s: self.now })
-    }
-    fn frame_hz(&self) -> f64 {
-        30.0
-    }
-}
-impl Clock for NoisyYaw {
-    fn now_s(&self) -> f64 {
-        self.now
-    }
-    fn wait_until(&mut self, t_s: f64) -> Result<(), RigError> {
-        self.frame += ((t_s - self.now) * 30.0).round() as u32;
-        self.now = t_s;
-        Ok(())
-    }
-}
-impl Rig for NoisyYaw {
-    fn name(&self) -> &'static str {
-        "fake"
-    }
+    assert!(
+        worst_error_deg([10e-3, 5e-3], None) > 150.0,
+        "without the wait the ERM starts at once"
+    );
 }
 
 #[test]
 fn orientation_change_is_measured_on_frames_averaged_at_rest() {
     let change = |rest_frames: usize| {
-        let mut rig = NoisyYaw { now: 0.0, frame: 0 };
-        let settings = RunSettings { rest_frames, settle_s: 1.0 / 30.0, ..settings(1.0) };
-        run_controller(&mut rig, &mut GoalController::direct([0.0, 0.0], GOAL_TOLERANCE_M), [0.0, 0.0], &settings, |_| {})
-            .unwrap()
-            .orientation_change_deg
+        // A camera that sees a still object with ±1° of yaw noise, alternating frame by frame.
+        let mut rig = FakeRig::new(FakeRigSettings {
+            yaw_noise_rad: 1f64.to_radians(),
+            ..Default::default()
+        });
+        let settings = RunSettings {
+            rest_frames,
+            settle_s: 1.0 / 30.0,
+            ..settings(1.0)
+        };
+        run_controller(
+            &mut rig,
+            &mut GoalController::direct([0.0, 0.0], GOAL_TOLERANCE_M),
+            [0.0, 0.0],
+            &settings,
+            |_| {},
+        )
+        .unwrap()
+        .orientation_change_deg
     };
-    assert!(change(4) < 0.01, "a still object measured as turning {:.3}°", change(4));
-    assert!(change(1) > 1.0, "one frame at each end sees the noise: {:.3}°", change(1));
+    assert!(
+        change(4) < 0.01,
+        "a still object measured as turning {:.3}°",
+        change(4)
+    );
+    assert!(
+        change(1) > 1.0,
+        "one frame at each end sees the noise: {:.3}°",
+        change(1)
+    );
 }
 
 #[test]
 fn hardware_rig_reaches_the_goal_through_the_serial_path() {
-    let mut rig = SafeRig::new(VirtualFingerRig::spawn(twin_rig([0.0, 0.0]), Default::default()).unwrap());
+    let mut rig =
+        SafeRig::new(VirtualFingerRig::spawn(twin_rig([0.0, 0.0]), Default::default()).unwrap());
     let goal = [6e-3, 4e-3];
-    let report = run_controller(&mut rig, &mut GoalController::direct(goal, GOAL_TOLERANCE_M), goal, &settings(5.0), |_| {}).unwrap();
-    assert_eq!(report.rig, "hardware");
-    assert!(report.reached && report.final_true_error_mm.unwrap() < 2.0, "{:?}", report.final_true_error_mm);
+    let report = run_controller(
+        &mut rig,
+        &mut GoalController::direct(goal, GOAL_TOLERANCE_M),
+        goal,
+        &settings(5.0),
+        |_| {},
+    )
+    .unwrap();
+    assert_eq!(report.rig, "virtual-finger");
+    assert!(
+        report.reached && report.final_true_error_mm.unwrap() < 2.0,
+        "{:?}",
+        report.final_true_error_mm
+    );
 }
 
 #[test]
 fn unplugging_the_finger_is_reported_and_the_erm_stops() {
-    let mut rig = SafeRig::new(VirtualFingerRig::spawn(twin_rig([0.0, 0.0]), Default::default()).unwrap());
+    let mut rig =
+        SafeRig::new(VirtualFingerRig::spawn(twin_rig([0.0, 0.0]), Default::default()).unwrap());
     rig.latest_pose().unwrap();
     rig.set_erm(200.0, Spin::Ccw).unwrap();
     rig.wait_until(rig.now_s() + 0.1).unwrap();
-    assert!(rig.inner().world().twin().erm_speed_hz() > 50.0, "the ERM runs through the serial path");
+    assert!(
+        rig.inner().world().twin().erm_speed_hz() > 50.0,
+        "the ERM runs through the serial path"
+    );
     rig.inner_mut().unplug();
     let error = rig.set_erm(200.0, Spin::Ccw).unwrap_err();
-    assert!(matches!(error, RigError::Link(_)), "the rig reports the lost link: {error}");
+    assert!(
+        error.backend_error::<vfm_link::LinkError>().is_some(),
+        "the rig reports the lost link: {error}"
+    );
     rig.wait_until(rig.now_s() + 0.3).unwrap();
-    assert!(rig.inner().world().twin().erm_speed_hz().abs() < 5.0, "the ERM spun down");
-}
-
-/// A rig whose camera freezes after a while: the pose keeps its old timestamp.
-struct FrozenCamera {
-    now: f64,
-    frozen_at: f64,
-    erm_on: Cell<bool>,
-}
-
-impl Finger for FrozenCamera {
-    fn steer(&mut self, _: f64) -> Result<(), RigError> {
-        Ok(())
-    }
-    fn set_erm(&mut self, _: f64, _: Spin) -> Result<(), RigError> {
-        self.erm_on.set(true);
-        Ok(())
-    }
-    fn stop_erm(&mut self) -> Result<(), RigError> {
-        self.erm_on.set(false);
-        Ok(())
-    }
-    fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
-        Ok(FingerTelemetry::default())
-    }
-}
-impl PoseSource for FrozenCamera {
-    fn latest_pose(&mut self) -> Result<PoseReading, RigError> {
-        let pose = PlanarPose { x_m: 0.0, y_m: 0.0, yaw_rad: 0.0 };
-        Ok(PoseReading::Tracked { pose, stamp_s: self.now.min(self.frozen_at) })
-    }
-    fn frame_hz(&self) -> f64 {
-        30.0
-    }
-}
-impl Clock for FrozenCamera {
-    fn now_s(&self) -> f64 {
-        self.now
-    }
-    fn wait_until(&mut self, t_s: f64) -> Result<(), RigError> {
-        self.now = t_s;
-        Ok(())
-    }
-}
-impl Rig for FrozenCamera {
-    fn name(&self) -> &'static str {
-        "fake"
-    }
+    assert!(
+        rig.inner().world().twin().erm_speed_hz().abs() < 5.0,
+        "the ERM spun down"
+    );
 }
 
 #[test]
 fn a_stale_pose_stops_the_erm() {
-    let mut rig = SafeRig::new(FrozenCamera { now: 0.0, frozen_at: 0.2, erm_on: Cell::new(false) });
+    // The camera freezes at 0.2 s: the pose keeps its old time stamp.
+    let mut rig = SafeRig::new(FakeRig::new(FakeRigSettings {
+        camera_freezes_at_s: Some(0.2),
+        ..Default::default()
+    }));
     let mut controller = GoalController::direct([50e-3, 0.0], GOAL_TOLERANCE_M);
-    let report = run_controller(&mut rig, &mut controller, [50e-3, 0.0], &settings(0.6), |_| {}).unwrap();
+    let report = run_controller(
+        &mut rig,
+        &mut controller,
+        [50e-3, 0.0],
+        &settings(0.6),
+        |_| {},
+    )
+    .unwrap();
     assert!(!report.reached);
-    assert!(!rig.inner().erm_on.get(), "ERM off");
+    assert!(!rig.inner().erm_running(), "ERM off");
     let events: Vec<&str> = rig.events().iter().map(|e| e.text.as_str()).collect();
-    assert!(events.iter().any(|e| e.contains("stale")), "safety events {events:?}");
+    assert!(
+        events.iter().any(|e| e.contains("stale")),
+        "safety events {events:?}"
+    );
     // it ran while the pose was fresh, and stopped within ~2 frames of the camera freezing
-    let stop = rig.events().iter().find(|e| e.text.contains("stale")).unwrap().time_s;
-    assert!(stop > 0.2 && stop < 0.2 + 3.0 / 30.0, "stopped at {stop:.3} s");
+    let stop = rig
+        .events()
+        .iter()
+        .find(|e| e.text.contains("stale"))
+        .unwrap()
+        .time_s;
+    assert!(
+        stop > 0.2 && stop < 0.2 + 3.0 / 30.0,
+        "stopped at {stop:.3} s"
+    );
 }
 
 #[test]

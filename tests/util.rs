@@ -1,15 +1,33 @@
 //! Shared helpers for the integration tests.
 
-use vfm::twin::drift::{run_drift, DriftRun, DriftSummary};
-use vfm::twin::{Grip, SceneKind, Spin, TwinConfig};
+use vfm_core::Spin;
+use vfm_experiments::drift::{run_drift, DriftRun, DriftSummary};
+use vfm_twin::{Grip, SceneKind, TwinConfig};
 
 /// A full-scene disk run at `grip_n`, `inclination_deg`, the ERM at `freq_hz`.
 pub fn full_scene(grip_n: f64, inclination_deg: f64) -> TwinConfig {
-    TwinConfig { scene: SceneKind::Full, grip: Grip::Force { newtons: grip_n }, inclination_deg, ..TwinConfig::default() }
+    TwinConfig {
+        scene: SceneKind::Full,
+        grip: Grip::Force { newtons: grip_n },
+        inclination_deg,
+        ..TwinConfig::default()
+    }
 }
 
-pub fn drift(config: TwinConfig, freq_hz: f64, spin: Spin, steer_deg: f64, duration_s: f64) -> DriftSummary {
-    let run = DriftRun { freq_hz, spin, steer_rad: steer_deg.to_radians(), duration_s, sample_hz: 1000.0 };
+pub fn drift(
+    config: TwinConfig,
+    freq_hz: f64,
+    spin: Spin,
+    steer_deg: f64,
+    duration_s: f64,
+) -> DriftSummary {
+    let run = DriftRun {
+        freq_hz,
+        spin,
+        steer_rad: steer_deg.to_radians(),
+        duration_s,
+        sample_hz: 1000.0,
+    };
     run_drift(config, run, |_| {}).expect("twin run")
 }
 
@@ -20,7 +38,10 @@ pub fn angle_diff_deg(a: f64, b: f64) -> f64 {
 
 /// A copy of the repository's models/ in `dir` (to edit a parameter file or an MJCF in a test).
 pub fn copy_models(dir: &std::path::Path) {
-    copy_tree(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models"), dir);
+    copy_tree(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models"),
+        dir,
+    );
 }
 
 fn copy_tree(from: &std::path::Path, to: &std::path::Path) {

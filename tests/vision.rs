@@ -4,14 +4,23 @@
 
 use rand::{Rng, SeedableRng};
 
-use vfm::twin::camera::{intrinsics_of, marker_layout, markers_visible, pose_kinematically, visible_object_markers, TwinCamera, CAMERA_RATE_HZ};
-use vfm::twin::names::OVERHEAD_CAMERA;
-use vfm::twin::{ModelSource, ObjectKind, SceneKind, Twin, TwinConfig};
-use vfm::vision::calibrate::{synthetic_view, Calibrator, Chessboard};
-use vfm::vision::detector::DetectedMarker;
-use vfm::vision::markers::{label_file_name, label_image, GENERATED_IDS, OBJECT_MARKER_IDS, REFERENCE_MARKER_ID};
-use vfm::vision::tracker::{wrap_pi, TrackerSettings};
-use vfm::vision::{CameraIntrinsics, Degradation, Frame, MarkerLayout, NotTracked, ObjectMarker, ObjectTracker, Observation, VideoInput, VideoSource, VisionError};
+use vfm_core::wrap_pi;
+use vfm_twin::camera::{
+    intrinsics_of, marker_layout, markers_visible, pose_kinematically, visible_object_markers,
+    TwinCamera, CAMERA_RATE_HZ,
+};
+use vfm_twin::names::OVERHEAD_CAMERA;
+use vfm_twin::{ModelSource, ObjectKind, SceneKind, Twin, TwinConfig};
+use vfm_vision::calibrate::{synthetic_view, Calibrator, Chessboard};
+use vfm_vision::detector::DetectedMarker;
+use vfm_vision::markers::{
+    label_file_name, label_image, GENERATED_IDS, OBJECT_MARKER_IDS, REFERENCE_MARKER_ID,
+};
+use vfm_vision::tracker::TrackerSettings;
+use vfm_vision::{
+    CameraIntrinsics, Degradation, Frame, MarkerLayout, NotTracked, ObjectMarker, ObjectTracker,
+    Observation, VideoInput, VideoSource, VisionError,
+};
 
 struct Rig {
     twin: Twin,
@@ -23,8 +32,18 @@ fn rig() -> Rig {
     let twin = Twin::new(TwinConfig::default()).expect("twin");
     let camera = TwinCamera::new(&twin).expect("renderer (EGL)");
     let layout = marker_layout(&twin).unwrap();
-    let tracker = ObjectTracker::new(camera.intrinsics().clone(), &layout, "disk", TrackerSettings::default()).unwrap();
-    Rig { twin, camera, tracker }
+    let tracker = ObjectTracker::new(
+        camera.intrinsics().clone(),
+        &layout,
+        "disk",
+        TrackerSettings::default(),
+    )
+    .unwrap();
+    Rig {
+        twin,
+        camera,
+        tracker,
+    }
 }
 
 fn temp_path(name: &str) -> std::path::PathBuf {
@@ -36,7 +55,11 @@ fn visible_poses(rig: &mut Rig, inclination_deg: f64, n: usize, seed: u64) -> Ve
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     let mut poses = Vec::new();
     while poses.len() < n {
-        let pose = (rng.gen_range(-0.02..0.02), rng.gen_range(-0.02..0.02), rng.gen_range(-3.1..3.1));
+        let pose = (
+            rng.gen_range(-0.02..0.02),
+            rng.gen_range(-0.02..0.02),
+            rng.gen_range(-3.1..3.1),
+        );
         pose_kinematically(&mut rig.twin, inclination_deg, pose.0, pose.1, pose.2).unwrap();
         if markers_visible(&mut rig.twin, &rig.camera).unwrap() {
             poses.push(pose);
@@ -50,22 +73,42 @@ fn detected_pose_matches_ground_truth_level_and_inclined() {
     let mut rig = rig();
     for inclination_deg in [0.0, 30.0] {
         let mut position_mm = Vec::new();
-        for (i, (x, y, yaw)) in visible_poses(&mut rig, inclination_deg, 4, 7).into_iter().enumerate() {
+        for (i, (x, y, yaw)) in visible_poses(&mut rig, inclination_deg, 4, 7)
+            .into_iter()
+            .enumerate()
+        {
             pose_kinematically(&mut rig.twin, inclination_deg, x, y, yaw).unwrap();
             let frame = rig.camera.render(&mut rig.twin).unwrap();
             let observation = rig.tracker.observe(&frame, i as f64).unwrap();
-            let Observation::Tracked(t) = observation else { panic!("pose {i} at {inclination_deg}°: {observation:?}") };
+            let Observation::Tracked(t) = observation else {
+                panic!("pose {i} at {inclination_deg}°: {observation:?}")
+            };
             let truth = rig.twin.object_pose_o();
             let error_mm = (t.pose_o.x_m - truth.x_m).hypot(t.pose_o.y_m - truth.y_m) * 1e3;
             let error_deg = wrap_pi(t.pose_o.yaw_rad - truth.yaw_rad).abs().to_degrees();
-            assert!(error_mm < 1.0 && error_deg < 1.0, "{inclination_deg}° pose {i}: {error_mm:.3} mm, {error_deg:.3}°");
+            assert!(
+                error_mm < 1.0 && error_deg < 1.0,
+                "{inclination_deg}° pose {i}: {error_mm:.3} mm, {error_deg:.3}°"
+            );
             // the point the thesis drove (its single marker's centre) is tracked as well
             let marker = rig.twin.marker_pose_o();
-            let thesis_point = t.pose_o.point(vfm::twin::scene::marker_offset_m(&ModelSource::Embedded, ObjectKind::Disk).unwrap());
-            let marker_mm = (thesis_point.x_m - marker.x_m).hypot(thesis_point.y_m - marker.y_m) * 1e3;
-            assert!(marker_mm < 1.0, "{inclination_deg}° pose {i}: marker point off by {marker_mm:.3} mm");
+            let thesis_point = t.pose_o.point(
+                vfm_twin::scene::marker_offset_m(&ModelSource::Embedded, ObjectKind::Disk).unwrap(),
+            );
+            let marker_mm =
+                (thesis_point.x_m - marker.x_m).hypot(thesis_point.y_m - marker.y_m) * 1e3;
+            assert!(
+                marker_mm < 1.0,
+                "{inclination_deg}° pose {i}: marker point off by {marker_mm:.3} mm"
+            );
             // any point of the object follows from its pose: the first seen marker's centre, from the object's origin
-            let first = rig.tracker.board().markers.iter().find(|m| m.id == t.marker_id).expect("a board marker");
+            let first = rig
+                .tracker
+                .board()
+                .markers
+                .iter()
+                .find(|m| m.id == t.marker_id)
+                .expect("a board marker");
             let via_pose = t.pose_o.point(first.offset_m);
             assert!((via_pose.x_m - t.marker_o.x_m).hypot(via_pose.y_m - t.marker_o.y_m) < 1e-9);
             assert!(t.markers_used >= 1);
@@ -73,7 +116,10 @@ fn detected_pose_matches_ground_truth_level_and_inclined() {
             position_mm.push(error_mm);
         }
         let mean = position_mm.iter().sum::<f64>() / position_mm.len() as f64;
-        assert!(mean < 0.5, "{inclination_deg}°: mean position error {mean:.3} mm");
+        assert!(
+            mean < 0.5,
+            "{inclination_deg}°: mean position error {mean:.3} mm"
+        );
     }
 }
 
@@ -82,15 +128,28 @@ fn the_fingers_hide_some_board_markers_and_the_others_track() {
     let mut rig = rig();
     // The disk's id-10 marker (33 mm from its centre) sits right under the passive fingertip, and the
     // old single marker's place (24 mm) too: the rest of the board still gives the pose.
-    for (x, y, yaw) in [(0.0, 0.0, std::f64::consts::PI), (0.0, -0.024, std::f64::consts::FRAC_PI_2), (0.012, 0.016, 0.3)] {
+    for (x, y, yaw) in [
+        (0.0, 0.0, std::f64::consts::PI),
+        (0.0, -0.024, std::f64::consts::FRAC_PI_2),
+        (0.012, 0.016, 0.3),
+    ] {
         pose_kinematically(&mut rig.twin, 0.0, x, y, yaw).unwrap();
         let visible = visible_object_markers(&mut rig.twin, &rig.camera).unwrap();
-        assert!(visible >= 1 && visible < 10, "{visible} markers in view at ({x}, {y}, {yaw})");
+        assert!(
+            visible >= 1 && visible < 10,
+            "{visible} markers in view at ({x}, {y}, {yaw})"
+        );
         let frame = rig.camera.render(&mut rig.twin).unwrap();
-        let Observation::Tracked(t) = rig.tracker.observe(&frame, 1.5).unwrap() else { panic!("({x}, {y}): not tracked") };
+        let Observation::Tracked(t) = rig.tracker.observe(&frame, 1.5).unwrap() else {
+            panic!("({x}, {y}): not tracked")
+        };
         let truth = rig.twin.object_pose_o();
         let error_mm = (t.pose_o.x_m - truth.x_m).hypot(t.pose_o.y_m - truth.y_m) * 1e3;
-        assert!(error_mm < 1.0 && (t.markers_used as usize) < 10, "({x}, {y}): {error_mm:.3} mm from {} markers", t.markers_used);
+        assert!(
+            error_mm < 1.0 && (t.markers_used as usize) < 10,
+            "({x}, {y}): {error_mm:.3} mm from {} markers",
+            t.markers_used
+        );
     }
 }
 
@@ -100,23 +159,59 @@ fn hidden_or_absent_markers_report_not_tracked() {
     pose_kinematically(&mut rig.twin, 0.0, 0.01, 0.0, 0.0).unwrap();
     let frame = rig.camera.render(&mut rig.twin).unwrap();
     // Every object marker hidden (only the reference left): no pose.
-    let only_reference: Vec<DetectedMarker> = rig.tracker.detector().detect(&frame).unwrap().into_iter().filter(|d| d.id == REFERENCE_MARKER_ID).collect();
-    match rig.tracker.observe_detections(&only_reference, 1.5).unwrap() {
-        Observation::NotTracked { timestamp_s, reason: NotTracked::ObjectMarkerMissing { seen_ids } } => {
+    let only_reference: Vec<DetectedMarker> = rig
+        .tracker
+        .detector()
+        .detect(&frame)
+        .unwrap()
+        .into_iter()
+        .filter(|d| d.id == REFERENCE_MARKER_ID)
+        .collect();
+    match rig
+        .tracker
+        .observe_detections(&only_reference, 1.5)
+        .unwrap()
+    {
+        Observation::NotTracked {
+            timestamp_s,
+            reason: NotTracked::ObjectMarkerMissing { seen_ids },
+        } => {
             assert_eq!(timestamp_s, 1.5);
             assert_eq!(seen_ids, vec![REFERENCE_MARKER_ID]);
         }
         other => panic!("hidden markers gave {other:?}"),
     }
     // The reference hidden: no pose either.
-    let no_reference: Vec<DetectedMarker> = rig.tracker.detector().detect(&frame).unwrap().into_iter().filter(|d| d.id != REFERENCE_MARKER_ID).collect();
-    assert!(matches!(rig.tracker.observe_detections(&no_reference, 1.5).unwrap(), Observation::NotTracked { reason: NotTracked::ReferenceMissing { .. }, .. }));
+    let no_reference: Vec<DetectedMarker> = rig
+        .tracker
+        .detector()
+        .detect(&frame)
+        .unwrap()
+        .into_iter()
+        .filter(|d| d.id != REFERENCE_MARKER_ID)
+        .collect();
+    assert!(matches!(
+        rig.tracker.observe_detections(&no_reference, 1.5).unwrap(),
+        Observation::NotTracked {
+            reason: NotTracked::ReferenceMissing { .. },
+            ..
+        }
+    ));
     // Nothing in view at all (a grey frame, as from a covered lens).
     let grey = Frame::new(640, 480, vec![128; 640 * 480 * 3]).unwrap();
-    assert_eq!(rig.tracker.observe(&grey, 2.0).unwrap(), Observation::NotTracked { timestamp_s: 2.0, reason: NotTracked::NoMarker });
+    assert_eq!(
+        rig.tracker.observe(&grey, 2.0).unwrap(),
+        Observation::NotTracked {
+            timestamp_s: 2.0,
+            reason: NotTracked::NoMarker
+        }
+    );
     // A frame of the wrong size is an error, not an observation.
     let small = Frame::new(320, 240, vec![0; 320 * 240 * 3]).unwrap();
-    assert!(matches!(rig.tracker.observe(&small, 0.0), Err(VisionError::ImageSize { .. })));
+    assert!(matches!(
+        rig.tracker.observe(&small, 0.0),
+        Err(VisionError::ImageSize { .. })
+    ));
 }
 
 #[test]
@@ -129,25 +224,47 @@ fn a_marker_with_another_id_is_ignored() {
     let mut layout = marker_layout(&rig.twin).unwrap();
     let first = layout.objects[0].markers[0].clone();
     layout.objects[0].markers = vec![ObjectMarker { id: 9, ..first }];
-    let mut tracker = ObjectTracker::new(rig.camera.intrinsics().clone(), &layout, "disk", TrackerSettings::default()).unwrap();
+    let mut tracker = ObjectTracker::new(
+        rig.camera.intrinsics().clone(),
+        &layout,
+        "disk",
+        TrackerSettings::default(),
+    )
+    .unwrap();
     let detections = rig.tracker.detector().detect(&frame).unwrap();
     let mut ids: Vec<i32> = detections.iter().map(|d| d.id).collect();
     ids.sort_unstable();
     match tracker.observe(&frame, 0.0).unwrap() {
-        Observation::NotTracked { reason: NotTracked::ObjectMarkerMissing { seen_ids }, .. } => assert_eq!(seen_ids, ids),
+        Observation::NotTracked {
+            reason: NotTracked::ObjectMarkerMissing { seen_ids },
+            ..
+        } => assert_eq!(seen_ids, ids),
         other => panic!("{other:?}"),
     }
     // A marker of an unknown id in view is ignored: the pose is the same with it.
     let base = rig.tracker.observe_detections(&detections, 0.0).unwrap();
     let mut stranger = detections.clone();
-    stranger.push(DetectedMarker { id: 9, ..detections.iter().find(|d| d.id != 0).unwrap().clone() });
-    assert_eq!(rig.tracker.observe_detections(&stranger, 0.0).unwrap(), base);
+    stranger.push(DetectedMarker {
+        id: 9,
+        ..detections.iter().find(|d| d.id != 0).unwrap().clone()
+    });
+    assert_eq!(
+        rig.tracker.observe_detections(&stranger, 0.0).unwrap(),
+        base
+    );
     // Two markers with one of the object's ids: ambiguous, not a pose.
     let id = detections.iter().find(|d| d.id != 0).unwrap().id;
-    let mut doubled: Vec<DetectedMarker> = detections.iter().filter(|d| d.id == id).cloned().collect();
+    let mut doubled: Vec<DetectedMarker> =
+        detections.iter().filter(|d| d.id == id).cloned().collect();
     doubled.extend(detections.iter().cloned());
     let observation = rig.tracker.observe_detections(&doubled, 0.0).unwrap();
-    assert_eq!(observation, Observation::NotTracked { timestamp_s: 0.0, reason: NotTracked::DuplicateMarker { id } });
+    assert_eq!(
+        observation,
+        Observation::NotTracked {
+            timestamp_s: 0.0,
+            reason: NotTracked::DuplicateMarker { id }
+        }
+    );
 }
 
 #[test]
@@ -158,11 +275,31 @@ fn marker_ids_and_sizes_come_from_the_model() {
     assert_eq!(layout.reference.id, REFERENCE_MARKER_ID);
     assert_eq!(layout.reference.size_mm, 20.0);
     let disk_ids: Vec<i32> = layout.objects[0].markers.iter().map(|m| m.id).collect();
-    assert_eq!(disk_ids, OBJECT_MARKER_IDS.iter().find(|(o, _)| *o == "disk").unwrap().1.clone().collect::<Vec<_>>());
-    assert!(layout.objects[0].markers.iter().all(|m| m.size_mm == 12.0 && (m.offset_m[0].hypot(m.offset_m[1]) - 0.033).abs() < 1e-6));
+    assert_eq!(
+        disk_ids,
+        OBJECT_MARKER_IDS
+            .iter()
+            .find(|(o, _)| *o == "disk")
+            .unwrap()
+            .1
+            .clone()
+            .collect::<Vec<_>>()
+    );
+    assert!(layout.objects[0]
+        .markers
+        .iter()
+        .all(|m| m.size_mm == 12.0 && (m.offset_m[0].hypot(m.offset_m[1]) - 0.033).abs() < 1e-6));
     // the flag sits beside the fingertip, flush with the roller-ball housing, 3.6 mm over the disk's top
-    assert!((layout.reference.position_o_m[1] + 0.030).abs() < 1e-3, "{:?}", layout.reference);
-    assert!((layout.reference.height_above_object_m - 0.0036).abs() < 3e-4, "{:?}", layout.reference);
+    assert!(
+        (layout.reference.position_o_m[1] + 0.030).abs() < 1e-3,
+        "{:?}",
+        layout.reference
+    );
+    assert!(
+        (layout.reference.height_above_object_m - 0.0036).abs() < 3e-4,
+        "{:?}",
+        layout.reference
+    );
     let intrinsics = intrinsics_of(rig.twin.model(), OVERHEAD_CAMERA, 640, 480).unwrap();
     let f = 0.5 * 480.0 / (21.5f64.to_radians()).tan();
     assert!((intrinsics.fx - f).abs() < 1e-9 && (intrinsics.cx - 319.5).abs() < 1e-12);
@@ -172,10 +309,21 @@ fn marker_ids_and_sizes_come_from_the_model() {
 fn every_object_carries_its_board_and_layout_files_round_trip() {
     let mut all_ids = vec![REFERENCE_MARKER_ID];
     for object in ObjectKind::ALL {
-        let twin = Twin::new(TwinConfig { object, scene: SceneKind::Finger, ..TwinConfig::default() }).unwrap();
+        let twin = Twin::new(TwinConfig {
+            object,
+            scene: SceneKind::Finger,
+            ..TwinConfig::default()
+        })
+        .unwrap();
         let layout = marker_layout(&twin).unwrap();
         let ids: Vec<i32> = layout.objects[0].markers.iter().map(|m| m.id).collect();
-        let expected = OBJECT_MARKER_IDS.iter().find(|(o, _)| *o == object.file_stem()).unwrap().1.clone().collect::<Vec<_>>();
+        let expected = OBJECT_MARKER_IDS
+            .iter()
+            .find(|(o, _)| *o == object.file_stem())
+            .unwrap()
+            .1
+            .clone()
+            .collect::<Vec<_>>();
         assert_eq!(ids, expected, "{object:?}");
         assert!(ids.iter().all(|id| GENERATED_IDS.contains(id)));
         all_ids.extend(ids);
@@ -185,36 +333,70 @@ fn every_object_carries_its_board_and_layout_files_round_trip() {
     all_ids.dedup();
     assert_eq!(all_ids.len(), n, "an id is used twice");
     // version 2 round trip; a version-1 file (one marker per object) still reads, as a one-marker board
-    let twin = Twin::new(TwinConfig { scene: SceneKind::Finger, ..TwinConfig::default() }).unwrap();
+    let twin = Twin::new(TwinConfig {
+        scene: SceneKind::Finger,
+        ..TwinConfig::default()
+    })
+    .unwrap();
     let layout = marker_layout(&twin).unwrap();
     let path = temp_path("layout.json");
     std::fs::write(&path, serde_json::to_string(&layout).unwrap()).unwrap();
     let read = MarkerLayout::load(&path).unwrap();
     assert_eq!(read.reference.id, layout.reference.id);
-    for (a, b) in read.objects[0].markers.iter().zip(&layout.objects[0].markers) {
-        assert!(a.id == b.id && a.size_mm == b.size_mm && (a.offset_m[0] - b.offset_m[0]).abs() < 1e-12 && (a.yaw_rad - b.yaw_rad).abs() < 1e-12);
+    for (a, b) in read.objects[0]
+        .markers
+        .iter()
+        .zip(&layout.objects[0].markers)
+    {
+        assert!(
+            a.id == b.id
+                && a.size_mm == b.size_mm
+                && (a.offset_m[0] - b.offset_m[0]).abs() < 1e-12
+                && (a.yaw_rad - b.yaw_rad).abs() < 1e-12
+        );
     }
-    assert_eq!(read.objects[0].markers.len(), layout.objects[0].markers.len());
+    assert_eq!(
+        read.objects[0].markers.len(),
+        layout.objects[0].markers.len()
+    );
     let mut v1 = serde_json::to_value(&layout).unwrap();
     v1["version"] = serde_json::json!(1);
     v1["objects"] = serde_json::json!([{ "object": "disk", "id": 1, "size_mm": 20.0, "offset_m": [0.0, 0.024], "yaw_rad": 0.0 }]);
     std::fs::write(&path, v1.to_string()).unwrap();
     let old = MarkerLayout::load(&path).unwrap();
-    assert_eq!(old.objects[0].markers, vec![ObjectMarker { id: 1, size_mm: 20.0, offset_m: [0.0, 0.024], yaw_rad: 0.0 }]);
+    assert_eq!(
+        old.objects[0].markers,
+        vec![ObjectMarker {
+            id: 1,
+            size_mm: 20.0,
+            offset_m: [0.0, 0.024],
+            yaw_rad: 0.0
+        }]
+    );
     v1["objects"][0]["markers"] = serde_json::json!([]);
     std::fs::write(&path, v1.to_string()).unwrap();
-    assert!(MarkerLayout::load(&path).is_err(), "unknown fields must be refused");
+    assert!(
+        MarkerLayout::load(&path).is_err(),
+        "unknown fields must be refused"
+    );
     std::fs::remove_file(&path).ok();
 }
 
 #[test]
 fn the_textures_in_the_model_are_what_the_generator_draws() {
     for id in GENERATED_IDS {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/assets").join(label_file_name(id));
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("models/assets")
+            .join(label_file_name(id));
         let stored = Frame::load(&path).unwrap();
-        let drawn = label_image(id, vfm::vision::markers::MODULE_PX).unwrap();
+        let drawn = label_image(id, vfm_vision::markers::MODULE_PX).unwrap();
         let drawn = Frame::from_bgr_mat(&drawn).unwrap();
-        assert_eq!(stored, drawn, "{} differs from `vfm make-markers`", path.display());
+        assert_eq!(
+            stored,
+            drawn,
+            "{} differs from `vfm make-markers`",
+            path.display()
+        );
     }
 }
 
@@ -234,7 +416,10 @@ fn the_camera_renders_at_30_hz_of_simulated_time() {
     assert_eq!(stamps.len(), 3, "{stamps:?}");
     for w in stamps.windows(2) {
         // frames come at the first step on or after each tick: within one 2 ms step chunk
-        assert!((w[1] - w[0] - 1.0 / CAMERA_RATE_HZ).abs() < 0.0021, "{stamps:?}");
+        assert!(
+            (w[1] - w[0] - 1.0 / CAMERA_RATE_HZ).abs() < 0.0021,
+            "{stamps:?}"
+        );
     }
 }
 
@@ -254,14 +439,23 @@ fn intrinsics_file_round_trips_and_bad_files_fail_clearly() {
 
     std::fs::write(&path, "{ \"version\": 1, \"width\": 640 }").unwrap();
     let message = CameraIntrinsics::load(&path).unwrap_err().to_string();
-    assert!(message.contains(&path.display().to_string()) && message.contains("missing field"), "{message}");
+    assert!(
+        message.contains(&path.display().to_string()) && message.contains("missing field"),
+        "{message}"
+    );
     let mut text = serde_json::to_value(&intrinsics).unwrap();
     text["fx"] = serde_json::json!(-1.0);
     std::fs::write(&path, text.to_string()).unwrap();
-    assert!(CameraIntrinsics::load(&path).unwrap_err().to_string().contains("focal lengths must be positive"));
+    assert!(CameraIntrinsics::load(&path)
+        .unwrap_err()
+        .to_string()
+        .contains("focal lengths must be positive"));
     std::fs::remove_file(&path).ok();
     let missing = CameraIntrinsics::load(&path).unwrap_err().to_string();
-    assert!(missing.contains("cannot read") && missing.contains(&path.display().to_string()), "{missing}");
+    assert!(
+        missing.contains("cannot read") && missing.contains(&path.display().to_string()),
+        "{missing}"
+    );
 }
 
 #[test]
@@ -273,9 +467,17 @@ fn corrupt_images_and_missing_files_give_clear_errors() {
     assert!(err.to_string().contains(&path.display().to_string()));
     std::fs::remove_file(&path).ok();
     let err = Frame::load(&path).unwrap_err();
-    assert!(matches!(err, VisionError::Read { .. }) && err.to_string().contains("No such file"), "{err}");
-    let err = VideoSource::open(VideoInput::File(temp_path("missing.avi")), None, None).err().expect("missing video opened");
-    assert!(err.to_string().contains("missing.avi") && err.to_string().contains("no such file"), "{err}");
+    assert!(
+        matches!(err, VisionError::Read { .. }) && err.to_string().contains("No such file"),
+        "{err}"
+    );
+    let err = VideoSource::open(VideoInput::File(temp_path("missing.avi")), None, None)
+        .err()
+        .expect("missing video opened");
+    assert!(
+        err.to_string().contains("missing.avi") && err.to_string().contains("no such file"),
+        "{err}"
+    );
     assert!(Frame::new(640, 480, vec![0; 10]).is_err());
 }
 
@@ -288,10 +490,15 @@ fn a_recorded_image_sequence_is_tracked_through_the_same_module() {
     for (i, (x, y, yaw)) in poses.iter().enumerate() {
         pose_kinematically(&mut rig.twin, 10.0, *x, *y, *yaw).unwrap();
         let frame = rig.camera.render(&mut rig.twin).unwrap();
-        std::fs::write(dir.join(format!("frame_{i:03}.png")), frame.to_png().unwrap()).unwrap();
+        std::fs::write(
+            dir.join(format!("frame_{i:03}.png")),
+            frame.to_png().unwrap(),
+        )
+        .unwrap();
     }
     let pattern = dir.join("frame_%03d.png");
-    let mut source = VideoSource::open(VideoInput::parse(pattern.to_str().unwrap()), None, None).unwrap();
+    let mut source =
+        VideoSource::open(VideoInput::parse(pattern.to_str().unwrap()), None, None).unwrap();
     let mut tracked = 0;
     while let Some((frame, t)) = source.next_frame().unwrap() {
         if let Observation::Tracked(_) = rig.tracker.observe(&frame, t).unwrap() {
@@ -311,13 +518,34 @@ fn realism_knobs_are_reproducible_and_validated() {
     assert_ne!(a, webcam.apply(&frame, 6).unwrap());
     assert_ne!(a, frame);
     assert_eq!(Degradation::CLEAN.apply(&frame, 5).unwrap(), frame);
-    let dark = Degradation { exposure_gain: 0.5, ..Degradation::CLEAN }.apply(&frame, 0).unwrap();
-    assert!(dark.rgb.iter().zip(&frame.rgb).all(|(d, f)| (f64::from(*d) - f64::from(*f) * 0.5).abs() <= 1.0));
+    let dark = Degradation {
+        exposure_gain: 0.5,
+        ..Degradation::CLEAN
+    }
+    .apply(&frame, 0)
+    .unwrap();
+    assert!(dark
+        .rgb
+        .iter()
+        .zip(&frame.rgb)
+        .all(|(d, f)| (f64::from(*d) - f64::from(*f) * 0.5).abs() <= 1.0));
     for bad in [
-        Degradation { exposure_gain: 0.0, ..Degradation::CLEAN },
-        Degradation { noise_sigma: -1.0, ..Degradation::CLEAN },
-        Degradation { blur_sigma_px: f64::NAN, ..Degradation::CLEAN },
-        Degradation { jpeg_quality: 101, ..Degradation::CLEAN },
+        Degradation {
+            exposure_gain: 0.0,
+            ..Degradation::CLEAN
+        },
+        Degradation {
+            noise_sigma: -1.0,
+            ..Degradation::CLEAN
+        },
+        Degradation {
+            blur_sigma_px: f64::NAN,
+            ..Degradation::CLEAN
+        },
+        Degradation {
+            jpeg_quality: 101,
+            ..Degradation::CLEAN
+        },
     ] {
         assert!(bad.apply(&frame, 0).is_err(), "{bad:?} accepted");
     }
@@ -326,23 +554,42 @@ fn realism_knobs_are_reproducible_and_validated() {
 #[test]
 fn chessboard_calibration_recovers_the_intrinsics() {
     let truth = CameraIntrinsics::from_fovy(640, 480, 43.0, "truth");
-    let board = Chessboard { inner_cols: 9, inner_rows: 6, square_mm: 25.0 };
+    let board = Chessboard {
+        inner_cols: 9,
+        inner_rows: 6,
+        square_mm: 25.0,
+    };
     let mut calibrator = Calibrator::new(board).unwrap();
     for i in 0..8 {
         let a = f64::from(i) * 0.8;
-        let r = nalgebra::Rotation3::from_euler_angles(0.3 * a.cos(), 0.3 * a.sin(), 0.1 * a).into_inner();
-        let t = nalgebra::Vector3::new(-0.1, -0.0625, 0.4) + nalgebra::Vector3::new(0.02 * a.sin(), 0.02 * a.cos(), 0.02 * f64::from(i % 3));
+        let r = nalgebra::Rotation3::from_euler_angles(0.3 * a.cos(), 0.3 * a.sin(), 0.1 * a)
+            .into_inner();
+        let t = nalgebra::Vector3::new(-0.1, -0.0625, 0.4)
+            + nalgebra::Vector3::new(0.02 * a.sin(), 0.02 * a.cos(), 0.02 * f64::from(i % 3));
         let view = synthetic_view(&board, &truth, &r, &t).unwrap();
-        assert!(calibrator.add_frame(&view).unwrap(), "board not found in view {i}");
+        assert!(
+            calibrator.add_frame(&view).unwrap(),
+            "board not found in view {i}"
+        );
     }
     let found = calibrator.calibrate("synthetic").unwrap();
-    assert!((found.fx / truth.fx - 1.0).abs() < 0.005 && (found.fy / truth.fy - 1.0).abs() < 0.005, "{found:?}");
-    assert!((found.cx - truth.cx).abs() < 3.0 && (found.cy - truth.cy).abs() < 3.0, "{found:?}");
+    assert!(
+        (found.fx / truth.fx - 1.0).abs() < 0.005 && (found.fy / truth.fy - 1.0).abs() < 0.005,
+        "{found:?}"
+    );
+    assert!(
+        (found.cx - truth.cx).abs() < 3.0 && (found.cy - truth.cy).abs() < 3.0,
+        "{found:?}"
+    );
     assert!(found.rms_reprojection_px.unwrap() < 0.5);
     let blank = Frame::new(640, 480, vec![200; 640 * 480 * 3]).unwrap();
     let mut empty = Calibrator::new(board).unwrap();
     assert!(!empty.add_frame(&blank).unwrap());
-    assert!(empty.calibrate("x").unwrap_err().to_string().contains("not found in any frame"));
+    assert!(empty
+        .calibrate("x")
+        .unwrap_err()
+        .to_string()
+        .contains("not found in any frame"));
 }
 
 #[test]
@@ -350,16 +597,38 @@ fn camera_check_writes_the_report_fields() {
     let path = temp_path("camera-check.json");
     let frames_dir = temp_path("frames");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_vfm"))
-        .args(["camera-check", "--frames", "4", "--realism", "webcam", "--json"])
+        .args([
+            "camera-check",
+            "--frames",
+            "4",
+            "--realism",
+            "webcam",
+            "--json",
+        ])
         .arg(&path)
         .arg("--save-frames")
         .arg(&frames_dir)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-    for field in ["detection_rate", "render_ms", "detect_ms", "opencv_detect_ms", "detect_overhead_ratio", "frames"] {
-        assert!(json.get(field).is_some_and(|v| v.is_number()), "missing `{field}` in {json}");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    for field in [
+        "detection_rate",
+        "render_ms",
+        "detect_ms",
+        "opencv_detect_ms",
+        "detect_overhead_ratio",
+        "frames",
+    ] {
+        assert!(
+            json.get(field).is_some_and(|v| v.is_number()),
+            "missing `{field}` in {json}"
+        );
     }
     for field in ["position_error_mm", "orientation_error_deg"] {
         for stat in ["mean", "p95", "max"] {
@@ -370,8 +639,14 @@ fn camera_check_writes_the_report_fields() {
     assert_eq!(std::fs::read_dir(&frames_dir).unwrap().count(), 4);
     std::fs::remove_file(&path).ok();
     std::fs::remove_dir_all(&frames_dir).ok();
-    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_vfm")).args(["camera-check", "--frames", "0"]).output().unwrap();
-    assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("--frames must be at least 1"));
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args(["camera-check", "--frames", "0"])
+        .output()
+        .unwrap();
+    assert!(
+        !bad.status.success()
+            && String::from_utf8_lossy(&bad.stderr).contains("--frames must be at least 1")
+    );
 }
 
 /// On the rig: `VFM_CAMERA=0 VFM_INTRINSICS=intrinsics.json VFM_MARKERS=markers.json [VFM_OBJECT=disk]
@@ -381,11 +656,17 @@ fn camera_check_writes_the_report_fields() {
 fn real_camera_frames_are_tracked() {
     let var = |name: &str| std::env::var(name).unwrap_or_else(|_| panic!("set {name}"));
     let intrinsics = CameraIntrinsics::load(std::path::Path::new(&var("VFM_INTRINSICS"))).unwrap();
-    let layout = vfm::vision::MarkerLayout::load(std::path::Path::new(&var("VFM_MARKERS"))).unwrap();
+    let layout = vfm_vision::MarkerLayout::load(std::path::Path::new(&var("VFM_MARKERS"))).unwrap();
     let object = std::env::var("VFM_OBJECT").unwrap_or_else(|_| "disk".into());
     let size = (intrinsics.width, intrinsics.height);
-    let mut tracker = ObjectTracker::new(intrinsics, &layout, &object, TrackerSettings::default()).unwrap();
-    let mut source = VideoSource::open(VideoInput::parse(&var("VFM_CAMERA")), Some(size), Some(30.0)).unwrap();
+    let mut tracker =
+        ObjectTracker::new(intrinsics, &layout, &object, TrackerSettings::default()).unwrap();
+    let mut source = VideoSource::open(
+        VideoInput::parse(&var("VFM_CAMERA")),
+        Some(size),
+        Some(30.0),
+    )
+    .unwrap();
     let mut tracked = 0;
     for _ in 0..30 {
         let (frame, t) = source.next_frame().unwrap().expect("a frame");
@@ -403,26 +684,54 @@ fn a_pose_flip_and_a_misdetected_corner_are_reported() {
     pose_kinematically(&mut rig.twin, 0.0, x, y, yaw).unwrap();
     let frame = rig.camera.render(&mut rig.twin).unwrap();
     let detections = rig.tracker.detector().detect(&frame).unwrap();
-    assert!(rig.tracker.observe_detections(&detections, 0.0).unwrap().tracked().is_some());
+    assert!(rig
+        .tracker
+        .observe_detections(&detections, 0.0)
+        .unwrap()
+        .tracked()
+        .is_some());
     // The reference and one object marker only (with several, the others outvote a bad one).
-    let object_id = detections.iter().find(|d| d.id != REFERENCE_MARKER_ID).unwrap().id;
+    let object_id = detections
+        .iter()
+        .find(|d| d.id != REFERENCE_MARKER_ID)
+        .unwrap()
+        .id;
     let all = detections.clone();
-    let detections: Vec<DetectedMarker> = all.iter().filter(|d| d.id == REFERENCE_MARKER_ID || d.id == object_id).cloned().collect();
+    let detections: Vec<DetectedMarker> = all
+        .iter()
+        .filter(|d| d.id == REFERENCE_MARKER_ID || d.id == object_id)
+        .cloned()
+        .collect();
     let object = detections.iter().position(|d| d.id == object_id).unwrap();
     let intrinsics = rig.camera.intrinsics().clone();
     // The object marker's corners as a 12 mm square tilted 50° from the camera (the reference is
     // seen square-on): no solution of the one agrees with the other's plane.
     let c = detections[object].centre_px();
-    let centre = [(f64::from(c[0]) - intrinsics.cx) / intrinsics.fx * 0.27, (f64::from(c[1]) - intrinsics.cy) / intrinsics.fy * 0.27, 0.27];
-    let (s, t) = (0.006 * 50f64.to_radians().cos(), 0.006 * 50f64.to_radians().sin());
+    let centre = [
+        (f64::from(c[0]) - intrinsics.cx) / intrinsics.fx * 0.27,
+        (f64::from(c[1]) - intrinsics.cy) / intrinsics.fy * 0.27,
+        0.27,
+    ];
+    let (s, t) = (
+        0.006 * 50f64.to_radians().cos(),
+        0.006 * 50f64.to_radians().sin(),
+    );
     let mut tilted = detections.clone();
-    for (k, (a, b)) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)].into_iter().enumerate() {
+    for (k, (a, b)) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+        .into_iter()
+        .enumerate()
+    {
         let p = [centre[0] + a * 0.006, centre[1] + b * s, centre[2] + b * t];
         let uv = intrinsics.project(p);
         tilted[object].corners_px[k] = [uv[0] as f32, uv[1] as f32];
     }
     match rig.tracker.observe_detections(&tilted, 0.5).unwrap() {
-        Observation::NotTracked { timestamp_s: 0.5, reason: NotTracked::PoseFlip { normal_disagreement_deg } } => {
+        Observation::NotTracked {
+            timestamp_s: 0.5,
+            reason: NotTracked::PoseFlip {
+                normal_disagreement_deg,
+            },
+        } => {
             assert!(normal_disagreement_deg > 20.0, "{normal_disagreement_deg}")
         }
         other => panic!("tilted object marker gave {other:?}"),
@@ -432,8 +741,16 @@ fn a_pose_flip_and_a_misdetected_corner_are_reported() {
     let mut bent = detections.clone();
     bent[object].corners_px[2][0] += 6.0;
     match rig.tracker.observe_detections(&bent, 0.0).unwrap() {
-        Observation::NotTracked { reason: NotTracked::BadFit { residual_mm }, .. } => assert!(residual_mm > 1.0),
-        Observation::NotTracked { reason: NotTracked::PoseFlip { normal_disagreement_deg }, .. } => assert!(normal_disagreement_deg > 20.0),
+        Observation::NotTracked {
+            reason: NotTracked::BadFit { residual_mm },
+            ..
+        } => assert!(residual_mm > 1.0),
+        Observation::NotTracked {
+            reason: NotTracked::PoseFlip {
+                normal_disagreement_deg,
+            },
+            ..
+        } => assert!(normal_disagreement_deg > 20.0),
         other => panic!("misdetected corner gave {other:?}"),
     }
     // The marker seen 30 % larger than printed: its plane still agrees, its square does not fit.
@@ -443,7 +760,10 @@ fn a_pose_flip_and_a_misdetected_corner_are_reported() {
         *p = [c[0] + 1.3 * (p[0] - c[0]), c[1] + 1.3 * (p[1] - c[1])];
     }
     match rig.tracker.observe_detections(&bent, 0.0).unwrap() {
-        Observation::NotTracked { reason: NotTracked::BadFit { residual_mm }, .. } => assert!(residual_mm > 1.0),
+        Observation::NotTracked {
+            reason: NotTracked::BadFit { residual_mm },
+            ..
+        } => assert!(residual_mm > 1.0),
         other => panic!("misdetected corners gave {other:?}"),
     }
     // With the rest of the board in view, the bent marker is dropped and the others give the pose.
@@ -453,7 +773,11 @@ fn a_pose_flip_and_a_misdetected_corner_are_reported() {
     let seen = all.iter().filter(|d| d.id != REFERENCE_MARKER_ID).count() as u32;
     match rig.tracker.observe_detections(&bent_all, 0.0).unwrap() {
         Observation::Tracked(t) if seen > 1 => {
-            assert!(t.markers_used >= 1 && t.markers_used < seen, "{} of {seen}", t.markers_used);
+            assert!(
+                t.markers_used >= 1 && t.markers_used < seen,
+                "{} of {seen}",
+                t.markers_used
+            );
             let truth = rig.twin.object_pose_o();
             assert!((t.pose_o.x_m - truth.x_m).hypot(t.pose_o.y_m - truth.y_m) < 1e-3);
         }
@@ -470,18 +794,32 @@ fn calibrate_camera_writes_an_intrinsics_file_the_tracker_reads() {
         .arg(&path)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let found = CameraIntrinsics::load(&path).unwrap();
     let truth = CameraIntrinsics::from_fovy(640, 480, 43.0, "truth");
     assert!((found.fx / truth.fx - 1.0).abs() < 0.005, "{found:?}");
     std::fs::remove_file(&path).ok();
     let missing = std::process::Command::new(env!("CARGO_BIN_EXE_vfm"))
-        .args(["calibrate-camera", "--input", "/nonexistent/board.avi", "--out"])
+        .args([
+            "calibrate-camera",
+            "--input",
+            "/nonexistent/board.avi",
+            "--out",
+        ])
         .arg(&path)
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&missing.stderr);
-    assert!(!missing.status.success() && stderr.contains("/nonexistent/board.avi") && stderr.contains("no such file"), "{stderr}");
+    assert!(
+        !missing.status.success()
+            && stderr.contains("/nonexistent/board.avi")
+            && stderr.contains("no such file"),
+        "{stderr}"
+    );
     assert!(!path.exists());
 }
 
@@ -490,10 +828,14 @@ fn the_twin_tracks_its_object_while_the_erm_drives_it() {
     // A start pose with both markers in view, found on a kinematic copy.
     let mut probe = rig();
     let (x, y, yaw) = visible_poses(&mut probe, 0.0, 1, 21)[0];
-    let config = TwinConfig { object_start_m: [x, y], object_start_yaw_rad: yaw, ..TwinConfig::default() };
+    let config = TwinConfig {
+        object_start_m: [x, y],
+        object_start_yaw_rad: yaw,
+        ..TwinConfig::default()
+    };
     let mut twin = Twin::new(config).unwrap();
-    let mut tracking = vfm::twin::camera::TwinTracking::new(&twin, Degradation::CLEAN, 1).unwrap();
-    twin.set_erm(200.0, vfm::twin::Spin::Ccw);
+    let mut tracking = vfm_twin::camera::TwinTracking::new(&twin, Degradation::CLEAN, 1).unwrap();
+    twin.set_erm(200.0, vfm_core::Spin::Ccw);
     let chunk = twin.steps_for(0.001);
     let (mut frames, mut tracked) = (0, 0);
     let start = twin.object_pose_o();
@@ -505,7 +847,11 @@ fn the_twin_tracks_its_object_while_the_erm_drives_it() {
                 tracked += 1;
                 let truth = twin.object_pose_o();
                 let error_mm = (t.pose_o.x_m - truth.x_m).hypot(t.pose_o.y_m - truth.y_m) * 1e3;
-                assert!(error_mm < 1.0, "at {:.3} s: {error_mm:.3} mm", t.timestamp_s);
+                assert!(
+                    error_mm < 1.0,
+                    "at {:.3} s: {error_mm:.3} mm",
+                    t.timestamp_s
+                );
                 assert!((t.timestamp_s - twin.sim_time_s()).abs() < 1e-9);
             }
         }
@@ -521,14 +867,39 @@ fn the_twin_tracks_its_object_while_the_erm_drives_it() {
 fn a_closed_loop_through_the_camera_reaches_a_goal_the_fingers_used_to_hide() {
     // (10, -5) mm: on the way, the single marker the disk used to carry slid under the passive
     // fingertip and tracking was lost; the board keeps it tracked on webcam-like frames.
-    use vfm::control::{GoalController, GOAL_TOLERANCE_M};
-    use vfm::rig::{run_controller, PoseMode, RunSettings, SafeRig, TwinRig};
+    use vfm_core::control::{GoalController, GOAL_TOLERANCE_M};
+    use vfm_core::{run_controller, RunSettings, SafeRig};
+    use vfm_twin::{PoseMode, TwinRig};
     let twin = Twin::new(TwinConfig::default()).unwrap();
-    let mut rig = SafeRig::new(TwinRig::with_camera(twin, PoseMode::Camera, 30.0, [0.0, 0.0], Degradation::WEBCAM, 1).unwrap());
+    let mut rig = SafeRig::new(
+        TwinRig::with_camera(
+            twin,
+            PoseMode::Camera,
+            30.0,
+            [0.0, 0.0],
+            Degradation::WEBCAM,
+            1,
+        )
+        .unwrap(),
+    );
     let goal = [10e-3, -5e-3];
-    let settings = RunSettings { timeout_s: 4.0, ..RunSettings::default() };
-    let report = run_controller(&mut rig, &mut GoalController::direct(goal, GOAL_TOLERANCE_M), goal, &settings, |_| {}).unwrap();
+    let settings = RunSettings {
+        timeout_s: 4.0,
+        ..RunSettings::default()
+    };
+    let report = run_controller(
+        &mut rig,
+        &mut GoalController::direct(goal, GOAL_TOLERANCE_M),
+        goal,
+        &settings,
+        |_| {},
+    )
+    .unwrap();
     assert!(report.reached, "{:?}", rig.events());
-    assert!(report.final_true_error_mm.unwrap() < 3.0, "final error {:?} mm", report.final_true_error_mm);
+    assert!(
+        report.final_true_error_mm.unwrap() < 3.0,
+        "final error {:?} mm",
+        report.final_true_error_mm
+    );
     assert!(rig.events().is_empty(), "safety events: {:?}", rig.events());
 }

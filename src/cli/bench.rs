@@ -7,7 +7,8 @@ use std::time::Instant;
 use clap::Args;
 use serde::Serialize;
 
-use vfm::twin::{SceneKind, Spin, Twin, TwinConfig};
+use vfm_core::Spin;
+use vfm_twin::{SceneKind, Twin, TwinConfig};
 
 #[derive(Debug, Args)]
 pub struct BenchArgs {
@@ -40,14 +41,20 @@ struct SceneBench {
 
 pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     if !(args.duration_s > 0.0 && args.duration_s <= 1.5) {
-        anyhow::bail!("--duration-s must be in (0, 1.5] s (got {}): longer drives the disk out of the grasp", args.duration_s);
+        anyhow::bail!(
+            "--duration-s must be in (0, 1.5] s (got {}): longer drives the disk out of the grasp",
+            args.duration_s
+        );
     }
     if args.rerun {
         return super::bench_rerun::run(&args);
     }
     let mut results = Vec::new();
     for scene in [SceneKind::Finger, SceneKind::Full] {
-        let mut twin = Twin::new(TwinConfig { scene, ..TwinConfig::default() })?;
+        let mut twin = Twin::new(TwinConfig {
+            scene,
+            ..TwinConfig::default()
+        })?;
         twin.set_erm(200.0, Spin::Ccw);
         twin.step_n(twin.steps_for(0.05))?; // past the spin-up transient
         let steps = twin.steps_for(args.duration_s);
@@ -97,7 +104,13 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         reduced.real_time_factor, reduced.vs_mujoco_finger, reduced.simulated_s
     );
     if let Some(path) = &args.json {
-        super::write_json_atomically(path, &BenchResults { scenes: results, reduced })?;
+        super::write_json_atomically(
+            path,
+            &BenchResults {
+                scenes: results,
+                reduced,
+            },
+        )?;
     }
     Ok(())
 }
@@ -118,9 +131,14 @@ struct ReducedBench {
 }
 
 fn bench_reduced(args: &BenchArgs, mujoco_finger_real_time: f64) -> anyhow::Result<ReducedBench> {
-    use vfm::twin::reduced::{ReducedModel, ReducedParams};
-    let params = ReducedParams::from_model(&vfm::twin::ModelSource::Embedded, vfm::twin::ObjectKind::Disk)?;
-    let mut model = ReducedModel::new(params, vfm::twin::default_grip_n(&vfm::twin::ModelSource::Embedded)?, 0.0);
+    use vfm_twin::reduced::{ReducedModel, ReducedParams};
+    let params =
+        ReducedParams::from_model(&vfm_twin::ModelSource::Embedded, vfm_twin::ObjectKind::Disk)?;
+    let mut model = ReducedModel::new(
+        params,
+        vfm_twin::default_grip_n(&vfm_twin::ModelSource::Embedded)?,
+        0.0,
+    );
     // 20x MuJoCo's duration: it is that much faster, and the disk is not held in a grasp here
     let simulated_s = 20.0 * args.duration_s;
     let steps = model.steps_for(simulated_s);
@@ -132,5 +150,9 @@ fn bench_reduced(args: &BenchArgs, mujoco_finger_real_time: f64) -> anyhow::Resu
         best = best.min(t.elapsed().as_secs_f64());
     }
     let real_time_factor = simulated_s / best;
-    Ok(ReducedBench { simulated_s, real_time_factor, vs_mujoco_finger: real_time_factor / mujoco_finger_real_time })
+    Ok(ReducedBench {
+        simulated_s,
+        real_time_factor,
+        vs_mujoco_finger: real_time_factor / mujoco_finger_real_time,
+    })
 }

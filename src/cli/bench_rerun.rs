@@ -7,9 +7,11 @@ use std::time::Instant;
 use anyhow::Context;
 use serde::Serialize;
 
-use vfm::log::{CameraView, Clock, Decimator, Layout, MarkerDetection, Pose3, Recorder, RerunFlags, TwinLogRates, TwinLogger};
-use vfm::twin::drift::{run_drift_observed, DriftObserver, DriftRun, DriftSummary};
-use vfm::twin::{Spin, Twin, TwinConfig};
+use vfm_core::Spin;
+use vfm_experiments::drift::{run_drift_observed, DriftObserver, DriftRun, DriftSummary};
+use vfm_experiments::{TwinLogRates, TwinLogger};
+use vfm_log::{CameraView, Clock, Decimator, Layout, MarkerDetection, Pose3, Recorder, RerunFlags};
+use vfm_twin::{Twin, TwinConfig};
 
 use super::bench::BenchArgs;
 
@@ -67,11 +69,20 @@ fn thread_cpu_s() -> f64 {
 }
 
 fn cpu_s_from(path: &str) -> f64 {
-    let Ok(stat) = std::fs::read_to_string(path) else { return 0.0 };
+    let Ok(stat) = std::fs::read_to_string(path) else {
+        return 0.0;
+    };
     // The command name may hold spaces: split after its closing parenthesis.
-    let Some(rest) = stat.rsplit_once(')').map(|(_, r)| r) else { return 0.0 };
+    let Some(rest) = stat.rsplit_once(')').map(|(_, r)| r) else {
+        return 0.0;
+    };
     let fields: Vec<&str> = rest.split_whitespace().collect();
-    let ticks = |i: usize| fields.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    let ticks = |i: usize| {
+        fields
+            .get(i)
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap_or(0.0)
+    };
     // utime and stime are fields 14 and 15 of the line: 12 and 13 after the name (index 11 and 12 here).
     (ticks(11) + ticks(12)) / CLOCK_TICKS_PER_S
 }
@@ -95,7 +106,9 @@ impl DriftObserver for Bench<'_> {
         }
     }
     fn on_sample(&mut self, twin: &Twin) {
-        let Some(logger) = &mut self.logger else { return };
+        let Some(logger) = &mut self.logger else {
+            return;
+        };
         logger.on_sample(twin);
         let t = twin.sim_time_s();
         if self.with_images && self.camera.due(t) {
@@ -107,7 +120,15 @@ impl DriftObserver for Bench<'_> {
                 px[1] = ((y + shift) & 0xff) as u8;
                 px[2] = ((x ^ y) & 0xff) as u8;
             }
-            let detections = [MarkerDetection { id: 7, corners_px: [[300.0, 200.0], [340.0, 200.0], [340.0, 240.0], [300.0, 240.0]] }];
+            let detections = [MarkerDetection {
+                id: 7,
+                corners_px: [
+                    [300.0, 200.0],
+                    [340.0, 200.0],
+                    [340.0, 240.0],
+                    [300.0, 240.0],
+                ],
+            }];
             let recorder = logger.recorder();
             recorder.set_time(t, self.frame);
             recorder.log_camera(&CameraView {
@@ -119,7 +140,7 @@ impl DriftObserver for Bench<'_> {
                 cx: 320.0,
                 cy: 240.0,
                 detections: &detections,
-                pose_world: Pose3::IDENTITY,
+                pose_world: Some(Pose3::IDENTITY),
             });
             self.frame += 1;
             self.images += 1;
@@ -137,16 +158,37 @@ impl DriftObserver for Bench<'_> {
     }
 }
 
-fn one_run(duration_s: f64, save: Option<&std::path::Path>, with_images: bool) -> anyhow::Result<RunTimes> {
+fn one_run(
+    duration_s: f64,
+    save: Option<&std::path::Path>,
+    with_images: bool,
+) -> anyhow::Result<RunTimes> {
     // 150 Hz (~4 mm/s) from 10 mm behind O keeps the disk in the grasp for runs of several seconds;
     // what logging costs does not depend on the speed.
-    let run = DriftRun { freq_hz: 150.0, spin: Spin::Ccw, steer_rad: 0.0, duration_s, sample_hz: SCALAR_HZ };
+    let run = DriftRun {
+        freq_hz: 150.0,
+        spin: Spin::Ccw,
+        steer_rad: 0.0,
+        duration_s,
+        sample_hz: SCALAR_HZ,
+    };
     let mut recorder = match save {
-        Some(path) => Recorder::from_flags(&RerunFlags::parse_from(["--save".as_ref(), path.as_os_str()])?, Clock::Sim, Layout::RunLoop)?,
+        Some(path) => Recorder::from_flags(
+            &RerunFlags::parse_from(["--save".as_ref(), path.as_os_str()])?,
+            Clock::Sim,
+            Layout::RunLoop,
+        )?,
         None => Recorder::disabled(),
     };
-    let rates = TwinLogRates { signals_hz: SCALAR_HZ, ..TwinLogRates::default() };
-    let logger = if save.is_some() { Some(TwinLogger::new(&mut recorder, rates)?) } else { None };
+    let rates = TwinLogRates {
+        signals_hz: SCALAR_HZ,
+        ..TwinLogRates::default()
+    };
+    let logger = if save.is_some() {
+        Some(TwinLogger::new(&mut recorder, rates)?)
+    } else {
+        None
+    };
     let mut bench = Bench {
         logger,
         with_images,
@@ -159,9 +201,17 @@ fn one_run(duration_s: f64, save: Option<&std::path::Path>, with_images: bool) -
         cpu_s: 0.0,
         thread_cpu_s: 0.0,
     };
-    let config = TwinConfig { object_start_m: [-0.010, 0.0], ..TwinConfig::default() };
+    let config = TwinConfig {
+        object_start_m: [-0.010, 0.0],
+        ..TwinConfig::default()
+    };
     run_drift_observed(config, run, |_| {}, &mut bench)?;
-    Ok(RunTimes { wall_s: bench.elapsed_s, cpu_s: bench.cpu_s, thread_cpu_s: bench.thread_cpu_s, images: bench.images })
+    Ok(RunTimes {
+        wall_s: bench.elapsed_s,
+        cpu_s: bench.cpu_s,
+        thread_cpu_s: bench.thread_cpu_s,
+        images: bench.images,
+    })
 }
 
 struct RunTimes {
@@ -175,15 +225,25 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let dir = std::env::temp_dir().join(format!("vfm-bench-rerun-{}", std::process::id()));
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let rrd = dir.join("bench.rrd");
-    let (mut plain, mut logged, mut no_images, mut images, mut rrd_bytes) = (f64::INFINITY, f64::INFINITY, f64::INFINITY, 0, 0);
-    let (mut plain_cpu, mut logged_cpu, mut plain_thread, mut logged_thread) = (f64::INFINITY, f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    let (mut plain, mut logged, mut no_images, mut images, mut rrd_bytes) =
+        (f64::INFINITY, f64::INFINITY, f64::INFINITY, 0, 0);
+    let (mut plain_cpu, mut logged_cpu, mut plain_thread, mut logged_thread) =
+        (f64::INFINITY, f64::INFINITY, f64::INFINITY, f64::INFINITY);
     // Interleaved, fastest of each: the least disturbed by whatever else runs on the machine.
     for _ in 0..args.repeats.max(1) {
         let run = one_run(args.duration_s, None, false)?;
-        (plain, plain_cpu, plain_thread) = (plain.min(run.wall_s), plain_cpu.min(run.cpu_s), plain_thread.min(run.thread_cpu_s));
+        (plain, plain_cpu, plain_thread) = (
+            plain.min(run.wall_s),
+            plain_cpu.min(run.cpu_s),
+            plain_thread.min(run.thread_cpu_s),
+        );
         no_images = no_images.min(one_run(args.duration_s, Some(&rrd), false)?.wall_s);
         let run = one_run(args.duration_s, Some(&rrd), true)?;
-        (logged, logged_cpu, logged_thread) = (logged.min(run.wall_s), logged_cpu.min(run.cpu_s), logged_thread.min(run.thread_cpu_s));
+        (logged, logged_cpu, logged_thread) = (
+            logged.min(run.wall_s),
+            logged_cpu.min(run.cpu_s),
+            logged_thread.min(run.thread_cpu_s),
+        );
         images = run.images;
         rrd_bytes = std::fs::metadata(&rrd).map(|m| m.len()).unwrap_or(0);
     }

@@ -8,13 +8,16 @@ use clap::Args;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use vfm::experiment::calibrate::{
-    calibrated_mechanism_params, calibrated_params, fit_friction, fit_mechanism, read_frequency_targets_csv, reduced_frequency_speeds, Mechanism, MechanismFit, params_with_friction, fit_threshold_grip, protocol_within_grasp, read_targets_csv, reduced_speed, refine_friction_in_mujoco, thesis_targets,
-    with_inclination_grips, FrictionFit, GripFit, InclinationThresholds, OperatingPoint,
+use vfm_experiments::calibrate::FrequencyTarget;
+use vfm_experiments::calibrate::{
+    calibrated_mechanism_params, calibrated_params, fit_friction, fit_mechanism,
+    fit_threshold_grip, params_with_friction, protocol_within_grasp, read_frequency_targets_csv,
+    read_targets_csv, reduced_frequency_speeds, reduced_speed, refine_friction_in_mujoco,
+    thesis_targets, with_inclination_grips, FrictionFit, GripFit, InclinationThresholds, Mechanism,
+    MechanismFit, OperatingPoint,
 };
-use vfm::experiment::calibrate::FrequencyTarget;
-use vfm::twin::ObjectKind;
-use vfm::experiment::mechanism::{random_step_velocity, StepProtocol};
+use vfm_experiments::mechanism::{random_step_velocity, StepProtocol};
+use vfm_twin::ObjectKind;
 
 use super::rig_args::{AnyRig, PhysicsModel, RigArgs};
 
@@ -108,12 +111,21 @@ struct InclinationFit {
 
 impl InclinationFit {
     fn written(&self) -> (&GripFit, &GripFit) {
-        (self.low.as_ref().unwrap_or(&self.reduced_low), self.high.as_ref().unwrap_or(&self.reduced_high))
+        (
+            self.low.as_ref().unwrap_or(&self.reduced_low),
+            self.high.as_ref().unwrap_or(&self.reduced_high),
+        )
     }
 }
 
 /// Straight uphill drive of the disk (fig. 5.5's object): does it climb?
-fn disk_climbs(model: PhysicsModel, params_json: &str, freq_hz: f64, grip_n: f64, angle_deg: f64) -> anyhow::Result<bool> {
+fn disk_climbs(
+    model: PhysicsModel,
+    params_json: &str,
+    freq_hz: f64,
+    grip_n: f64,
+    angle_deg: f64,
+) -> anyhow::Result<bool> {
     let mut rig_args = RigArgs::for_object(ObjectKind::Disk, model, freq_hz, grip_n, None);
     rig_args.inclination_deg = angle_deg;
     rig_args.params_json = Some(params_json.to_string());
@@ -127,68 +139,166 @@ fn disk_climbs(model: PhysicsModel, params_json: &str, freq_hz: f64, grip_n: f64
 
 /// The protocol's settings: each must describe a run that can measure a speed.
 fn check_settings(args: &CalibrateArgs) -> anyhow::Result<()> {
-    anyhow::ensure!(args.freq_hz.is_finite() && args.freq_hz > 0.0, "--freq-hz must be > 0 (got {}): the targets were measured with the ERM running", args.freq_hz);
+    anyhow::ensure!(
+        args.freq_hz.is_finite() && args.freq_hz > 0.0,
+        "--freq-hz must be > 0 (got {}): the targets were measured with the ERM running",
+        args.freq_hz
+    );
     if let Some(grip) = args.grip_n {
-        anyhow::ensure!(grip.is_finite() && grip > 0.0 && grip <= 20.0, "--grip-n must be in 0..20 N (got {grip})");
+        anyhow::ensure!(
+            grip.is_finite() && grip > 0.0 && grip <= 20.0,
+            "--grip-n must be in 0..20 N (got {grip})"
+        );
     }
-    anyhow::ensure!(args.steps >= 1, "--steps must be at least 1 (got {})", args.steps);
+    anyhow::ensure!(
+        args.steps >= 1,
+        "--steps must be at least 1 (got {})",
+        args.steps
+    );
     if !args.no_confirm {
-        anyhow::ensure!(args.confirm_steps >= 1, "--confirm-steps must be at least 1 (got {})", args.confirm_steps);
-        anyhow::ensure!(args.mujoco_evaluations >= 1, "--mujoco-evaluations must be at least 1 (got {})", args.mujoco_evaluations);
+        anyhow::ensure!(
+            args.confirm_steps >= 1,
+            "--confirm-steps must be at least 1 (got {})",
+            args.confirm_steps
+        );
+        anyhow::ensure!(
+            args.mujoco_evaluations >= 1,
+            "--mujoco-evaluations must be at least 1 (got {})",
+            args.mujoco_evaluations
+        );
     }
-    anyhow::ensure!(args.tolerance > 0.0 && args.tolerance < 1.0, "--tolerance is a fraction of the target, in 0..1 (got {})", args.tolerance);
+    anyhow::ensure!(
+        args.tolerance > 0.0 && args.tolerance < 1.0,
+        "--tolerance is a fraction of the target, in 0..1 (got {})",
+        args.tolerance
+    );
     Ok(())
 }
 
 /// The fig. 5.5 thresholds asked for, checked before any fitting starts.
 fn inclination_thresholds(args: &CalibrateArgs) -> anyhow::Result<InclinationThresholds> {
-    let t = InclinationThresholds { slide_above_deg: args.slide_above_deg, stop_above_deg: args.stop_above_deg, margin_deg: args.threshold_margin_deg };
+    let t = InclinationThresholds {
+        slide_above_deg: args.slide_above_deg,
+        stop_above_deg: args.stop_above_deg,
+        margin_deg: args.threshold_margin_deg,
+    };
     // Below ~3° the twin's in-plane gravity is too small to name a downhill direction.
     anyhow::ensure!(
         t.margin_deg > 0.0 && t.slide_above_deg >= 3.0 && t.slide_above_deg + t.margin_deg <= t.stop_above_deg && t.stop_above_deg + t.margin_deg < 90.0,
         "fig. 5.5 thresholds need --slide-above-deg >= 3, --slide-above-deg + margin <= --stop-above-deg, --stop-above-deg + margin < 90 and --threshold-margin-deg > 0 (got {}, {}, {})",
         t.slide_above_deg, t.stop_above_deg, t.margin_deg
     );
-    anyhow::ensure!(args.grip_evaluations >= 2, "--grip-evaluations must be at least 2 (got {})", args.grip_evaluations);
+    anyhow::ensure!(
+        args.grip_evaluations >= 2,
+        "--grip-evaluations must be at least 2 (got {})",
+        args.grip_evaluations
+    );
     Ok(t)
 }
 
-fn fit_inclination(args: &CalibrateArgs, t: InclinationThresholds, params_json: &str) -> anyhow::Result<InclinationFit> {
-    let mujoco_drives = if args.no_confirm { 0 } else { 2 * (2 * args.mujoco_evaluations.max(1) + 2) + 1 };
-    // (the bar's length leaves out the scan above inverted edges, up to 2 × SCAN_GRIPS drives, rarely run)
-    let bar = super::progress_bar((2 * (2 * args.grip_evaluations + 2) + mujoco_drives) as u64, "fitting the fig. 5.5 grips");
-    let search = |model: PhysicsModel, threshold: f64, start: Option<f64>, evaluations: usize| {
-        fit_threshold_grip(threshold, threshold + t.margin_deg, start, 0.03, evaluations, |grip, angle| {
-            let up = disk_climbs(model, params_json, args.freq_hz, grip, angle);
-            bar.inc(1);
-            up
-        })
+fn fit_inclination(
+    args: &CalibrateArgs,
+    t: InclinationThresholds,
+    params_json: &str,
+) -> anyhow::Result<InclinationFit> {
+    let mujoco_drives = if args.no_confirm {
+        0
+    } else {
+        2 * (2 * args.mujoco_evaluations.max(1) + 2) + 1
     };
-    let (reduced_low, reduced_high) =
-        rayon::join(|| search(PhysicsModel::Reduced, t.slide_above_deg, None, args.grip_evaluations), || search(PhysicsModel::Reduced, t.stop_above_deg, None, args.grip_evaluations));
+    // (the bar's length leaves out the scan above inverted edges, up to 2 × SCAN_GRIPS drives, rarely run)
+    let bar = super::progress_bar(
+        (2 * (2 * args.grip_evaluations + 2) + mujoco_drives) as u64,
+        "fitting the fig. 5.5 grips",
+    );
+    let search = |model: PhysicsModel, threshold: f64, start: Option<f64>, evaluations: usize| {
+        fit_threshold_grip(
+            threshold,
+            threshold + t.margin_deg,
+            start,
+            0.03,
+            evaluations,
+            |grip, angle| {
+                let up = disk_climbs(model, params_json, args.freq_hz, grip, angle);
+                bar.inc(1);
+                up
+            },
+        )
+    };
+    let (reduced_low, reduced_high) = rayon::join(
+        || {
+            search(
+                PhysicsModel::Reduced,
+                t.slide_above_deg,
+                None,
+                args.grip_evaluations,
+            )
+        },
+        || {
+            search(
+                PhysicsModel::Reduced,
+                t.stop_above_deg,
+                None,
+                args.grip_evaluations,
+            )
+        },
+    );
     let (reduced_low, reduced_high) = (reduced_low?, reduced_high?);
     let (mut low, mut high, mut doubled) = (None, None, None);
     if !args.no_confirm {
         let n = args.mujoco_evaluations.max(1);
         let (l, h) = rayon::join(
-            || search(PhysicsModel::Mujoco, t.slide_above_deg, reduced_low.grip_n, n),
-            || search(PhysicsModel::Mujoco, t.stop_above_deg, reduced_high.grip_n, n),
+            || {
+                search(
+                    PhysicsModel::Mujoco,
+                    t.slide_above_deg,
+                    reduced_low.grip_n,
+                    n,
+                )
+            },
+            || {
+                search(
+                    PhysicsModel::Mujoco,
+                    t.stop_above_deg,
+                    reduced_high.grip_n,
+                    n,
+                )
+            },
         );
         let (l, h) = (l?, h?);
         if let Some(g) = h.grip_n {
-            doubled = Some(disk_climbs(PhysicsModel::Mujoco, params_json, args.freq_hz, 2.0 * g, t.stop_above_deg + t.margin_deg)?);
+            doubled = Some(disk_climbs(
+                PhysicsModel::Mujoco,
+                params_json,
+                args.freq_hz,
+                2.0 * g,
+                t.stop_above_deg + t.margin_deg,
+            )?);
         }
         (low, high) = (Some(l), Some(h));
     }
     bar.finish_and_clear();
-    Ok(InclinationFit { thresholds: t, object: "disk", reduced_low, reduced_high, low, high, doubled_high_grip_climbs: doubled })
+    Ok(InclinationFit {
+        thresholds: t,
+        object: "disk",
+        reduced_low,
+        reduced_high,
+        low,
+        high,
+        doubled_high_grip_climbs: doubled,
+    })
 }
 
 /// The fig. 5.5 grip fit as a table: one row per grip and model.
 fn grips_csv(fit: &InclinationFit) -> String {
-    let mut csv = String::from("grip,model,climbs_deg,fails_deg,grip_n,window_low_n,window_high_n,reached,drives\n");
+    let mut csv = String::from(
+        "grip,model,climbs_deg,fails_deg,grip_n,window_low_n,window_high_n,reached,drives\n",
+    );
     let cell = |v: Option<f64>| v.map(|g| format!("{g:.4}")).unwrap_or_default();
-    for (name, reduced, mujoco) in [("low", &fit.reduced_low, &fit.low), ("high", &fit.reduced_high, &fit.high)] {
+    for (name, reduced, mujoco) in [
+        ("low", &fit.reduced_low, &fit.low),
+        ("high", &fit.reduced_high, &fit.high),
+    ] {
         for (model, f) in [("reduced", Some(reduced)), ("mujoco", mujoco.as_ref())] {
             if let Some(f) = f {
                 let _ = writeln!(
@@ -209,19 +319,27 @@ fn grips_csv(fit: &InclinationFit) -> String {
 }
 
 fn inclination_report(fit: &InclinationFit) -> String {
-    let grip = |f: &GripFit| {
-        let edge = |e: Option<f64>| e.map(|g| format!("{g:.3}")).unwrap_or_else(|| "?".into());
-        match f.grip_n {
-            Some(g) if f.found_by_scan => format!(
+    let grip =
+        |f: &GripFit| {
+            let edge = |e: Option<f64>| e.map(|g| format!("{g:.3}")).unwrap_or_else(|| "?".into());
+            match f.grip_n {
+                Some(g) if f.found_by_scan => format!(
                 "{g:.3} N (edges inverted, {}° from {} N, {}° to {} N: found by a scan above them)",
                 f.climbs_deg, edge(f.window_n.0), f.fails_deg, edge(f.window_n.1)
             ),
-            Some(g) => format!("{g:.3} N (window {}–{} N)", edge(f.window_n.0), edge(f.window_n.1)),
-            None => "none in range".into(),
-        }
-    };
+                Some(g) => format!(
+                    "{g:.3} N (window {}–{} N)",
+                    edge(f.window_n.0),
+                    edge(f.window_n.1)
+                ),
+                None => "none in range".into(),
+            }
+        };
     let mut table = String::new();
-    for (name, reduced, mujoco) in [("low grip", &fit.reduced_low, &fit.low), ("higher grip", &fit.reduced_high, &fit.high)] {
+    for (name, reduced, mujoco) in [
+        ("low grip", &fit.reduced_low, &fit.low),
+        ("higher grip", &fit.reduced_high, &fit.high),
+    ] {
         let written = mujoco.as_ref().unwrap_or(reduced);
         let _ = writeln!(
             table,
@@ -229,15 +347,22 @@ fn inclination_report(fit: &InclinationFit) -> String {
             written.climbs_deg,
             written.fails_deg,
             grip(reduced),
-            mujoco.as_ref().map(grip).unwrap_or_else(|| "not searched".into()),
-            if written.reached { "yes" } else { "no: no grip found with both (probes in residuals.json)" }
+            mujoco
+                .as_ref()
+                .map(grip)
+                .unwrap_or_else(|| "not searched".into()),
+            if written.reached {
+                "yes"
+            } else {
+                "no: no grip found with both (probes in residuals.json)"
+            }
         );
     }
     let why = match fit.doubled_high_grip_climbs {
         Some(true) => format!(
             "At twice the fitted higher grip the disk climbs at {:.0}° too: in the twin the loss above {:.0}° is that grip giving way to gravity, \
              not the ERM's drive running out as in the thesis (with a weaker ERM, ~0.21 g instead of 0.3, the twin's drive does run out above 60°, \
-             but only within about ±2.5 % of that mass and at the cost of Table 5.3's ID card: README, \"What fig. 5.5 needs of the twin\").",
+             but only within about ±2.5 % of that mass and at the cost of Table 5.3's ID card: docs/experiments.md, \"What fig. 5.5 needs of the twin\").",
             fit.thresholds.stop_above_deg + fit.thresholds.margin_deg,
             fit.thresholds.stop_above_deg
         ),
@@ -253,7 +378,7 @@ fn inclination_report(fit: &InclinationFit) -> String {
          The grip written is the geometric middle of the window between the grip that starts to climb at the lower angle and the most that still loses at the upper one; \
          where those edges come out inverted (the hopping disk's climb is not monotonic in the grip), the least of a few grips above them that does both. \
          Where the grip is a fraction of the object's weight the two models part: MuJoCo's pad contact opens while the surfaces slide \
-         (its convex contact model), the reduced model's keeps exact Coulomb complementarity (README, \"The reduced-order model\").\n\n\
+         (its convex contact model), the reduced model's keeps exact Coulomb complementarity (docs/reduced-model.md).\n\n\
          | grip | target | reduced model | MuJoCo | both angles |\n|---|---|---|---|---|\n{table}\n{why}\n",
         fit.object, super::mechanism::UPHILL_DRIVE_S
     )
@@ -268,20 +393,37 @@ fn mujoco_random_steps(
     grip_n: f64,
     params_json: String,
     protocol: &StepProtocol,
-) -> anyhow::Result<Result<vfm::experiment::mechanism::VelocityResult, vfm::rig::RigError>> {
+) -> anyhow::Result<Result<vfm_experiments::mechanism::VelocityResult, vfm_core::RigError>> {
     let mut rig_args = RigArgs::for_object(object, PhysicsModel::Mujoco, freq_hz, grip_n, None);
     rig_args.params_json = Some(params_json);
     let settings = rig_args.settings(None)?;
     let mut rig = AnyRig::build(&rig_args)?;
     let protocol = protocol_within_grasp(&rig_args.model_source()?, object, protocol)?;
-    Ok(random_step_velocity(rig.as_rig(), &protocol, &settings, None))
+    Ok(random_step_velocity(
+        rig.as_rig(),
+        &protocol,
+        &settings,
+        None,
+    ))
 }
 
 /// The ERM's mass and the plate's stiffness fitted to measured frequency curves on the reduced model,
 /// then MuJoCo's speeds at the values found (full scene, as `vfm experiment frequency` runs).
-fn fit_mechanism_to_curve(args: &CalibrateArgs, base: &str, curve: &[FrequencyTarget], grip_n: f64) -> anyhow::Result<MechanismFit> {
-    let protocol = StepProtocol { steps: args.steps, seed: args.seed, ..StepProtocol::default() };
-    let bar = super::progress_bar(vfm::experiment::calibrate::MECHANISM_FIT_MAX_EVALUATIONS as u64, "fitting the ERM and the plate (at most)");
+fn fit_mechanism_to_curve(
+    args: &CalibrateArgs,
+    base: &str,
+    curve: &[FrequencyTarget],
+    grip_n: f64,
+) -> anyhow::Result<MechanismFit> {
+    let protocol = StepProtocol {
+        steps: args.steps,
+        seed: args.seed,
+        ..StepProtocol::default()
+    };
+    let bar = super::progress_bar(
+        vfm_experiments::calibrate::MECHANISM_FIT_MAX_EVALUATIONS as u64,
+        "fitting the ERM and the plate (at most)",
+    );
     let (mut fit, _) = fit_mechanism(curve, Mechanism::of_params(base)?, |m| {
         let speeds = reduced_frequency_speeds(base, m, grip_n, curve, &protocol);
         bar.inc(1);
@@ -289,16 +431,29 @@ fn fit_mechanism_to_curve(args: &CalibrateArgs, base: &str, curve: &[FrequencyTa
     })?;
     bar.finish_and_clear();
     if !args.no_confirm {
-        let params = vfm::experiment::calibrate::params_with_mechanism(base, fit.fitted)?;
-        let confirm = StepProtocol { steps: args.confirm_steps, seed: args.seed, ..StepProtocol::default() };
-        let bar = super::progress_bar(curve.len() as u64, "confirming the ERM and the plate in MuJoCo");
+        let params = vfm_experiments::calibrate::params_with_mechanism(base, fit.fitted)?;
+        let confirm = StepProtocol {
+            steps: args.confirm_steps,
+            seed: args.seed,
+            ..StepProtocol::default()
+        };
+        let bar = super::progress_bar(
+            curve.len() as u64,
+            "confirming the ERM and the plate in MuJoCo",
+        );
         let speeds: Vec<anyhow::Result<Option<f64>>> = curve
             .par_iter()
             .map(|target| {
-                let v = match mujoco_random_steps(target.object, target.freq_hz, grip_n, params.clone(), &confirm)? {
+                let v = match mujoco_random_steps(
+                    target.object,
+                    target.freq_hz,
+                    grip_n,
+                    params.clone(),
+                    &confirm,
+                )? {
                     Ok(v) => Some(v.velocity_mm_s.mean),
                     // too fast for the random walk to stay in the grasp: recorded, not fatal
-                    Err(vfm::rig::RigError::Twin(vfm::twin::TwinError::ObjectLost { .. })) => None,
+                    Err(vfm_core::RigError::ObjectLost { .. }) => None,
                     Err(e) => return Err(e.into()),
                 };
                 bar.inc(1);
@@ -313,14 +468,19 @@ fn fit_mechanism_to_curve(args: &CalibrateArgs, base: &str, curve: &[FrequencyTa
 
 fn frequency_csv(fit: &MechanismFit) -> String {
     // mujoco_mm_s empty: not confirmed (`--no-confirm`), or the object left the grasp (the last column)
-    let mut csv = String::from("object,freq_hz,target_mm_s,reduced_mm_s,mujoco_mm_s,mujoco_left_grasp\n");
+    let mut csv =
+        String::from("object,freq_hz,target_mm_s,reduced_mm_s,mujoco_mm_s,mujoco_left_grasp\n");
     for (i, t) in fit.targets.iter().enumerate() {
         let (mujoco, left) = match fit.mujoco_mm_s.as_ref().map(|v| v[i]) {
             Some(Some(v)) => (format!("{v:.3}"), "false"),
             Some(None) => (String::new(), "true"),
             None => (String::new(), ""),
         };
-        let _ = writeln!(csv, "{},{},{:.3},{:.3},{mujoco},{left}", t.object, t.freq_hz, t.velocity_mm_s, fit.reduced_mm_s[i]);
+        let _ = writeln!(
+            csv,
+            "{},{},{:.3},{:.3},{mujoco},{left}",
+            t.object, t.freq_hz, t.velocity_mm_s, fit.reduced_mm_s[i]
+        );
     }
     csv
 }
@@ -339,7 +499,14 @@ fn mechanism_report(fit: Option<&MechanismFit>) -> String {
             Some(None) => "left the grasp".into(),
             None => "—".into(),
         };
-        let _ = writeln!(table, "| {} | {} | {:.2} | {} | {mujoco} |", t.object, t.freq_hz, t.velocity_mm_s, rel(fit.reduced_mm_s[i]));
+        let _ = writeln!(
+            table,
+            "| {} | {} | {:.2} | {} | {mujoco} |",
+            t.object,
+            t.freq_hz,
+            t.velocity_mm_s,
+            rel(fit.reduced_mm_s[i])
+        );
     }
     let g = |kg: f64| kg * 1e3;
     let mut edge = String::new();
@@ -352,14 +519,17 @@ fn mechanism_report(fit: Option<&MechanismFit>) -> String {
     }
     let against = match fit.mujoco_against_reduced() {
         Some(d) => format!(
-            "MuJoCo runs the full scene (the arm and the gripper around the finger): here it reads {:+.0} % against the reduced model on average (README, \"The reduced-order model\"); \
+            "MuJoCo runs the full scene (the arm and the gripper around the finger): here it reads {:+.0} % against the reduced model on average (docs/reduced-model.md); \
              \"left the grasp\": the random walk could not keep an object that fast in the grasp.",
             d * 100.0
         ),
         None => String::new(),
     };
-    let spread = if fit.equally_good_erm_kg.0 == fit.equally_good_erm_kg.1 && fit.equally_good_plate_n_m.0 == fit.equally_good_plate_n_m.1 {
-        "No other value probed comes within twice the best misfit (plus a 1 % RMS floor)".to_string()
+    let spread = if fit.equally_good_erm_kg.0 == fit.equally_good_erm_kg.1
+        && fit.equally_good_plate_n_m.0 == fit.equally_good_plate_n_m.1
+    {
+        "No other value probed comes within twice the best misfit (plus a 1 % RMS floor)"
+            .to_string()
     } else {
         format!(
             "Equally good within the data (misfit within twice the best plus a 1 % RMS floor): ERM {:.4}–{:.4} g, plate {:.0}–{:.0} N/m (the ERM's force and the plate trade along a ridge; \
@@ -391,12 +561,15 @@ fn mechanism_report(fit: Option<&MechanismFit>) -> String {
 
 pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     let (targets, what) = match &args.targets {
-        Some(path) => (read_targets_csv(path)?, format!("the speeds in {}", path.display())),
+        Some(path) => (
+            read_targets_csv(path)?,
+            format!("the speeds in {}", path.display()),
+        ),
         None => (thesis_targets(), "the thesis' Table 5.3".to_string()),
     };
     let source = match &args.params {
-        Some(path) => vfm::twin::ModelSource::Embedded.with_params_file(path)?,
-        None => vfm::twin::ModelSource::Embedded,
+        Some(path) => vfm_twin::ModelSource::Embedded.with_params_file(path)?,
+        None => vfm_twin::ModelSource::Embedded,
     };
     let frequency_targets = if args.frequency_targets.is_empty() {
         None
@@ -404,8 +577,17 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         let mut curve: Vec<(FrequencyTarget, &PathBuf)> = Vec::new();
         for path in &args.frequency_targets {
             for target in read_frequency_targets_csv(path)? {
-                if let Some((_, earlier)) = curve.iter().find(|(t, _)| t.object == target.object && t.freq_hz == target.freq_hz) {
-                    anyhow::bail!("{}: {} at {} Hz already has a speed in {}", path.display(), target.object, target.freq_hz, earlier.display());
+                if let Some((_, earlier)) = curve
+                    .iter()
+                    .find(|(t, _)| t.object == target.object && t.freq_hz == target.freq_hz)
+                {
+                    anyhow::bail!(
+                        "{}: {} at {} Hz already has a speed in {}",
+                        path.display(),
+                        target.object,
+                        target.freq_hz,
+                        earlier.display()
+                    );
                 }
                 curve.push((target, path));
             }
@@ -417,22 +599,37 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
             curve.len()
         );
         let curve: Vec<FrequencyTarget> = curve.into_iter().map(|(t, _)| t).collect();
-        let files: Vec<String> = args.frequency_targets.iter().map(|p| p.display().to_string()).collect();
-        Some((curve, format!("the frequency curves in {}", files.join(", "))))
+        let files: Vec<String> = args
+            .frequency_targets
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect();
+        Some((
+            curve,
+            format!("the frequency curves in {}", files.join(", ")),
+        ))
     };
     // A file that does not parse, or settings and thresholds that make no sense, are refused before any
     // fitting starts (and before anything is written).
-    vfm::twin::ParamsFile::load(&source)?;
+    vfm_twin::ParamsFile::load(&source)?;
     check_settings(&args)?;
-    let thresholds = if args.no_inclination { None } else { Some(inclination_thresholds(&args)?) };
+    let thresholds = if args.no_inclination {
+        None
+    } else {
+        Some(inclination_thresholds(&args)?)
+    };
     let grip_n = match args.grip_n {
         Some(newtons) => newtons,
-        None => vfm::twin::default_grip_n(&source)?,
+        None => vfm_twin::default_grip_n(&source)?,
     };
     let op = OperatingPoint {
         freq_hz: args.freq_hz,
         grip_n,
-        protocol: StepProtocol { steps: args.steps, seed: args.seed, ..StepProtocol::default() },
+        protocol: StepProtocol {
+            steps: args.steps,
+            seed: args.seed,
+            ..StepProtocol::default()
+        },
     };
     // The ERM and the plate first: every friction and grip below depends on them.
     let mut base = source.read("vfm/params.json")?;
@@ -444,7 +641,11 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         }
         None => None,
     };
-    let source = vfm::twin::ModelSource::WithParams { base: Box::new(vfm::twin::ModelSource::Embedded), params_json: base.clone(), path: args.params.clone() };
+    let source = vfm_twin::ModelSource::WithParams {
+        base: Box::new(vfm_twin::ModelSource::Embedded),
+        params_json: base.clone(),
+        path: args.params.clone(),
+    };
     let bar = super::progress_bar(targets.len() as u64, "fitting");
     let fits: Vec<anyhow::Result<FrictionFit>> = targets
         .par_iter()
@@ -458,21 +659,43 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     let mut fits: Vec<FrictionFit> = fits.into_iter().collect::<anyhow::Result<_>>()?;
 
     if !args.no_confirm {
-        let bar = super::progress_bar((fits.len() * args.mujoco_evaluations.max(1)) as u64, "searching in MuJoCo");
-        let confirm = StepProtocol { steps: args.confirm_steps, seed: args.seed, ..StepProtocol::default() };
+        let bar = super::progress_bar(
+            (fits.len() * args.mujoco_evaluations.max(1)) as u64,
+            "searching in MuJoCo",
+        );
+        let confirm = StepProtocol {
+            steps: args.confirm_steps,
+            seed: args.seed,
+            ..StepProtocol::default()
+        };
         let searches: Vec<anyhow::Result<_>> = fits
             .par_iter()
             .map(|fit| {
                 // (μ, net speed per step) of every probe: whether the object translates at the friction chosen
                 let mut net_speeds: Vec<(f64, f64)> = Vec::new();
                 let speed_at = |mu: f64| -> anyhow::Result<f64> {
-                    let v = mujoco_random_steps(fit.object, args.freq_hz, grip_n, params_with_friction(&base, fit.object, mu)?, &confirm)??;
+                    let v = mujoco_random_steps(
+                        fit.object,
+                        args.freq_hz,
+                        grip_n,
+                        params_with_friction(&base, fit.object, mu)?,
+                        &confirm,
+                    )??;
                     net_speeds.push((mu, v.net_velocity_mm_s.mean));
                     bar.inc(1);
                     Ok(v.velocity_mm_s.mean)
                 };
-                let (best, probes) = refine_friction_in_mujoco(fit.target_mm_s, fit.friction, args.tolerance, args.mujoco_evaluations.max(1), speed_at)?;
-                let net = net_speeds.iter().find(|(mu, _)| *mu == best.friction).map(|(_, net)| *net);
+                let (best, probes) = refine_friction_in_mujoco(
+                    fit.target_mm_s,
+                    fit.friction,
+                    args.tolerance,
+                    args.mujoco_evaluations.max(1),
+                    speed_at,
+                )?;
+                let net = net_speeds
+                    .iter()
+                    .find(|(mu, _)| *mu == best.friction)
+                    .map(|(_, net)| *net);
                 Ok((best, probes, net))
             })
             .collect();
@@ -497,12 +720,15 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         let what = if t == InclinationThresholds::THESIS {
             "the thesis' fig. 5.5 thresholds".to_string()
         } else {
-            format!("fig. 5.5 thresholds of {}° and {}°", t.slide_above_deg, t.stop_above_deg)
+            format!(
+                "fig. 5.5 thresholds of {}° and {}°",
+                t.slide_above_deg, t.stop_above_deg
+            )
         };
         params = with_inclination_grips(&params, low, high, &what)?;
     }
     // (before anything is written: a report that cannot be made leaves no half of its outputs)
-    let missing = vfm::experiment::calibrate::missing_physics(&fits, &source, args.freq_hz)?;
+    let missing = vfm_experiments::calibrate::missing_physics(&fits, &source, args.freq_hz)?;
     let params_path = args.out.join("params.json");
     super::write_atomically(&params_path, params.as_bytes())?;
 
@@ -510,15 +736,31 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     let holds: Vec<String> = fits
         .iter()
         .filter(|f| f.holds_in_mujoco())
-        .map(|f| format!("{} (net {:.2} mm/s)", f.object, f.mujoco_net_mm_s.unwrap_or_default()))
+        .map(|f| {
+            format!(
+                "{} (net {:.2} mm/s)",
+                f.object,
+                f.mujoco_net_mm_s.unwrap_or_default()
+            )
+        })
         .collect();
     let mut table = String::new();
     let mut out_of_reach = Vec::new();
     for f in &fits {
         let mujoco = f.mujoco_mm_s.map(|v| format!("{v:.2}")).unwrap_or_default();
-        let mujoco_mu = f.mujoco_friction.map(|v| format!("{v:.3}")).unwrap_or_default();
-        let net = f.mujoco_net_mm_s.map(|v| format!("{v:.2}")).unwrap_or_default();
-        let _ = writeln!(csv, "{},{:.3},{:.3},{:.3},{:.4},{mujoco_mu},{mujoco},{net}", f.object, f.friction, f.target_mm_s, f.predicted_mm_s, f.relative_residual);
+        let mujoco_mu = f
+            .mujoco_friction
+            .map(|v| format!("{v:.3}"))
+            .unwrap_or_default();
+        let net = f
+            .mujoco_net_mm_s
+            .map(|v| format!("{v:.2}"))
+            .unwrap_or_default();
+        let _ = writeln!(
+            csv,
+            "{},{:.3},{:.3},{:.3},{:.4},{mujoco_mu},{mujoco},{net}",
+            f.object, f.friction, f.target_mm_s, f.predicted_mm_s, f.relative_residual
+        );
         let mujoco_residual = f.mujoco_mm_s.map(|v| v / f.target_mm_s - 1.0);
         if let Some(reach) = f.out_of_reach() {
             out_of_reach.push(format!("{} ({reach})", f.object));
@@ -531,10 +773,25 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
             f.friction,
             f.predicted_mm_s,
             f.relative_residual * 100.0,
-            if mujoco_mu.is_empty() { "—".into() } else { mujoco_mu },
-            if mujoco.is_empty() { "—".into() } else { mujoco },
-            mujoco_residual.map(|r| format!("{:+.0} %", r * 100.0)).unwrap_or_else(|| "—".into()),
-            f.mujoco_net_mm_s.map(|v| format!("{v:.2}{}", if f.holds_in_mujoco() { " (holds)" } else { "" })).unwrap_or_else(|| "—".into())
+            if mujoco_mu.is_empty() {
+                "—".into()
+            } else {
+                mujoco_mu
+            },
+            if mujoco.is_empty() {
+                "—".into()
+            } else {
+                mujoco
+            },
+            mujoco_residual
+                .map(|r| format!("{:+.0} %", r * 100.0))
+                .unwrap_or_else(|| "—".into()),
+            f.mujoco_net_mm_s
+                .map(|v| format!(
+                    "{v:.2}{}",
+                    if f.holds_in_mujoco() { " (holds)" } else { "" }
+                ))
+                .unwrap_or_else(|| "—".into())
         );
     }
     let mut reach_note = if out_of_reach.is_empty() {
@@ -548,11 +805,14 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
             "\nMatched without motion (the object does not translate in MuJoCo at the friction written: net speed per step below {1} mm/s): {0}. \
              The speed matched is the per-frame estimator's floor (a point stuck to the pad reads ~1.6 mm/s of aliased 200 Hz shaking), not a drive.\n",
             holds.join(", "),
-            vfm::experiment::mechanism::TRANSLATES_ABOVE_MM_S
+            vfm_experiments::mechanism::TRANSLATES_ABOVE_MM_S
         );
     }
     if !missing.is_empty() {
-        let _ = write!(reach_note, "\nWhat the twin lacks for the targets it does not meet:\n\n");
+        let _ = write!(
+            reach_note,
+            "\nWhat the twin lacks for the targets it does not meet:\n\n"
+        );
         for note in &missing {
             let _ = writeln!(reach_note, "- {note}");
         }
@@ -574,16 +834,32 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     // a table this run did not produce is not left behind from an earlier one in the same directory
     let stale = |name: &str| {
         let path = args.out.join(name);
-        if path.exists() { std::fs::remove_file(&path) } else { Ok(()) }
+        if path.exists() {
+            std::fs::remove_file(&path)
+        } else {
+            Ok(())
+        }
     };
     match &mechanism {
-        Some(fit) => super::write_atomically(&args.out.join("frequency.csv"), frequency_csv(fit).as_bytes())?,
+        Some(fit) => super::write_atomically(
+            &args.out.join("frequency.csv"),
+            frequency_csv(fit).as_bytes(),
+        )?,
         None => stale("frequency.csv")?,
     }
     if inclination.is_none() {
         stale("grips.csv")?;
     }
-    super::write_json_atomically(&args.out.join("residuals.json"), &Residuals { fits: &fits, operating_point: op, targets: what, inclination: inclination.as_ref(), mechanism: mechanism.as_ref() })?;
+    super::write_json_atomically(
+        &args.out.join("residuals.json"),
+        &Residuals {
+            fits: &fits,
+            operating_point: op,
+            targets: what,
+            inclination: inclination.as_ref(),
+            mechanism: mechanism.as_ref(),
+        },
+    )?;
     super::write_atomically(&args.out.join("report.md"), report.as_bytes())?;
     print!("{report}");
     Ok(())

@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use clap::Args;
 use nalgebra::{Rotation3, Vector3};
 
-use vfm::vision::calibrate::{synthetic_view, Calibrator, Chessboard, MIN_VIEWS};
-use vfm::vision::{CameraIntrinsics, VideoInput, VideoSource};
+use vfm_vision::calibrate::{synthetic_view, Calibrator, Chessboard, MIN_VIEWS};
+use vfm_vision::{CameraIntrinsics, VideoInput, VideoSource};
 
 #[derive(Debug, Args)]
 pub struct CalibrateCameraArgs {
@@ -44,7 +44,11 @@ pub struct CalibrateCameraArgs {
 }
 
 pub fn run(args: CalibrateCameraArgs) -> anyhow::Result<()> {
-    let board = Chessboard { inner_cols: args.cols, inner_rows: args.rows, square_mm: args.square_mm };
+    let board = Chessboard {
+        inner_cols: args.cols,
+        inner_rows: args.rows,
+        square_mm: args.square_mm,
+    };
     let mut calibrator = Calibrator::new(board)?;
     if args.views < MIN_VIEWS {
         anyhow::bail!("--views must be at least {MIN_VIEWS}");
@@ -57,14 +61,22 @@ pub fn run(args: CalibrateCameraArgs) -> anyhow::Result<()> {
             calibrator.add_frame(&synthetic_view(&board, &truth, &r, &t)?)?;
         }
     } else {
-        let Some(input) = &args.input else { anyhow::bail!("give --input (camera index, video file or image pattern) or --synthetic") };
+        let Some(input) = &args.input else {
+            anyhow::bail!("give --input (camera index, video file or image pattern) or --synthetic")
+        };
         source_name = input.clone();
-        let mut source = VideoSource::open(VideoInput::parse(input), Some((args.width, args.height)), None)?;
+        let mut source = VideoSource::open(
+            VideoInput::parse(input),
+            Some((args.width, args.height)),
+            None,
+        )?;
         let every = args.every.max(1);
         let bar = super::progress_bar(args.views as u64, "views");
         let mut index = 0usize;
         while calibrator.views() < args.views {
-            let Some((frame, _)) = source.next_frame()? else { break };
+            let Some((frame, _)) = source.next_frame()? else {
+                break;
+            };
             index += 1;
             if !(index - 1).is_multiple_of(every) {
                 continue;
@@ -92,14 +104,18 @@ pub fn run(args: CalibrateCameraArgs) -> anyhow::Result<()> {
 }
 
 /// Board poses spread over tilts and positions, 0.35-0.5 m from the camera, centred in view.
-pub fn synthetic_poses(board: &Chessboard, n: usize) -> Vec<(nalgebra::Matrix3<f64>, Vector3<f64>)> {
+pub fn synthetic_poses(
+    board: &Chessboard,
+    n: usize,
+) -> Vec<(nalgebra::Matrix3<f64>, Vector3<f64>)> {
     let w = f64::from(board.inner_cols - 1) * board.square_mm * 1e-3;
     let h = f64::from(board.inner_rows - 1) * board.square_mm * 1e-3;
     (0..n)
         .map(|i| {
             let a = i as f64 / n as f64 * std::f64::consts::TAU;
             let tilt = 0.35 * (1.0 + (i % 3) as f64) / 3.0;
-            let r = Rotation3::from_euler_angles(tilt * a.cos(), tilt * a.sin(), 0.2 * (a * 2.0).sin());
+            let r =
+                Rotation3::from_euler_angles(tilt * a.cos(), tilt * a.sin(), 0.2 * (a * 2.0).sin());
             let z = 0.35 + 0.15 * ((i % 4) as f64 / 3.0);
             // put the board's centre on the optical axis, shifted a little each view
             let centre = Vector3::new(0.03 * (a * 3.0).cos(), 0.02 * (a * 3.0).sin(), z);

@@ -5,9 +5,9 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 
-use vfm::twin::camera_check::{run_camera_check, CameraCheckConfig};
-use vfm::twin::{ModelSource, ObjectKind, TwinConfig};
-use vfm::vision::Degradation;
+use vfm_experiments::camera_check::{run_camera_check, CameraCheckConfig};
+use vfm_twin::{ModelSource, ObjectKind, TwinConfig};
+use vfm_vision::Degradation;
 
 /// Starting point of the realism knobs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -88,9 +88,17 @@ pub fn run(args: CameraCheckArgs) -> anyhow::Result<()> {
         degradation.jpeg_quality = v;
     }
     degradation.validate()?;
-    let models = args.models.clone().map(ModelSource::Dir).unwrap_or_default();
+    let models = args
+        .models
+        .clone()
+        .map(ModelSource::Dir)
+        .unwrap_or_default();
     let config = CameraCheckConfig {
-        twin: TwinConfig { object, models, ..TwinConfig::default() },
+        twin: TwinConfig {
+            object,
+            models,
+            ..TwinConfig::default()
+        },
         frames: args.frames,
         max_offset_m: args.max_offset_mm * 1e-3,
         max_inclination_deg: args.max_inclination_deg,
@@ -106,7 +114,9 @@ pub fn run(args: CameraCheckArgs) -> anyhow::Result<()> {
         bar.inc(1);
         if let (Some(dir), None) = (&args.save_frames, &save_error) {
             let path = dir.join(format!("frame_{index:04}.png"));
-            let result = draw().map_err(anyhow::Error::from).and_then(|png| super::write_atomically(&path, &png));
+            let result = draw()
+                .map_err(anyhow::Error::from)
+                .and_then(|png| super::write_atomically(&path, &png));
             if let Err(e) = result {
                 save_error = Some(e);
             }

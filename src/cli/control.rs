@@ -5,10 +5,11 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use vfm::control::{GoalController, Path, GOAL_TOLERANCE_M};
-use vfm::experiment::paths::track_path;
-use vfm::log::{Clock, Layout, Recorder, RerunFlags};
-use vfm::rig::{run_controller_logged, RunReport};
+use vfm_core::control::{GoalController, Path, GOAL_TOLERANCE_M};
+use vfm_core::{run_controller_observed, RunReport};
+use vfm_experiments::paths::track_path;
+use vfm_log::RunLogger;
+use vfm_log::{Clock, Layout, Recorder, RerunFlags};
 
 use super::rig_args::{interrupt_flag, AnyRig, RigArgs};
 
@@ -61,11 +62,21 @@ pub fn goto(args: GotoArgs) -> anyhow::Result<()> {
     let goal = [args.x_mm * 1e-3, args.y_mm * 1e-3];
     let settings = args.rig.settings(Some(interrupt_flag()))?;
     let mut rig = AnyRig::build(&args.rig)?;
-    let mut controller =
-        if args.via_origin { GoalController::via_origin(goal, GOAL_TOLERANCE_M) } else { GoalController::direct(goal, GOAL_TOLERANCE_M) };
+    let mut controller = if args.via_origin {
+        GoalController::via_origin(goal, GOAL_TOLERANCE_M)
+    } else {
+        GoalController::direct(goal, GOAL_TOLERANCE_M)
+    };
     let mut recorder = recorder_for(&args.rerun, &args.rig)?;
-    let report = run_controller_logged(rig.as_rig(), &mut controller, goal, &settings, &mut recorder, &[], |_| {})?;
-    vfm::log::log_run_end(&mut recorder, report.reached, &rig.safety_events());
+    let report = run_controller_observed(
+        rig.as_rig(),
+        &mut controller,
+        goal,
+        &settings,
+        &mut RunLogger::new(&mut recorder),
+        |_| {},
+    )?;
+    vfm_log::log_run_end(&mut recorder, report.reached, &rig.safety_events());
     let output = GotoOutput {
         goal_mm: [args.x_mm, args.y_mm],
         via_origin: args.via_origin,
@@ -79,11 +90,27 @@ pub fn goto(args: GotoArgs) -> anyhow::Result<()> {
         run: &report,
     };
     println!("rig               {}", report.rig);
-    println!("goal              ({:.1}, {:.1}) mm{}", args.x_mm, args.y_mm, if args.via_origin { " via the origin" } else { "" });
+    println!(
+        "goal              ({:.1}, {:.1}) mm{}",
+        args.x_mm,
+        args.y_mm,
+        if args.via_origin {
+            " via the origin"
+        } else {
+            ""
+        }
+    );
     println!("reached           {}", report.reached);
-    println!("final error       {:.2} mm{}", report.final_error_mm, truth_note(report.final_true_error_mm));
+    println!(
+        "final error       {:.2} mm{}",
+        report.final_error_mm,
+        truth_note(report.final_true_error_mm)
+    );
     println!("path length       {:.1} mm", report.path_length_mm);
-    println!("orientation       {:.2}° change", report.orientation_change_deg);
+    println!(
+        "orientation       {:.2}° change",
+        report.orientation_change_deg
+    );
     println!("time              {:.2} s", report.time_s);
     if let Some(path) = &args.json {
         super::write_json_atomically(path, &output)?;
@@ -109,14 +136,26 @@ pub fn track(args: TrackArgs) -> anyhow::Result<()> {
     let settings = args.rig.settings(Some(interrupt_flag()))?;
     let mut rig = AnyRig::build(&args.rig)?;
     let mut recorder = recorder_for(&args.rerun, &args.rig)?;
-    let result = track_path(rig.as_rig(), &path, &settings, &mut recorder)?;
-    vfm::log::log_run_end(&mut recorder, result.completed, &rig.safety_events());
+    let result = track_path(
+        rig.as_rig(),
+        &path,
+        &settings,
+        &mut RunLogger::new(&mut recorder).with_path(&path.points_m),
+    )?;
+    vfm_log::log_run_end(&mut recorder, result.completed, &rig.safety_events());
     let (report, rmse_mm) = (&result.report, result.rmse_mm);
     println!("rig               {}", report.rig);
-    println!("path              {} ({} points)", path.name, path.points_m.len());
+    println!(
+        "path              {} ({} points)",
+        path.name,
+        path.points_m.len()
+    );
     println!("completed         {}", report.reached);
     println!("tracking RMSE     {rmse_mm:.2} mm");
-    println!("orientation       {:.2}° change", report.orientation_change_deg);
+    println!(
+        "orientation       {:.2}° change",
+        report.orientation_change_deg
+    );
     println!("time              {:.2} s", report.time_s);
     if let Some(json) = &args.json {
         let output = TrackOutput {
@@ -137,10 +176,16 @@ pub fn track(args: TrackArgs) -> anyhow::Result<()> {
 
 /// The Rerun recorder the flags ask for: simulated time on the twin, wall time on hardware.
 fn recorder_for(flags: &RerunFlags, rig: &RigArgs) -> anyhow::Result<Recorder> {
-    let clock = if rig.rig == super::rig_args::RigKind::Hardware { Clock::Wall } else { Clock::Sim };
+    let clock = if rig.rig == super::rig_args::RigKind::Hardware {
+        Clock::Wall
+    } else {
+        Clock::Sim
+    };
     Ok(Recorder::from_flags(flags, clock, Layout::RunLoop)?)
 }
 
 fn truth_note(truth: Option<f64>) -> String {
-    truth.map(|t| format!(" (ground truth {t:.2} mm)")).unwrap_or_default()
+    truth
+        .map(|t| format!(" (ground truth {t:.2} mm)"))
+        .unwrap_or_default()
 }

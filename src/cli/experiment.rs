@@ -9,10 +9,12 @@ use clap::{Args, Subcommand};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use vfm::control::Path;
-use vfm::experiment::goals::{random_goals, run_goal_trials, GoalTrial, Strategy, StrategySummary, DEFAULT_GOAL_RADIUS_M};
-use vfm::experiment::paths::track_path;
-use vfm::experiment::MeanStd;
+use vfm_core::control::Path;
+use vfm_experiments::goals::{
+    random_goals, run_goal_trials, GoalTrial, Strategy, StrategySummary, DEFAULT_GOAL_RADIUS_M,
+};
+use vfm_experiments::paths::track_path;
+use vfm_experiments::MeanStd;
 
 use super::rig_args::{interrupt_flag, AnyRig, RigArgs};
 
@@ -95,8 +97,11 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
     }
     let settings = args.rig.settings(Some(interrupt_flag()))?;
     let object = args.rig.twin_config()?.object; // fails on a bad object before any work
-    let reach_mm = vfm::twin::scene::grasp_reach_m(&args.rig.model_source()?, object)? * 1e3;
-    if !(args.goal_radius_mm.is_finite() && args.goal_radius_mm > 0.0 && args.goal_radius_mm <= reach_mm) {
+    let reach_mm = vfm_twin::scene::grasp_reach_m(&args.rig.model_source()?, object)? * 1e3;
+    if !(args.goal_radius_mm.is_finite()
+        && args.goal_radius_mm > 0.0
+        && args.goal_radius_mm <= reach_mm)
+    {
         anyhow::bail!(
             "--goal-radius-mm {} is outside 0..{reach_mm:.1} mm: further out the pad would leave the {object}'s contact face",
             args.goal_radius_mm
@@ -109,7 +114,13 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
         .par_iter()
         .map(|&strategy| {
             let mut rig = AnyRig::build(&args.rig)?;
-            Ok(run_goal_trials(rig.as_rig(), strategy, &goals, &settings, |_| bar.inc(1))?)
+            Ok(run_goal_trials(
+                rig.as_rig(),
+                strategy,
+                &goals,
+                &settings,
+                |_| bar.inc(1),
+            )?)
         })
         .collect();
     bar.finish_and_clear();
@@ -127,7 +138,9 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
         pose: format!("{:?}", args.rig.pose).to_lowercase(),
     };
     let results = GoalsResults {
-        orientation_reduction: 1.0 - results.via_origin.orientation_change_deg.mean / results.direct.orientation_change_deg.mean,
+        orientation_reduction: 1.0
+            - results.via_origin.orientation_change_deg.mean
+                / results.direct.orientation_change_deg.mean,
         ..results
     };
 
@@ -142,9 +155,13 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
             t.goal_mm[1],
             t.reached,
             t.error_mm,
-            t.true_error_mm.map(|e| format!("{e:.3}")).unwrap_or_default(),
+            t.true_error_mm
+                .map(|e| format!("{e:.3}"))
+                .unwrap_or_default(),
             t.orientation_change_deg,
-            t.true_orientation_change_deg.map(|e| format!("{e:.3}")).unwrap_or_default(),
+            t.true_orientation_change_deg
+                .map(|e| format!("{e:.3}"))
+                .unwrap_or_default(),
             t.path_length_mm,
             t.time_s
         );
@@ -170,8 +187,15 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
     );
     report += &row("direct", &results.direct, &THESIS_DIRECT);
     report += &row("via origin", &results.via_origin, &THESIS_VIA_ORIGIN);
-    let _ = writeln!(report, "\nVia the origin cuts the mean orientation change by {:.0} % (thesis: 62 %).", results.orientation_reduction * 100.0);
-    if let (Some(d), Some(v)) = (&results.direct.true_orientation_change_deg, &results.via_origin.true_orientation_change_deg) {
+    let _ = writeln!(
+        report,
+        "\nVia the origin cuts the mean orientation change by {:.0} % (thesis: 62 %).",
+        results.orientation_reduction * 100.0
+    );
+    if let (Some(d), Some(v)) = (
+        &results.direct.true_orientation_change_deg,
+        &results.via_origin.true_orientation_change_deg,
+    ) {
         let _ = writeln!(
             report,
             "Ground truth: {d} direct, {v} via the origin, a {:.0} % cut. Start and end orientation are each the mean of {} frames at rest.",
@@ -180,9 +204,19 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
         );
     }
 
-    super::write_report_set(&args.out, "trials.csv", &csv, &results, &report, args.json.as_ref())?;
+    super::write_report_set(
+        &args.out,
+        "trials.csv",
+        &csv,
+        &results,
+        &report,
+        args.json.as_ref(),
+    )?;
     print!("{report}");
-    println!("\nwrote {}/{{trials.csv,results.json,report.md}}", args.out.display());
+    println!(
+        "\nwrote {}/{{trials.csv,results.json,report.md}}",
+        args.out.display()
+    );
     Ok(())
 }
 
@@ -209,21 +243,37 @@ fn paths(args: PathsArgs) -> anyhow::Result<()> {
     let settings = args.rig.settings(Some(interrupt_flag()))?;
     args.rig.twin_config()?;
     let shapes = [Path::parse("rect")?, Path::parse("circle")?];
-    let jobs: Vec<(usize, usize)> = (0..shapes.len()).flat_map(|s| (0..args.runs).map(move |r| (s, r))).collect();
+    let jobs: Vec<(usize, usize)> = (0..shapes.len())
+        .flat_map(|s| (0..args.runs).map(move |r| (s, r)))
+        .collect();
     let bar = super::progress_bar(jobs.len() as u64, "paths");
     let results: Vec<anyhow::Result<(usize, f64, f64, bool)>> = jobs
         .par_iter()
         .map(|&(shape, run)| {
             // Each run sees its own camera noise, as repeated runs on the rig do.
-            let rig_args = RigArgs { camera_seed: args.rig.camera_seed + run as u64, ..args.rig.clone() };
+            let rig_args = RigArgs {
+                camera_seed: args.rig.camera_seed + run as u64,
+                ..args.rig.clone()
+            };
             let mut rig = AnyRig::build(&rig_args)?;
-            let result = track_path(rig.as_rig(), &shapes[shape], &settings, &mut vfm::log::Recorder::disabled())?;
+            let result = track_path(
+                rig.as_rig(),
+                &shapes[shape],
+                &settings,
+                &mut vfm_core::NullObserver,
+            )?;
             bar.inc(1);
-            Ok((shape, result.rmse_mm, result.orientation_change_deg, result.completed))
+            Ok((
+                shape,
+                result.rmse_mm,
+                result.orientation_change_deg,
+                result.completed,
+            ))
         })
         .collect();
     bar.finish_and_clear();
-    let results: Vec<(usize, f64, f64, bool)> = results.into_iter().collect::<anyhow::Result<_>>()?;
+    let results: Vec<(usize, f64, f64, bool)> =
+        results.into_iter().collect::<anyhow::Result<_>>()?;
     let summary = |shape: usize| {
         let mine: Vec<&(usize, f64, f64, bool)> = results.iter().filter(|r| r.0 == shape).collect();
         PathSummary {
@@ -250,7 +300,14 @@ fn paths(args: PathsArgs) -> anyhow::Result<()> {
         args.runs, out.rig, out.pose, out.rectangle.rmse_mm, out.rectangle.completed, out.rectangle.runs,
         out.circle.rmse_mm, out.circle.completed, out.circle.runs
     );
-    super::write_report_set(&args.out, "runs.csv", &csv, &out, &report, args.json.as_ref())?;
+    super::write_report_set(
+        &args.out,
+        "runs.csv",
+        &csv,
+        &out,
+        &report,
+        args.json.as_ref(),
+    )?;
     print!("{report}");
     Ok(())
 }

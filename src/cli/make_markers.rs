@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 
-use vfm::vision::markers;
+use vfm_vision::markers;
 
 #[derive(Debug, Args)]
 pub struct MakeMarkersArgs {
@@ -19,7 +19,8 @@ pub fn run(args: MakeMarkersArgs) -> anyhow::Result<()> {
     for id in markers::GENERATED_IDS {
         let path = args.out.join(markers::label_file_name(id));
         let png = markers::label_png(id)?;
-        super::write_atomically(&path, &png).with_context(|| format!("writing {}", path.display()))?;
+        super::write_atomically(&path, &png)
+            .with_context(|| format!("writing {}", path.display()))?;
         println!("{}", path.display());
     }
     Ok(())

@@ -9,11 +9,14 @@ use clap::Args;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use vfm::experiment::goals::random_goals;
-use vfm::experiment::mechanism::{goal_accuracy, random_step_velocity, Motion, StepProtocol, VelocityResult, ROTATES_ABOVE_DEG_S, TRANSLATES_ABOVE_MM_S};
-use vfm::experiment::plot::{plot_categories_with_error_bars, plot_with_error_bars, Series};
-use vfm::experiment::MeanStd;
-use vfm::twin::ObjectKind;
+use vfm_experiments::goals::random_goals;
+use vfm_experiments::mechanism::{
+    goal_accuracy, random_step_velocity, Motion, StepProtocol, VelocityResult, ROTATES_ABOVE_DEG_S,
+    TRANSLATES_ABOVE_MM_S,
+};
+use vfm_experiments::plot::{plot_categories_with_error_bars, plot_with_error_bars, Series};
+use vfm_experiments::MeanStd;
+use vfm_twin::ObjectKind;
 
 use super::rig_args::{AnyRig, RigArgs, RigKind};
 
@@ -34,7 +37,12 @@ impl ProtocolArgs {
         if self.steps == 0 || !(self.step_s > 0.0) {
             anyhow::bail!("--steps must be >= 1 and --step-s > 0");
         }
-        Ok(StepProtocol { steps: self.steps, step_s: self.step_s, seed: self.seed, ..StepProtocol::default() })
+        Ok(StepProtocol {
+            steps: self.steps,
+            step_s: self.step_s,
+            seed: self.seed,
+            ..StepProtocol::default()
+        })
     }
 }
 
@@ -122,9 +130,14 @@ impl Uphill {
 /// gravity's in-plane direction, None when level) on its downhill side. At a low grip that is fig.
 /// 5.5's sliding, an outcome to record; any other loss stays an error.
 fn slid_out(error: &anyhow::Error, downhill: Option<[f64; 2]>) -> bool {
-    use vfm::{rig::RigError, twin::TwinError};
-    let lost = match (error.downcast_ref::<RigError>(), error.downcast_ref::<TwinError>()) {
-        (Some(RigError::Twin(TwinError::ObjectLost { x_mm, y_mm, .. })), _) | (_, Some(TwinError::ObjectLost { x_mm, y_mm, .. })) => Some((*x_mm, *y_mm)),
+    use vfm_core::RigError;
+    use vfm_twin::TwinError;
+    let lost = match (
+        error.downcast_ref::<RigError>(),
+        error.downcast_ref::<TwinError>(),
+    ) {
+        (Some(RigError::ObjectLost { x_mm, y_mm, .. }), _)
+        | (_, Some(TwinError::ObjectLost { x_mm, y_mm, .. })) => Some((*x_mm, *y_mm)),
         _ => None,
     };
     match (lost, downhill) {
@@ -133,14 +146,23 @@ fn slid_out(error: &anyhow::Error, downhill: Option<[f64; 2]>) -> bool {
     }
 }
 
-/// Straight uphill drive ([`vfm::experiment::mechanism::uphill_velocity_mm_s`], [`UPHILL_DRIVE_S`]) on a
+/// Straight uphill drive ([`vfm_experiments::mechanism::uphill_velocity_mm_s`], [`UPHILL_DRIVE_S`]) on a
 /// fresh rig built from `rig_args`.
 pub(super) fn measure_uphill(rig_args: &RigArgs) -> anyhow::Result<Uphill> {
     let settings = rig_args.settings(None)?;
     let mut rig = AnyRig::build(rig_args)?;
     let downhill = rig.downhill_dir();
-    let Some(down) = downhill else { return Ok(Uphill::Speed(None)) };
-    match vfm::experiment::mechanism::uphill_velocity_mm_s(rig.as_rig(), down, UPHILL_DRIVE_S, &settings).map_err(anyhow::Error::from) {
+    let Some(down) = downhill else {
+        return Ok(Uphill::Speed(None));
+    };
+    match vfm_experiments::mechanism::uphill_velocity_mm_s(
+        rig.as_rig(),
+        down,
+        UPHILL_DRIVE_S,
+        &settings,
+    )
+    .map_err(anyhow::Error::from)
+    {
         Ok(speed) => Ok(Uphill::Speed(speed)),
         Err(e) if slid_out(&e, downhill) => Ok(Uphill::SlidOut),
         Err(e) => Err(e),
@@ -153,12 +175,22 @@ pub(super) const UPHILL_DRIVE_S: f64 = 0.5;
 const CONTINUOUS_MOTION_MM_S: f64 = 1.0;
 
 /// Random steps on a fresh rig: gravity's in-plane direction (None when level) and the result.
-fn run_steps(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<(Option<[f64; 2]>, Result<VelocityResult, vfm::rig::RigError>)> {
+fn run_steps(
+    rig_args: &RigArgs,
+    protocol: &StepProtocol,
+) -> anyhow::Result<(Option<[f64; 2]>, Result<VelocityResult, vfm_core::RigError>)> {
     let settings = rig_args.settings(None)?;
-    let protocol = &vfm::experiment::calibrate::protocol_within_grasp(&rig_args.model_source()?, rig_args.object.parse()?, protocol)?;
+    let protocol = &vfm_experiments::calibrate::protocol_within_grasp(
+        &rig_args.model_source()?,
+        rig_args.object.parse()?,
+        protocol,
+    )?;
     let mut rig = AnyRig::build(rig_args)?;
     let downhill = rig.downhill_dir();
-    Ok((downhill, random_step_velocity(rig.as_rig(), protocol, &settings, downhill)))
+    Ok((
+        downhill,
+        random_step_velocity(rig.as_rig(), protocol, &settings, downhill),
+    ))
 }
 
 fn measure(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<VelocityResult> {
@@ -166,7 +198,10 @@ fn measure(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<Veloci
 }
 
 /// [`measure`] on a slope: None when gravity carried the object out of the grasp.
-fn measure_on_slope(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<Option<VelocityResult>> {
+fn measure_on_slope(
+    rig_args: &RigArgs,
+    protocol: &StepProtocol,
+) -> anyhow::Result<Option<VelocityResult>> {
     let (downhill, result) = run_steps(rig_args, protocol)?;
     match result.map_err(anyhow::Error::from) {
         Ok(v) => Ok(Some(v)),
@@ -204,8 +239,16 @@ struct FrequencyResults {
 }
 
 /// A flag the sweep sets itself: refused when the user changed it, rather than silently overridden.
-fn refuse_overridden(command: &str, flag: &str, changed: bool, instead: &str) -> anyhow::Result<()> {
-    anyhow::ensure!(!changed, "`vfm experiment {command}` sets {flag} itself ({instead}): drop {flag}");
+fn refuse_overridden(
+    command: &str,
+    flag: &str,
+    changed: bool,
+    instead: &str,
+) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        !changed,
+        "`vfm experiment {command}` sets {flag} itself ({instead}): drop {flag}"
+    );
     Ok(())
 }
 
@@ -213,7 +256,9 @@ fn refuse_overridden(command: &str, flag: &str, changed: bool, instead: &str) ->
 /// port and one object.
 fn sweep_pool(rig: &RigArgs) -> anyhow::Result<rayon::ThreadPool> {
     let threads = if rig.rig == RigKind::Hardware { 1 } else { 0 };
-    Ok(rayon::ThreadPoolBuilder::new().num_threads(threads).build()?)
+    Ok(rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?)
 }
 
 /// The inclination and the objects are changed by the arm and the scene in the twin (also behind the
@@ -229,7 +274,12 @@ fn not_on_hardware(command: &str, rig: &RigArgs, by_hand: &str) -> anyhow::Resul
 pub fn frequency(mut args: FrequencyArgs) -> anyhow::Result<()> {
     args.rig = args.rig.clean_frames_unless_given();
     let protocol = args.protocol.protocol()?;
-    refuse_overridden("frequency", "--freq-hz", args.rig.freq_hz != RigArgs::DEFAULT_FREQ_HZ, "from --freqs")?;
+    refuse_overridden(
+        "frequency",
+        "--freq-hz",
+        args.rig.freq_hz != RigArgs::DEFAULT_FREQ_HZ,
+        "from --freqs",
+    )?;
     // every point checked before the first runs
     if let Some(bad) = args.freqs.iter().find(|f| !(f.is_finite() && **f > 0.0)) {
         anyhow::bail!("--freqs must all be > 0 Hz (got {bad})");
@@ -240,17 +290,27 @@ pub fn frequency(mut args: FrequencyArgs) -> anyhow::Result<()> {
         args.freqs
             .par_iter()
             .map(|&f| {
-                let rig = RigArgs { freq_hz: f, ..args.rig.clone() };
+                let rig = RigArgs {
+                    freq_hz: f,
+                    ..args.rig.clone()
+                };
                 let v = measure(&rig, &protocol)?;
                 bar.inc(1);
-                Ok(FrequencyPoint { freq_hz: f, velocity_mm_s: v.velocity_mm_s, frames: v.frames })
+                Ok(FrequencyPoint {
+                    freq_hz: f,
+                    velocity_mm_s: v.velocity_mm_s,
+                    frames: v.frames,
+                })
             })
             .collect()
     });
     bar.finish_and_clear();
     let points: Vec<FrequencyPoint> = points.into_iter().collect::<anyhow::Result<_>>()?;
     let results = FrequencyResults {
-        setup: super::rig_args::RunSetup { freq_hz: None, ..args.rig.setup() },
+        setup: super::rig_args::RunSetup {
+            freq_hz: None,
+            ..args.rig.setup()
+        },
         points,
         model: format!("{:?}", args.rig.model).to_lowercase(),
         object: args.rig.object.clone(),
@@ -258,14 +318,21 @@ pub fn frequency(mut args: FrequencyArgs) -> anyhow::Result<()> {
         protocol,
     };
     // the object named per row (as the files name it): `vfm calibrate --frequency-targets` reads this file as it stands
-    let object_name = args.rig.object.parse::<vfm::twin::ObjectKind>()?.to_string();
+    let object_name = args.rig.object.parse::<vfm_twin::ObjectKind>()?.to_string();
     let mut csv = String::from("object,freq_hz,velocity_mean_mm_s,velocity_std_mm_s,frames\n");
     let mut table = String::new();
     for p in &results.points {
-        let _ = writeln!(csv, "{},{},{:.4},{:.4},{}", object_name, p.freq_hz, p.velocity_mm_s.mean, p.velocity_mm_s.std, p.frames);
+        let _ = writeln!(
+            csv,
+            "{},{},{:.4},{:.4},{}",
+            object_name, p.freq_hz, p.velocity_mm_s.mean, p.velocity_mm_s.std, p.frames
+        );
         let _ = writeln!(table, "| {:.0} | {} |", p.freq_hz, p.velocity_mm_s);
     }
-    let rising = results.points.windows(2).all(|w| w[1].velocity_mm_s.mean >= w[0].velocity_mm_s.mean);
+    let rising = results
+        .points
+        .windows(2)
+        .all(|w| w[1].velocity_mm_s.mean >= w[0].velocity_mm_s.mean);
     let report = format!(
         "# Fig. 5.4 in the twin: velocity against ERM frequency\n\nSetup: {}.\n\nModel `{}`, object `{}`, f_b = {} N, {} random steps of {} s.\n\n\
          | frequency (Hz) | velocity (mm/s) |\n|---|---|\n{table}\nThe thesis: velocity rises with frequency (values only in its figure). \
@@ -273,15 +340,35 @@ pub fn frequency(mut args: FrequencyArgs) -> anyhow::Result<()> {
         results.setup, results.model, results.object, results.grip_n, protocol.steps, protocol.step_s,
         if rising { "rises at every step of the sweep" } else { "does not rise monotonically" },
         if args.rig.runs_reduced() {
-            " The reduced model stands for MuJoCo's finger scene (fixed fixtures); README, \"The reduced-order model\", for how close it comes \
+            " The reduced model stands for MuJoCo's finger scene (fixed fixtures); docs/reduced-model.md, for how close it comes \
              to the finger scene and to the full scene."
         } else {
             ""
         }
     );
-    let series = [Series { name: "twin", points: results.points.iter().map(|p| (p.freq_hz, p.velocity_mm_s.mean, p.velocity_mm_s.std)).collect() }];
-    plot_or_warn(&args.out.join("velocity_vs_frequency.png"), "Velocity vs ERM frequency", "frequency (Hz)", "velocity (mm/s)", &series);
-    super::write_report_set(&args.out, "points.csv", &csv, &results, &report, args.json.as_ref())?;
+    let series = [Series {
+        name: "twin",
+        points: results
+            .points
+            .iter()
+            .map(|p| (p.freq_hz, p.velocity_mm_s.mean, p.velocity_mm_s.std))
+            .collect(),
+    }];
+    plot_or_warn(
+        &args.out.join("velocity_vs_frequency.png"),
+        "Velocity vs ERM frequency",
+        "frequency (Hz)",
+        "velocity (mm/s)",
+        &series,
+    );
+    super::write_report_set(
+        &args.out,
+        "points.csv",
+        &csv,
+        &results,
+        &report,
+        args.json.as_ref(),
+    )?;
     print!("{report}");
     Ok(())
 }
@@ -336,34 +423,78 @@ const SLIDE_THRESHOLD_MM_S: f64 = 2.0;
 pub fn inclination(mut args: InclinationArgs) -> anyhow::Result<()> {
     args.rig = args.rig.clean_frames_unless_given();
     let protocol = args.protocol.protocol()?;
-    not_on_hardware("inclination", &args.rig, "tilt the gripper by hand and pass --inclination-deg")?;
-    refuse_overridden("inclination", "--inclination-deg", args.rig.inclination_deg != 0.0, "from --angles")?;
-    refuse_overridden("inclination", "--grip-n", args.rig.grip_n.is_some(), "--low-grip-n up to --switch-deg, --high-grip-n above")?;
+    not_on_hardware(
+        "inclination",
+        &args.rig,
+        "tilt the gripper by hand and pass --inclination-deg",
+    )?;
+    refuse_overridden(
+        "inclination",
+        "--inclination-deg",
+        args.rig.inclination_deg != 0.0,
+        "from --angles",
+    )?;
+    refuse_overridden(
+        "inclination",
+        "--grip-n",
+        args.rig.grip_n.is_some(),
+        "--low-grip-n up to --switch-deg, --high-grip-n above",
+    )?;
     // every point checked before the first runs
-    if let Some(bad) = args.angles.iter().find(|a| !(a.is_finite() && a.abs() <= 90.0)) {
+    if let Some(bad) = args
+        .angles
+        .iter()
+        .find(|a| !(a.is_finite() && a.abs() <= 90.0))
+    {
         anyhow::bail!("--angles must all lie in -90..90 deg (got {bad})");
     }
-    anyhow::ensure!(args.switch_deg.is_finite(), "--switch-deg must be a number of degrees (got {})", args.switch_deg);
+    anyhow::ensure!(
+        args.switch_deg.is_finite(),
+        "--switch-deg must be a number of degrees (got {})",
+        args.switch_deg
+    );
     args.rig.twin_config()?;
-    let (file_low, file_high) = vfm::twin::inclination_grips_n(&args.rig.model_source()?)?;
-    let (low_grip_n, high_grip_n) = (args.low_grip_n.unwrap_or(file_low), args.high_grip_n.unwrap_or(file_high));
+    let (file_low, file_high) = vfm_twin::inclination_grips_n(&args.rig.model_source()?)?;
+    let (low_grip_n, high_grip_n) = (
+        args.low_grip_n.unwrap_or(file_low),
+        args.high_grip_n.unwrap_or(file_high),
+    );
     for (flag, grip) in [("--low-grip-n", low_grip_n), ("--high-grip-n", high_grip_n)] {
-        anyhow::ensure!(grip.is_finite() && grip > 0.0, "{flag} must be > 0 N (got {grip})");
+        anyhow::ensure!(
+            grip.is_finite() && grip > 0.0,
+            "{flag} must be > 0 N (got {grip})"
+        );
     }
     let bar = super::progress_bar(4 * args.angles.len() as u64, "inclination");
     let points: Vec<anyhow::Result<InclinationPoint>> = args
         .angles
         .par_iter()
         .map(|&a| {
-            let at = |grip_n: f64| RigArgs { inclination_deg: a, grip_n: Some(grip_n), ..args.rig.clone() };
+            let at = |grip_n: f64| RigArgs {
+                inclination_deg: a,
+                grip_n: Some(grip_n),
+                ..args.rig.clone()
+            };
             let low = measure_on_slope(&at(low_grip_n), &protocol)?;
             bar.inc(1);
-            let grip_n = if a <= args.switch_deg { low_grip_n } else { high_grip_n };
-            let at_grip = if grip_n == low_grip_n { low.clone() } else { measure_on_slope(&at(grip_n), &protocol)? };
+            let grip_n = if a <= args.switch_deg {
+                low_grip_n
+            } else {
+                high_grip_n
+            };
+            let at_grip = if grip_n == low_grip_n {
+                low.clone()
+            } else {
+                measure_on_slope(&at(grip_n), &protocol)?
+            };
             bar.inc(1);
             let uphill_low = measure_uphill(&at(low_grip_n))?;
             bar.inc(1);
-            let uphill = if grip_n == low_grip_n { uphill_low } else { measure_uphill(&at(grip_n))? };
+            let uphill = if grip_n == low_grip_n {
+                uphill_low
+            } else {
+                measure_uphill(&at(grip_n))?
+            };
             bar.inc(1);
             let downhill = low.as_ref().map(|v| v.downhill_mm_s.unwrap_or(0.0));
             let level = a.abs() < 1e-9;
@@ -378,9 +509,20 @@ pub fn inclination(mut args: InclinationArgs) -> anyhow::Result<()> {
             Ok(InclinationPoint {
                 inclination_deg: a,
                 grip_n,
-                velocity_mm_s: at_grip.as_ref().map_or(MeanStd { mean: f64::NAN, std: f64::NAN }, |v| v.velocity_mm_s),
+                velocity_mm_s: at_grip.as_ref().map_or(
+                    MeanStd {
+                        mean: f64::NAN,
+                        std: f64::NAN,
+                    },
+                    |v| v.velocity_mm_s,
+                ),
                 downhill_at_low_grip_mm_s: downhill,
-                slides_at_low_grip: slid_out_at_low_grip || downhill.is_some_and(|d| d > SLIDE_THRESHOLD_MM_S) || (!level && uphill_low.speed().is_some_and(|v| v <= CONTINUOUS_MOTION_MM_S)),
+                slides_at_low_grip: slid_out_at_low_grip
+                    || downhill.is_some_and(|d| d > SLIDE_THRESHOLD_MM_S)
+                    || (!level
+                        && uphill_low
+                            .speed()
+                            .is_some_and(|v| v <= CONTINUOUS_MOTION_MM_S)),
                 slid_out_at_low_grip,
                 slid_out: at_grip.is_none() || uphill == Uphill::SlidOut,
                 slid_out_in: SlidOutIn {
@@ -413,7 +555,13 @@ pub fn inclination(mut args: InclinationArgs) -> anyhow::Result<()> {
     let mut table = String::new();
     let opt = |v: Option<f64>| v.map(|v| format!("{v:.2}")).unwrap_or_default();
     // An object that left the grasp has no velocity: an empty CSV field (null in the JSON).
-    let opt4 = |v: f64| if v.is_finite() { format!("{v:.4}") } else { String::new() };
+    let opt4 = |v: f64| {
+        if v.is_finite() {
+            format!("{v:.4}")
+        } else {
+            String::new()
+        }
+    };
     let slid = |v: Option<f64>, out: bool| if out { "slid out".to_string() } else { opt(v) };
     for p in &results.points {
         let _ = writeln!(
@@ -436,16 +584,32 @@ pub fn inclination(mut args: InclinationArgs) -> anyhow::Result<()> {
             "| {:.0} | {:.2} | {} | {} | {} | {} | {} | {} |",
             p.inclination_deg,
             p.grip_n,
-            if p.slid_out_in.steps_at_grip { "slid out".into() } else { p.velocity_mm_s.to_string() },
+            if p.slid_out_in.steps_at_grip {
+                "slid out".into()
+            } else {
+                p.velocity_mm_s.to_string()
+            },
             slid(p.downhill_at_low_grip_mm_s, p.slid_out_in.steps_low),
-            if p.slides_at_low_grip { "slides" } else { "holds" },
+            if p.slides_at_low_grip {
+                "slides"
+            } else {
+                "holds"
+            },
             slid(p.uphill_at_low_grip_mm_s, p.slid_out_in.uphill_low),
             slid(p.uphill_mm_s, p.slid_out_in.uphill_at_grip),
             if p.continuous_motion { "yes" } else { "no" }
         );
     }
-    let first_slide = results.points.iter().find(|p| p.slides_at_low_grip).map(|p| p.inclination_deg);
-    let first_stuck = results.points.iter().find(|p| !p.continuous_motion).map(|p| p.inclination_deg);
+    let first_slide = results
+        .points
+        .iter()
+        .find(|p| p.slides_at_low_grip)
+        .map(|p| p.inclination_deg);
+    let first_stuck = results
+        .points
+        .iter()
+        .find(|p| !p.continuous_motion)
+        .map(|p| p.inclination_deg);
     let report = format!(
         "# Fig. 5.5 in the twin: velocity against gripper inclination\n\nSetup: {}.\n\nModel `{}`, object `{}`, grip {} N up to {}°, {} N above; {} random steps of {} s.\n\n\
          | inclination (deg) | grip (N) | velocity (mm/s) | downhill at low grip (mm/s) | low grip | uphill at low grip (mm/s) | uphill at the grip (mm/s) | continuous motion |\n\
@@ -461,11 +625,38 @@ pub fn inclination(mut args: InclinationArgs) -> anyhow::Result<()> {
     // The uphill drive shows where continuous motion is lost (its speed turns negative; a point is
     // missing where the object slid out of the grasp).
     let series = [
-        Series { name: "random steps", points: results.points.iter().map(|p| (p.inclination_deg, p.velocity_mm_s.mean, p.velocity_mm_s.std)).collect() },
-        Series { name: "uphill drive", points: results.points.iter().filter_map(|p| p.uphill_mm_s.map(|v| (p.inclination_deg, v, 0.0))).collect() },
+        Series {
+            name: "random steps",
+            points: results
+                .points
+                .iter()
+                .map(|p| (p.inclination_deg, p.velocity_mm_s.mean, p.velocity_mm_s.std))
+                .collect(),
+        },
+        Series {
+            name: "uphill drive",
+            points: results
+                .points
+                .iter()
+                .filter_map(|p| p.uphill_mm_s.map(|v| (p.inclination_deg, v, 0.0)))
+                .collect(),
+        },
     ];
-    plot_or_warn(&args.out.join("velocity_vs_inclination.png"), "Velocity vs gripper inclination", "inclination (deg)", "velocity (mm/s)", &series);
-    super::write_report_set(&args.out, "points.csv", &csv, &results, &report, args.json.as_ref())?;
+    plot_or_warn(
+        &args.out.join("velocity_vs_inclination.png"),
+        "Velocity vs gripper inclination",
+        "inclination (deg)",
+        "velocity (mm/s)",
+        &series,
+    );
+    super::write_report_set(
+        &args.out,
+        "points.csv",
+        &csv,
+        &results,
+        &report,
+        args.json.as_ref(),
+    )?;
     print!("{report}");
     Ok(())
 }
@@ -480,7 +671,7 @@ struct ObjectResult {
     /// Per-step net speed of the grasped point and |yaw rate| (what `motion` is decided on).
     net_velocity_mm_s: MeanStd,
     net_rotation_deg_s: MeanStd,
-    /// "translates" | "rotates" | "holds" (`vfm::experiment::mechanism::Motion`).
+    /// "translates" | "rotates" | "holds" (`vfm_experiments::mechanism::Motion`).
     motion: String,
     accuracy_mm: MeanStd,
     reached: usize,
@@ -536,35 +727,71 @@ pub fn objects(mut args: ObjectsArgs) -> anyhow::Result<()> {
     args.rig = args.rig.clean_frames_unless_given();
     let protocol = args.protocol.protocol()?;
     not_on_hardware("objects", &args.rig, "change the object by hand")?;
-    refuse_overridden("objects", "--object", args.rig.object != RigArgs::DEFAULT_OBJECT, "from --objects")?;
-    let grasp_changed = args.rig.start_mm.iter().chain(&args.rig.point_mm).any(|&v| v != 0.0);
-    refuse_overridden("objects", "--start-mm/--point-mm", grasp_changed, "each object grasped at its COM, the cardboard at its marker")?;
-    anyhow::ensure!(args.goals >= 1, "--goals must be at least 1 (the accuracy column needs a goal)");
+    refuse_overridden(
+        "objects",
+        "--object",
+        args.rig.object != RigArgs::DEFAULT_OBJECT,
+        "from --objects",
+    )?;
+    let grasp_changed = args
+        .rig
+        .start_mm
+        .iter()
+        .chain(&args.rig.point_mm)
+        .any(|&v| v != 0.0);
+    refuse_overridden(
+        "objects",
+        "--start-mm/--point-mm",
+        grasp_changed,
+        "each object grasped at its COM, the cardboard at its marker",
+    )?;
+    anyhow::ensure!(
+        args.goals >= 1,
+        "--goals must be at least 1 (the accuracy column needs a goal)"
+    );
     let objects: Vec<ObjectKind> = if args.objects.is_empty() {
-        ObjectKind::ALL.into_iter().filter(|o| *o != ObjectKind::Disk).collect()
+        ObjectKind::ALL
+            .into_iter()
+            .filter(|o| *o != ObjectKind::Disk)
+            .collect()
     } else {
-        args.objects.iter().map(|o| o.parse()).collect::<Result<_, _>>()?
+        args.objects
+            .iter()
+            .map(|o| o.parse())
+            .collect::<Result<_, _>>()?
     };
     let bar = super::progress_bar(objects.len() as u64, "objects");
     let results: Vec<anyhow::Result<ObjectResult>> = objects
         .par_iter()
         .map(|&object| {
-            let rig_args = RigArgs { object: object.to_string(), ..args.rig.clone() };
-            let marker = vfm::twin::scene::marker_offset_m(&rig_args.model_source()?, object)?;
+            let rig_args = RigArgs {
+                object: object.to_string(),
+                ..args.rig.clone()
+            };
+            let marker = vfm_twin::scene::marker_offset_m(&rig_args.model_source()?, object)?;
             // The thesis grasped the object and drove its marker (not the COM): grasp it at the marker
             // (the marker at O, the COM `marker` away: the lever gravity and the pad's push act on)
             // and track that point, so the speed is the contact point's and the yaw is about it.
             // Where the marker is too far out (a narrow object: the random steps would carry the COM past
             // the pad's edge), it is grasped at the COM as before.
-            let reach = vfm::twin::scene::grasp_reach_m(&rig_args.model_source()?, object)?;
-            let marker = if object == ObjectKind::Cardboard && marker[0].hypot(marker[1]) <= MARKER_GRASP_WITHIN * reach { marker } else { [0.0, 0.0] };
+            let reach = vfm_twin::scene::grasp_reach_m(&rig_args.model_source()?, object)?;
+            let marker = if object == ObjectKind::Cardboard
+                && marker[0].hypot(marker[1]) <= MARKER_GRASP_WITHIN * reach
+            {
+                marker
+            } else {
+                [0.0, 0.0]
+            };
             let grasp = RigArgs {
                 start_mm: vec![-marker[0] * 1e3, -marker[1] * 1e3],
                 point_mm: vec![marker[0] * 1e3, marker[1] * 1e3],
                 ..rig_args
             };
             let radius_m = (0.75 * reach).min(0.015);
-            let goals: Vec<[f64; 2]> = random_goals(args.goals, protocol.seed, 1.0).into_iter().map(|g| [g[0] * radius_m, g[1] * radius_m]).collect();
+            let goals: Vec<[f64; 2]> = random_goals(args.goals, protocol.seed, 1.0)
+                .into_iter()
+                .map(|g| [g[0] * radius_m, g[1] * radius_m])
+                .collect();
             let v = measure(&grasp, &protocol)?;
             let motion = v.motion();
             // Accuracy: drive the marker point, as the thesis did, to the goals in a row. An object whose
@@ -572,7 +799,10 @@ pub fn objects(mut args: ObjectsArgs) -> anyhow::Result<()> {
             let point_args = if motion == Motion::Translates {
                 grasp
             } else {
-                RigArgs { timeout_s: args.rig.timeout_s.min(NOT_TRANSLATING_GOAL_TIMEOUT_S), ..grasp }
+                RigArgs {
+                    timeout_s: args.rig.timeout_s.min(NOT_TRANSLATING_GOAL_TIMEOUT_S),
+                    ..grasp
+                }
             };
             let settings = point_args.settings(None)?;
             let mut rig = AnyRig::build(&point_args)?;
@@ -609,12 +839,46 @@ pub fn objects(mut args: ObjectsArgs) -> anyhow::Result<()> {
     let mut table = String::new();
     let show = |m: &Option<MeanStd>| m.map(|m| m.to_string()).unwrap_or_else(|| "—".into());
     for o in &results.objects {
-        let _ = writeln!(csv, "{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.4},{:.4},{},{}", o.name, o.velocity_mm_s.mean, o.velocity_mm_s.std, o.rotation_deg_s.mean, o.rotation_deg_s.std, o.net_velocity_mm_s.mean, o.net_rotation_deg_s.mean, o.motion, o.accuracy_mm.mean, o.accuracy_mm.std, o.reached, o.goals);
-        let _ = writeln!(table, "| {} | {} | {} | {} | {:.2} / {:.1} | {} | {} | {} | {} | {}/{} |", o.name, o.velocity_mm_s, show(&o.thesis_velocity_mm_s), o.rotation_deg_s, o.net_velocity_mm_s.mean, o.net_rotation_deg_s.mean, o.motion, o.thesis_motion, o.accuracy_mm, show(&o.thesis_accuracy_mm), o.reached, o.goals);
+        let _ = writeln!(
+            csv,
+            "{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.4},{:.4},{},{}",
+            o.name,
+            o.velocity_mm_s.mean,
+            o.velocity_mm_s.std,
+            o.rotation_deg_s.mean,
+            o.rotation_deg_s.std,
+            o.net_velocity_mm_s.mean,
+            o.net_rotation_deg_s.mean,
+            o.motion,
+            o.accuracy_mm.mean,
+            o.accuracy_mm.std,
+            o.reached,
+            o.goals
+        );
+        let _ = writeln!(
+            table,
+            "| {} | {} | {} | {} | {:.2} / {:.1} | {} | {} | {} | {} | {}/{} |",
+            o.name,
+            o.velocity_mm_s,
+            show(&o.thesis_velocity_mm_s),
+            o.rotation_deg_s,
+            o.net_velocity_mm_s.mean,
+            o.net_rotation_deg_s.mean,
+            o.motion,
+            o.thesis_motion,
+            o.accuracy_mm,
+            show(&o.thesis_accuracy_mm),
+            o.reached,
+            o.goals
+        );
     }
     let mut notes = String::new();
     for o in results.objects.iter().filter(|o| o.motion != "translates") {
-        let _ = writeln!(notes, "- `{}` does not translate here: its goals ran {} s each instead of the full timeout.", o.name, o.goal_timeout_s);
+        let _ = writeln!(
+            notes,
+            "- `{}` does not translate here: its goals ran {} s each instead of the full timeout.",
+            o.name, o.goal_timeout_s
+        );
     }
     let cardboard = match results.objects.iter().find(|o| o.name == "cardboard") {
         Some(o) => format!(
@@ -622,7 +886,7 @@ pub fn objects(mut args: ObjectsArgs) -> anyhow::Result<()> {
             o.motion, o.net_velocity_mm_s.mean, o.net_rotation_deg_s.mean,
             if o.motion == "rotates" {
                 "The twin turns it as the thesis saw: the dent locks the contact, and the drive's torque through the lever to the COM rectifies \
-                 through the pad's torsional stick-slip (the torsion sticks while the normal force is high, slips while it is low; README, \"The reduced-order model\"). "
+                 through the pad's torsional stick-slip (the torsion sticks while the normal force is high, slips while it is low; docs/reduced-model.md). "
             } else {
                 "Missing for the rotation here: the drive's torque about the contact, through the lever to the COM, did not rectify over these steps. \
                  The dent does let it turn about the contact: tilted 30° with its COM 22 mm to the side, gravity swings it ~68° about the contact \
@@ -644,20 +908,53 @@ pub fn objects(mut args: ObjectsArgs) -> anyhow::Result<()> {
          the paper sheet's flexibility is not modelled. \
          The drift is strongest where the pad and the object stuck to it resonate on the bending plate along ξ (√(k_ξ/(m_pad + M))/2π, \
          191 Hz for the 10.43 g ruler, 249 Hz the knife): so in the twin a heavier object is faster up to ~10 g, where the thesis measured heavier objects slower \
-         (the plate's stiffness and the ERM's strength are assumptions; README, \"Why the ruler is out of reach\").\n\n![plot](velocity_by_object.png)\n",
+         (the plate's stiffness and the ERM's strength are assumptions; docs/experiments.md, \"Why the ruler is out of reach\").\n\n![plot](velocity_by_object.png)\n",
         results.setup, results.model, results.grip_n, protocol.steps, protocol.step_s, MARKER_GRASP_WITHIN * 100.0, args.goals, TRANSLATES_ABOVE_MM_S, ROTATES_ABOVE_DEG_S
     );
     let series = [
-        Series { name: "twin", points: results.objects.iter().enumerate().map(|(i, o)| (i as f64, o.velocity_mm_s.mean, o.velocity_mm_s.std)).collect() },
+        Series {
+            name: "twin",
+            points: results
+                .objects
+                .iter()
+                .enumerate()
+                .map(|(i, o)| (i as f64, o.velocity_mm_s.mean, o.velocity_mm_s.std))
+                .collect(),
+        },
         Series {
             name: "thesis",
-            points: results.objects.iter().enumerate().filter_map(|(i, o)| o.thesis_velocity_mm_s.map(|t| (i as f64, t.mean, t.std))).collect(),
+            points: results
+                .objects
+                .iter()
+                .enumerate()
+                .filter_map(|(i, o)| o.thesis_velocity_mm_s.map(|t| (i as f64, t.mean, t.std)))
+                .collect(),
         },
     ];
-    let names: Vec<String> = results.objects.iter().map(|o| o.name.replace('_', " ")).collect();
+    let names: Vec<String> = results
+        .objects
+        .iter()
+        .map(|o| o.name.replace('_', " "))
+        .collect();
     let plot = args.out.join("velocity_by_object.png");
-    warn_unless_plotted(&plot, plot_categories_with_error_bars(&plot, "Velocity by object", &names, "velocity (mm/s)", &series));
-    super::write_report_set(&args.out, "points.csv", &csv, &results, &report, args.json.as_ref())?;
+    warn_unless_plotted(
+        &plot,
+        plot_categories_with_error_bars(
+            &plot,
+            "Velocity by object",
+            &names,
+            "velocity (mm/s)",
+            &series,
+        ),
+    );
+    super::write_report_set(
+        &args.out,
+        "points.csv",
+        &csv,
+        &results,
+        &report,
+        args.json.as_ref(),
+    )?;
     print!("{report}");
     Ok(())
 }

@@ -6,9 +6,13 @@ use std::sync::Arc;
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
-use vfm::rig::{HardwareRig, PoseMode, ReducedRig, RunSettings, SafeRig, SerialFinger, TwinRig, VirtualFingerRig, WebcamPoses};
-use vfm::twin::reduced::{ReducedModel, ReducedParams};
-use vfm::twin::{Grip, ObjectKind, SceneKind, Spin, Twin, TwinConfig};
+use vfm_core::Spin;
+use vfm_core::{RunSettings, SafeRig};
+use vfm_hw::{HardwareRig, SerialFinger, VirtualFingerRig};
+use vfm_twin::reduced::{ReducedModel, ReducedParams};
+use vfm_twin::{Grip, ObjectKind, SceneKind, Twin, TwinConfig};
+use vfm_twin::{PoseMode, ReducedRig, TwinRig};
+use vfm_vision::WebcamPoses;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum RigKind {
@@ -43,7 +47,7 @@ pub struct RigArgs {
     pub pose: PoseMode,
     /// Realism of the twin's camera frames (`webcam`: noise, blur, exposure and JPEG like a webcam's)
     /// [default: webcam; clean for `vfm experiment frequency|inclination|objects`, whose velocity
-    /// estimate the webcam frames' jitter would swamp, see README "Camera in the loop"].
+    /// estimate the webcam frames' jitter would swamp, see docs/user-guide.md, "Camera in the loop"].
     #[arg(long, value_enum)]
     pub realism: Option<super::camera_check::Realism>,
     /// Serial port of the real finger (hardware rig).
@@ -88,7 +92,7 @@ pub struct RigArgs {
     #[arg(long, default_value_t = 30.0)]
     pub timeout_s: f64,
     /// The ERM waits until the shaft is this close to the commanded θ (deg; 180 = never waits).
-    #[arg(long, default_value_t = vfm::rig::DEFAULT_ERM_STEER_TOLERANCE_DEG)]
+    #[arg(long, default_value_t = vfm_core::DEFAULT_ERM_STEER_TOLERANCE_DEG)]
     pub erm_steer_tolerance_deg: f64,
     /// Seed of the twin camera's sensor noise (repeated runs differ by it).
     #[arg(long, default_value_t = 1)]
@@ -118,7 +122,10 @@ impl RigArgs {
     /// These flags with clean camera frames unless a realism was given: for velocity estimates, which
     /// difference positions frame to frame (the webcam preset's ~0.3 mm jitter reads ~28 mm/s).
     pub fn clean_frames_unless_given(&self) -> Self {
-        Self { realism: Some(self.realism.unwrap_or(super::camera_check::Realism::Clean)), ..self.clone() }
+        Self {
+            realism: Some(self.realism.unwrap_or(super::camera_check::Realism::Clean)),
+            ..self.clone()
+        }
     }
 
     /// What a stored result was measured with: the rig, its physics, how poses were read, the
@@ -136,12 +143,20 @@ impl RigArgs {
                 RigKind::Twin => lower(&self.model),
             },
             scene: (self.rig != RigKind::Hardware && !reduced).then(|| lower(&self.scene)),
-            poses: if camera { "camera".into() } else { "ground truth".into() },
-            realism: (camera && self.rig != RigKind::Hardware).then(|| lower(&self.realism_or_default())),
+            poses: if camera {
+                "camera".into()
+            } else {
+                "ground truth".into()
+            },
+            realism: (camera && self.rig != RigKind::Hardware)
+                .then(|| lower(&self.realism_or_default())),
             frame_hz: self.frame_hz,
             freq_hz: Some(self.freq_hz),
             spin: lower(&self.spin),
-            params: self.params.as_ref().map_or_else(|| "embedded models/vfm/params.json".into(), |p| p.display().to_string()),
+            params: self.params.as_ref().map_or_else(
+                || "embedded models/vfm/params.json".into(),
+                |p| p.display().to_string(),
+            ),
         }
     }
 }
@@ -182,7 +197,13 @@ pub struct RunSetup {
 
 impl RigArgs {
     /// The defaults of the flags, for one object: what experiments start from.
-    pub fn for_object(object: ObjectKind, model: PhysicsModel, freq_hz: f64, grip_n: f64, params: Option<std::path::PathBuf>) -> Self {
+    pub fn for_object(
+        object: ObjectKind,
+        model: PhysicsModel,
+        freq_hz: f64,
+        grip_n: f64,
+        params: Option<std::path::PathBuf>,
+    ) -> Self {
         use clap::Parser;
         #[derive(Parser)]
         struct Wrapper {
@@ -214,10 +235,14 @@ impl RigArgs {
         })
     }
 
-    pub fn model_source(&self) -> anyhow::Result<vfm::twin::ModelSource> {
-        let source = vfm::twin::ModelSource::Embedded;
+    pub fn model_source(&self) -> anyhow::Result<vfm_twin::ModelSource> {
+        let source = vfm_twin::ModelSource::Embedded;
         Ok(match (&self.params_json, &self.params) {
-            (Some(json), path) => vfm::twin::ModelSource::WithParams { base: Box::new(source), params_json: json.clone(), path: path.clone() },
+            (Some(json), path) => vfm_twin::ModelSource::WithParams {
+                base: Box::new(source),
+                params_json: json.clone(),
+                path: path.clone(),
+            },
             (None, Some(path)) => source.with_params_file(path)?,
             (None, None) => source,
         })
@@ -229,10 +254,10 @@ impl RigArgs {
     }
 
     /// f_b (N) with the parameter file already in hand.
-    fn grip_from(&self, models: &vfm::twin::ModelSource) -> anyhow::Result<f64> {
+    fn grip_from(&self, models: &vfm_twin::ModelSource) -> anyhow::Result<f64> {
         match self.grip_n {
             Some(newtons) => Ok(newtons),
-            None => Ok(vfm::twin::default_grip_n(models)?),
+            None => Ok(vfm_twin::default_grip_n(models)?),
         }
     }
 
@@ -242,33 +267,56 @@ impl RigArgs {
 
     pub fn settings(&self, interrupt: Option<Arc<AtomicBool>>) -> anyhow::Result<RunSettings> {
         if !(self.freq_hz > 0.0) {
-            anyhow::bail!("--freq-hz must be > 0 to drive the object (got {})", self.freq_hz);
+            anyhow::bail!(
+                "--freq-hz must be > 0 to drive the object (got {})",
+                self.freq_hz
+            );
         }
         if !(self.frame_hz > 0.0) {
             anyhow::bail!("--frame-hz must be > 0");
         }
         if !(self.erm_steer_tolerance_deg > 0.0) {
-            anyhow::bail!("--erm-steer-tolerance-deg must be > 0 (got {})", self.erm_steer_tolerance_deg);
+            anyhow::bail!(
+                "--erm-steer-tolerance-deg must be > 0 (got {})",
+                self.erm_steer_tolerance_deg
+            );
         }
-        let erm_steer_tolerance_deg = (self.erm_steer_tolerance_deg < 180.0).then_some(self.erm_steer_tolerance_deg);
-        Ok(RunSettings { freq_hz: self.freq_hz, spin: self.spin, timeout_s: self.timeout_s, interrupt, erm_steer_tolerance_deg, ..RunSettings::default() })
+        let erm_steer_tolerance_deg =
+            (self.erm_steer_tolerance_deg < 180.0).then_some(self.erm_steer_tolerance_deg);
+        Ok(RunSettings {
+            freq_hz: self.freq_hz,
+            spin: self.spin,
+            timeout_s: self.timeout_s,
+            interrupt,
+            erm_steer_tolerance_deg,
+            ..RunSettings::default()
+        })
     }
 
     /// The twin rig these flags describe.
     pub fn twin_rig(&self) -> anyhow::Result<TwinRig> {
         let twin = Twin::new(self.twin_config()?)?;
         let degradation = match self.realism_or_default() {
-            super::camera_check::Realism::Clean => vfm::vision::Degradation::CLEAN,
-            super::camera_check::Realism::Webcam => vfm::vision::Degradation::WEBCAM,
+            super::camera_check::Realism::Clean => vfm_vision::Degradation::CLEAN,
+            super::camera_check::Realism::Webcam => vfm_vision::Degradation::WEBCAM,
         };
-        Ok(TwinRig::with_camera(twin, self.pose, self.frame_hz, self.point_local_m(), degradation, self.camera_seed)?)
+        Ok(TwinRig::with_camera(
+            twin,
+            self.pose,
+            self.frame_hz,
+            self.point_local_m(),
+            degradation,
+            self.camera_seed,
+        )?)
     }
 
     pub fn reduced_rig(&self) -> anyhow::Result<ReducedRig> {
         let config = self.twin_config()?;
         config.validate()?;
         let params = ReducedParams::from_model(&config.models, config.object)?;
-        let Grip::Force { newtons } = config.grip else { unreachable!("twin_config grips by force") };
+        let Grip::Force { newtons } = config.grip else {
+            unreachable!("twin_config grips by force")
+        };
         let mut model = ReducedModel::new(params, newtons, self.inclination_deg);
         model.place(config.object_start_m, 0.0);
         Ok(ReducedRig::new(model, self.frame_hz, self.point_local_m()))
@@ -280,37 +328,63 @@ pub enum AnyRig {
     Hardware(SafeRig<HardwareRig<WebcamPoses>>),
     Twin(SafeRig<TwinRig>),
     Reduced(SafeRig<ReducedRig>),
-    VirtualFinger(SafeRig<VirtualFingerRig>),
+    VirtualFinger(SafeRig<VirtualFingerRig<TwinRig>>),
 }
 
 impl AnyRig {
     pub fn build(args: &RigArgs) -> anyhow::Result<Self> {
         match args.rig {
-            RigKind::Twin if args.model == PhysicsModel::Reduced => Ok(AnyRig::Reduced(SafeRig::new(args.reduced_rig()?))),
+            RigKind::Twin if args.model == PhysicsModel::Reduced => {
+                Ok(AnyRig::Reduced(SafeRig::new(args.reduced_rig()?)))
+            }
             RigKind::Twin => Ok(AnyRig::Twin(SafeRig::new(args.twin_rig()?))),
             RigKind::VirtualFinger => {
                 let world = args.twin_rig()?;
-                Ok(AnyRig::VirtualFinger(SafeRig::new(VirtualFingerRig::spawn(world, Default::default())?)))
+                Ok(AnyRig::VirtualFinger(SafeRig::new(
+                    VirtualFingerRig::spawn(world, Default::default())?,
+                )))
             }
             RigKind::Hardware => {
-                let port = args.port.as_deref().ok_or_else(|| anyhow::anyhow!("--rig hardware needs --port (e.g. /dev/ttyACM0)"))?;
+                let port = args.port.as_deref().ok_or_else(|| {
+                    anyhow::anyhow!("--rig hardware needs --port (e.g. /dev/ttyACM0)")
+                })?;
                 // The finger first: a missing or busy port is the error a user must see at once.
                 let finger = SerialFinger::connect(port, Default::default())?;
-                let camera = args.camera.as_deref().ok_or_else(|| anyhow::anyhow!("--rig hardware needs --camera (a device index or a video file)"))?;
+                let camera = args.camera.as_deref().ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "--rig hardware needs --camera (a device index or a video file)"
+                    )
+                })?;
                 let intrinsics = args.intrinsics.as_deref().ok_or_else(|| anyhow::anyhow!("--rig hardware needs --intrinsics FILE (write it with `vfm calibrate-camera`)"))?;
-                let markers = args.markers.as_deref().ok_or_else(|| anyhow::anyhow!("--rig hardware needs --markers FILE (the printed marker layout)"))?;
-                let intrinsics = vfm::vision::CameraIntrinsics::load(intrinsics)?;
-                let layout = vfm::vision::MarkerLayout::load(markers)?;
-                let tracker = vfm::vision::ObjectTracker::new(intrinsics, &layout, &args.object, Default::default())?;
-                let source = vfm::vision::VideoSource::open(vfm::vision::VideoInput::parse(camera), Some((640, 480)), Some(args.frame_hz))?;
+                let markers = args.markers.as_deref().ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "--rig hardware needs --markers FILE (the printed marker layout)"
+                    )
+                })?;
+                let intrinsics = vfm_vision::CameraIntrinsics::load(intrinsics)?;
+                let layout = vfm_vision::MarkerLayout::load(markers)?;
+                let tracker = vfm_vision::ObjectTracker::new(
+                    intrinsics,
+                    &layout,
+                    &args.object,
+                    Default::default(),
+                )?;
+                let source = vfm_vision::VideoSource::open(
+                    vfm_vision::VideoInput::parse(camera),
+                    Some((640, 480)),
+                    Some(args.frame_hz),
+                )?;
                 let start = std::time::Instant::now();
-                let poses = WebcamPoses::new(source, tracker, start, args.frame_hz, args.point_local_m());
-                Ok(AnyRig::Hardware(SafeRig::new(HardwareRig::new(finger, poses, start))))
+                let poses =
+                    WebcamPoses::new(source, tracker, start, args.frame_hz, args.point_local_m());
+                Ok(AnyRig::Hardware(SafeRig::new(HardwareRig::new(
+                    finger, poses, start,
+                ))))
             }
         }
     }
 
-    pub fn as_rig(&mut self) -> &mut dyn vfm::rig::Rig {
+    pub fn as_rig(&mut self) -> &mut dyn vfm_core::Rig {
         match self {
             AnyRig::Hardware(rig) => rig,
             AnyRig::Twin(rig) => rig,
@@ -342,7 +416,10 @@ impl AnyRig {
             AnyRig::Reduced(rig) => rig.events(),
             AnyRig::VirtualFinger(rig) => rig.events(),
         };
-        events.iter().map(|e| format!("{:.3} s: {}", e.time_s, e.text)).collect()
+        events
+            .iter()
+            .map(|e| format!("{:.3} s: {}", e.time_s, e.text))
+            .collect()
     }
 }
 
@@ -351,6 +428,7 @@ pub fn interrupt_flag() -> Arc<AtomicBool> {
     let flag = Arc::new(AtomicBool::new(false));
     let handler_flag = flag.clone();
     // A second handler cannot be installed (tests run several commands in one process): ignore that.
-    let _ = ctrlc::set_handler(move || handler_flag.store(true, std::sync::atomic::Ordering::SeqCst));
+    let _ =
+        ctrlc::set_handler(move || handler_flag.store(true, std::sync::atomic::Ordering::SeqCst));
     flag
 }

@@ -5,9 +5,11 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 
-use vfm::log::{Clock, Layout, Recorder, RerunFlags, TwinLogRates, TwinLogger};
-use vfm::twin::drift::{run_drift_observed, DriftRun};
-use vfm::twin::{Grip, ModelSource, ObjectKind, SceneKind, Spin, TwinConfig};
+use vfm_core::Spin;
+use vfm_experiments::drift::{run_drift_observed, DriftRun};
+use vfm_experiments::{TwinLogRates, TwinLogger};
+use vfm_log::{Clock, Layout, Recorder, RerunFlags};
+use vfm_twin::{Grip, ModelSource, ObjectKind, SceneKind, TwinConfig};
 
 #[derive(Debug, Args)]
 pub struct SimArgs {
@@ -21,7 +23,11 @@ pub struct SimArgs {
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub steer_deg: f64,
     /// Grip preload f_b set directly (N) [default: the parameter file's mechanism.grip_preload_n, 0.5 N shipped].
-    #[arg(long, conflicts_with = "gripper_command", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        conflicts_with = "gripper_command",
+        allow_negative_numbers = true
+    )]
     pub grip_n: Option<f64>,
     /// Grip by the 2F-85 position command instead (0 open .. 255 closed; the disk is touched near 199).
     #[arg(long)]
@@ -61,18 +67,27 @@ pub struct SimArgs {
 pub fn run(args: SimArgs) -> anyhow::Result<()> {
     let object: ObjectKind = args.object.parse()?;
     if !(args.freq_hz.is_finite() && args.freq_hz >= 0.0) {
-        anyhow::bail!("--freq-hz must be >= 0 (got {}); reverse the drift with --spin cw", args.freq_hz);
+        anyhow::bail!(
+            "--freq-hz must be >= 0 (got {}); reverse the drift with --spin cw",
+            args.freq_hz
+        );
     }
-    let mut models = args.models.clone().map(ModelSource::Dir).unwrap_or_default();
+    let mut models = args
+        .models
+        .clone()
+        .map(ModelSource::Dir)
+        .unwrap_or_default();
     if let Some(path) = &args.params {
         models = models.with_params_file(path)?;
         // a file that does not parse is refused before the twin is built
-        vfm::twin::ParamsFile::load(&models)?;
+        vfm_twin::ParamsFile::load(&models)?;
     }
     let grip = match (args.gripper_command, args.grip_n) {
         (Some(command), _) => Grip::GripperCommand { command },
         (None, Some(newtons)) => Grip::Force { newtons },
-        (None, None) => Grip::Force { newtons: vfm::twin::default_grip_n(&models)? },
+        (None, None) => Grip::Force {
+            newtons: vfm_twin::default_grip_n(&models)?,
+        },
     };
     let config = TwinConfig {
         scene: args.scene,
@@ -93,8 +108,13 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
     let mut recorder = Recorder::from_flags(&args.rerun, Clock::Sim, Layout::OpenLoopTwin)?;
     let mut logger = TwinLogger::new(&mut recorder, TwinLogRates::default())?;
     let bar = super::progress_bar(1000, "simulating");
-    let summary = run_drift_observed(config, run, |fraction| bar.set_position((fraction * 1000.0) as u64), &mut logger)
-        .context("twin run failed")?;
+    let summary = run_drift_observed(
+        config,
+        run,
+        |fraction| bar.set_position((fraction * 1000.0) as u64),
+        &mut logger,
+    )
+    .context("twin run failed")?;
     bar.finish_and_clear();
     recorder.flush();
     // With `--stdout` the recording owns stdout: the summary goes to stderr.
@@ -104,15 +124,34 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
             if to_stderr { eprintln!($($arg)*) } else { println!($($arg)*) }
         };
     }
-    say!("object            {} ({} scene)", summary.object, summary.scene);
-    say!("ERM               {:.0} Hz {:?}, θ = {:.1}°", summary.freq_hz, summary.spin, summary.steer_deg);
+    say!(
+        "object            {} ({} scene)",
+        summary.object,
+        summary.scene
+    );
+    say!(
+        "ERM               {:.0} Hz {:?}, θ = {:.1}°",
+        summary.freq_hz,
+        summary.spin,
+        summary.steer_deg
+    );
     say!("grip f_b          {:.3} N (at rest)", summary.grip_n);
-    say!("inclination       {:.2}° (measured)", summary.inclination_deg);
+    say!(
+        "inclination       {:.2}° (measured)",
+        summary.inclination_deg
+    );
     say!(
         "mean velocity     [{:.3}, {:.3}] mm/s in frame O (fit over {:.2}-{:.2} s)",
-        summary.mean_velocity_mm_s[0], summary.mean_velocity_mm_s[1], summary.fit_window_s[0], summary.fit_window_s[1]
+        summary.mean_velocity_mm_s[0],
+        summary.mean_velocity_mm_s[1],
+        summary.fit_window_s[0],
+        summary.fit_window_s[1]
     );
-    say!("speed             {:.3} mm/s towards {:.1}°", summary.speed_mm_s, summary.drift_direction_deg);
+    say!(
+        "speed             {:.3} mm/s towards {:.1}°",
+        summary.speed_mm_s,
+        summary.drift_direction_deg
+    );
     say!("rotation          {:.3}°", summary.rotation_deg);
     say!(
         "time              {:.2} s simulated in {:.2} s wall ({:.2}x real time)",

@@ -1,0 +1,133 @@
+//! Where object poses come from (a rendered camera, a webcam, ground truth), and why a frame gave none.
+
+use serde::{Deserialize, Serialize};
+
+use crate::{PlanarPose, Pose3, RigError};
+
+/// Why a frame gave no pose.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "reason")]
+pub enum NotTracked {
+    /// No frame has arrived yet.
+    NoFrame,
+    /// The video or image sequence ended.
+    VideoEnded,
+    /// The camera failed to deliver a frame.
+    CameraFailed { detail: String },
+    /// No marker of the dictionary in the image.
+    NoMarker,
+    /// None of the object's markers is in view (occluded, out of frame); ids that were seen are listed
+    /// (a marker with another id is ignored, never taken for the object).
+    ObjectMarkerMissing { seen_ids: Vec<i32> },
+    /// The reference marker (frame O) is not in view.
+    ReferenceMissing { seen_ids: Vec<i32> },
+    /// The same id was found more than once: which one is the object is ambiguous.
+    DuplicateMarker { id: i32 },
+    /// No object marker's pose solutions agree with the reference's on the plane: a pose flip.
+    PoseFlip { normal_disagreement_deg: f64 },
+    /// No plane and pose explain the reference and any object marker well: a misdetected corner, a bent
+    /// or partly hidden marker (a marker that disagrees with the others is dropped first).
+    BadFit { residual_mm: f64 },
+}
+
+impl std::fmt::Display for NotTracked {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NotTracked::NoFrame => write!(f, "no frame yet"),
+            NotTracked::VideoEnded => write!(f, "the video ended"),
+            NotTracked::CameraFailed { detail } => write!(f, "camera: {detail}"),
+            NotTracked::NoMarker => write!(f, "no marker in view"),
+            NotTracked::ObjectMarkerMissing { seen_ids } => {
+                write!(f, "no object marker in view (seen ids {seen_ids:?})")
+            }
+            NotTracked::ReferenceMissing { seen_ids } => write!(
+                f,
+                "the reference marker is not in view (seen ids {seen_ids:?})"
+            ),
+            NotTracked::DuplicateMarker { id } => write!(f, "marker id {id} seen more than once"),
+            NotTracked::PoseFlip {
+                normal_disagreement_deg,
+            } => {
+                write!(
+                    f,
+                    "pose flip (normals {normal_disagreement_deg:.1} deg apart)"
+                )
+            }
+            NotTracked::BadFit { residual_mm } => {
+                write!(f, "bad fit (residual {residual_mm:.2} mm)")
+            }
+        }
+    }
+}
+
+/// The latest object pose, with the time of the frame it came from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PoseReading {
+    Tracked { pose: PlanarPose, stamp_s: f64 },
+    NotTracked { stamp_s: f64, reason: NotTracked },
+}
+
+impl PoseReading {
+    pub fn stamp_s(&self) -> f64 {
+        match self {
+            PoseReading::Tracked { stamp_s, .. } | PoseReading::NotTracked { stamp_s, .. } => {
+                *stamp_s
+            }
+        }
+    }
+
+    pub fn pose(&self) -> Option<PlanarPose> {
+        match self {
+            PoseReading::Tracked { pose, .. } => Some(*pose),
+            PoseReading::NotTracked { .. } => None,
+        }
+    }
+
+    pub fn not_tracked(&self) -> Option<&NotTracked> {
+        match self {
+            PoseReading::Tracked { .. } => None,
+            PoseReading::NotTracked { reason, .. } => Some(reason),
+        }
+    }
+}
+
+/// A pinhole camera's intrinsics (pixels).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PinholeIntrinsics {
+    pub fx: f64,
+    pub fy: f64,
+    pub cx: f64,
+    pub cy: f64,
+}
+
+/// One detected marker: its id and its four corners in image pixels (OpenCV order).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MarkerDetection {
+    pub id: i32,
+    pub corners_px: [[f32; 2]; 4],
+}
+
+/// The frame behind the latest reading, as the pose source saw it: for viewers, borrowed, never copied.
+#[derive(Debug, Clone, Copy)]
+pub struct CameraShot<'a> {
+    pub width: u32,
+    pub height: u32,
+    /// Row-major RGB8 pixels (`width * height * 3` bytes).
+    pub rgb8: &'a [u8],
+    pub intrinsics: PinholeIntrinsics,
+    /// The markers the tracker detected in this frame.
+    pub detections: &'a [MarkerDetection],
+    /// The camera in world, OpenCV axes (x right, y down, z forward), where the rig knows it.
+    pub pose_world: Option<Pose3>,
+}
+
+/// Where object poses come from.
+pub trait PoseSource {
+    fn latest_pose(&mut self) -> Result<PoseReading, RigError>;
+    /// The camera frame rate (Hz): the loop runs at it.
+    fn frame_hz(&self) -> f64;
+    /// The frame the latest reading came from, where the source has a camera.
+    fn camera_shot(&self) -> Option<CameraShot<'_>> {
+        None
+    }
+}

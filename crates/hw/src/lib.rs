@@ -1,0 +1,324 @@
+//! The real finger over serial (`firmware/proto` through `vfm-link`), the hardware rig (wall clock,
+//! any pose source: the webcam pipeline), and the virtual-finger rig: the firmware's logic behind a
+//! pty drives any simulated world's actuators (the twin's, in tests), so the serial path is exercised
+//! end to end with no hardware.
+
+use std::time::{Duration, Instant};
+
+use vfm_link::virtual_finger::{self, VirtualFinger, VirtualFingerConfig};
+use vfm_link::{HomingState, Link, LinkConfig, LinkError};
+
+use vfm_core::{
+    CameraShot, Clock, Finger, FingerTelemetry, LinkCounters, PlanarPose, PoseReading, PoseSource,
+    Rig, RigError, SceneGeometry, Spin, WorldView,
+};
+
+/// The link's errors, kept typed inside the rig's error.
+fn link_error(error: LinkError) -> RigError {
+    RigError::backend(error)
+}
+
+fn counters(stats: vfm_link::LinkStats) -> LinkCounters {
+    LinkCounters {
+        round_trip_ms: stats.last_round_trip_ms,
+        crc_errors: stats.crc_errors,
+        retries: stats.retries,
+        naks: stats.naks,
+    }
+}
+
+fn proto_spin(spin: Spin) -> vfm_link::Spin {
+    match spin {
+        Spin::Ccw => vfm_link::Spin::Forward,
+        Spin::Cw => vfm_link::Spin::Reverse,
+    }
+}
+
+/// The finger behind the serial link.
+pub struct SerialFinger {
+    link: Link,
+}
+
+impl SerialFinger {
+    /// Opens the port, checks the protocol version (ping) and homes the shaft on its optical switch.
+    pub fn connect(port: &str, config: LinkConfig) -> Result<Self, RigError> {
+        let link = Link::open(port, config).map_err(link_error)?;
+        Self::start(link)
+    }
+
+    /// Pings, homes and waits for the homing to finish.
+    pub fn start(mut link: Link) -> Result<Self, RigError> {
+        link.ping().map_err(link_error)?;
+        let telemetry = link.read_telemetry().map_err(link_error)?;
+        if telemetry.homing != HomingState::Homed {
+            link.home().map_err(link_error)?;
+            link.wait_homed(Duration::from_secs(10))
+                .map_err(link_error)?;
+        }
+        Ok(Self { link })
+    }
+
+    pub fn link_mut(&mut self) -> &mut Link {
+        &mut self.link
+    }
+}
+
+impl Finger for SerialFinger {
+    fn steer(&mut self, theta_rad: f64) -> Result<(), RigError> {
+        // The firmware accepts -180..180 deg: wrap into it.
+        let deg = (theta_rad.to_degrees() + 180.0).rem_euclid(360.0) - 180.0;
+        self.link
+            .set_steering_angle_deg(deg as f32)
+            .map_err(link_error)
+    }
+
+    fn set_erm(&mut self, freq_hz: f64, spin: Spin) -> Result<(), RigError> {
+        let hz = freq_hz.round().clamp(0.0, f64::from(u16::MAX)) as u16;
+        self.link.set_erm(hz, proto_spin(spin)).map_err(link_error)
+    }
+
+    fn stop_erm(&mut self) -> Result<(), RigError> {
+        self.link.stop().map_err(link_error)
+    }
+
+    fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
+        let t = self.link.read_telemetry().map_err(link_error)?;
+        let sign = if t.erm_spin == vfm_link::Spin::Forward {
+            1.0
+        } else {
+            -1.0
+        };
+        Ok(FingerTelemetry {
+            steer_rad: f64::from(t.steering_angle_deg).to_radians(),
+            erm_hz: sign * f64::from(t.erm_frequency_hz),
+            homed: t.homing == HomingState::Homed,
+            faulted: t.faults.any(),
+        })
+    }
+
+    fn link_counters(&self) -> Option<LinkCounters> {
+        Some(counters(self.link.stats()))
+    }
+}
+
+/// The real rig: serial finger, a pose source (the webcam pipeline), wall-clock time.
+pub struct HardwareRig<P: PoseSource> {
+    finger: SerialFinger,
+    poses: P,
+    start: Instant,
+}
+
+impl<P: PoseSource> HardwareRig<P> {
+    /// `clock_start` is the origin of the rig's clock, shared with the pose source's stamps.
+    pub fn new(finger: SerialFinger, poses: P, clock_start: Instant) -> Self {
+        Self {
+            finger,
+            poses,
+            start: clock_start,
+        }
+    }
+}
+
+impl<P: PoseSource> Finger for HardwareRig<P> {
+    fn steer(&mut self, theta_rad: f64) -> Result<(), RigError> {
+        self.finger.steer(theta_rad)
+    }
+    fn set_erm(&mut self, freq_hz: f64, spin: Spin) -> Result<(), RigError> {
+        self.finger.set_erm(freq_hz, spin)
+    }
+    fn stop_erm(&mut self) -> Result<(), RigError> {
+        self.finger.stop_erm()
+    }
+    fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
+        self.finger.telemetry()
+    }
+    fn link_counters(&self) -> Option<LinkCounters> {
+        self.finger.link_counters()
+    }
+}
+
+impl<P: PoseSource> PoseSource for HardwareRig<P> {
+    fn latest_pose(&mut self) -> Result<PoseReading, RigError> {
+        self.poses.latest_pose()
+    }
+    fn frame_hz(&self) -> f64 {
+        self.poses.frame_hz()
+    }
+    fn camera_shot(&self) -> Option<CameraShot<'_>> {
+        self.poses.camera_shot()
+    }
+}
+
+impl<P: PoseSource> Clock for HardwareRig<P> {
+    fn now_s(&self) -> f64 {
+        self.start.elapsed().as_secs_f64()
+    }
+    fn wait_until(&mut self, t_s: f64) -> Result<(), RigError> {
+        let now = self.now_s();
+        if t_s > now {
+            std::thread::sleep(Duration::from_secs_f64(t_s - now));
+        }
+        Ok(())
+    }
+}
+
+impl<P: PoseSource> Rig for HardwareRig<P> {
+    fn name(&self) -> &'static str {
+        "hardware"
+    }
+}
+
+/// The hardware rig's serial path against the virtual finger (firmware logic on a pty), with a
+/// simulated world as the physical one: the finger's simulated shaft angle and ERM drive are the
+/// world's commands, so the world moves only as the firmware drives it.
+pub struct VirtualFingerRig<W: Rig> {
+    finger: SerialFinger,
+    /// Wall time of the last frame sent: a slow (loaded) simulation must still feed the firmware's
+    /// 500 ms host-silence watchdog, as a host streaming telemetry does.
+    last_sent: Instant,
+    device: Option<VirtualFinger>,
+    world: W,
+    wall_start: Instant,
+    sim_start_s: f64,
+}
+
+impl<W: Rig> VirtualFingerRig<W> {
+    /// Spawns the virtual finger, connects through the real link (ping, home) and pairs it with `world`.
+    pub fn spawn(world: W, link_config: LinkConfig) -> Result<Self, RigError> {
+        let mut device =
+            virtual_finger::spawn(VirtualFingerConfig::default()).map_err(link_error)?;
+        let link = device.connect(link_config).map_err(link_error)?;
+        let finger = SerialFinger::start(link)?;
+        let sim_start_s = world.now_s();
+        Ok(Self {
+            finger,
+            last_sent: Instant::now(),
+            device: Some(device),
+            world,
+            wall_start: Instant::now(),
+            sim_start_s,
+        })
+    }
+
+    pub fn world(&self) -> &W {
+        &self.world
+    }
+
+    /// Pulls the virtual USB cable: the finger's side goes away.
+    pub fn unplug(&mut self) {
+        if let Some(device) = self.device.take() {
+            device.shutdown();
+        }
+    }
+
+    /// The physical state follows the firmware's plant; with the finger gone (unplugged, powered off)
+    /// nothing drives the ERM.
+    fn sync_actuators(&mut self) -> Result<(), RigError> {
+        match &self.device {
+            Some(device) => {
+                let plant = device.plant();
+                self.world
+                    .steer(f64::from(plant.shaft_angle_deg).to_radians())?;
+                let hz = f64::from(plant.erm_hz);
+                self.world
+                    .set_erm(hz.abs(), if hz >= 0.0 { Spin::Ccw } else { Spin::Cw })
+            }
+            None => self.world.set_erm(0.0, Spin::Ccw),
+        }
+    }
+
+    fn lost_link(&mut self, error: RigError) -> RigError {
+        if matches!(
+            error.backend_error::<LinkError>(),
+            Some(LinkError::Disconnected { .. })
+        ) {
+            self.unplug();
+            let _ = self.sync_actuators();
+        }
+        error
+    }
+}
+
+impl<W: Rig> Finger for VirtualFingerRig<W> {
+    fn steer(&mut self, theta_rad: f64) -> Result<(), RigError> {
+        self.last_sent = Instant::now();
+        self.finger.steer(theta_rad).map_err(|e| self.lost_link(e))
+    }
+    fn set_erm(&mut self, freq_hz: f64, spin: Spin) -> Result<(), RigError> {
+        self.last_sent = Instant::now();
+        self.finger
+            .set_erm(freq_hz, spin)
+            .map_err(|e| self.lost_link(e))
+    }
+    fn stop_erm(&mut self) -> Result<(), RigError> {
+        self.last_sent = Instant::now();
+        self.finger.stop_erm().map_err(|e| self.lost_link(e))
+    }
+    fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
+        self.last_sent = Instant::now();
+        self.finger.telemetry().map_err(|e| self.lost_link(e))
+    }
+    fn link_counters(&self) -> Option<LinkCounters> {
+        self.finger.link_counters()
+    }
+}
+
+impl<W: Rig> PoseSource for VirtualFingerRig<W> {
+    fn latest_pose(&mut self) -> Result<PoseReading, RigError> {
+        self.world.latest_pose()
+    }
+    fn frame_hz(&self) -> f64 {
+        self.world.frame_hz()
+    }
+    fn camera_shot(&self) -> Option<CameraShot<'_>> {
+        self.world.camera_shot()
+    }
+}
+
+impl<W: Rig> Clock for VirtualFingerRig<W> {
+    fn now_s(&self) -> f64 {
+        self.world.now_s()
+    }
+
+    /// Steps the world in 1 ms slices, each following the finger's plant, and keeps simulated time
+    /// from running ahead of the finger's real-time clock.
+    fn wait_until(&mut self, t_s: f64) -> Result<(), RigError> {
+        loop {
+            let before_s = self.world.now_s();
+            if before_s >= t_s {
+                break;
+            }
+            if self.device.is_some() && self.last_sent.elapsed() > Duration::from_millis(150) {
+                self.telemetry()?;
+            }
+            self.sync_actuators()?;
+            self.world.wait_until((before_s + 1e-3).min(t_s))?;
+            // The world steps whole physics steps and stops within half a step of the target: a
+            // slice that leaves the time unchanged means the target is reached.
+            if self.world.now_s() <= before_s {
+                break;
+            }
+            let ahead =
+                (self.world.now_s() - self.sim_start_s) - self.wall_start.elapsed().as_secs_f64();
+            if ahead > 0.0 {
+                std::thread::sleep(Duration::from_secs_f64(ahead));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl<W: Rig> Rig for VirtualFingerRig<W> {
+    fn name(&self) -> &'static str {
+        "virtual-finger"
+    }
+    fn true_pose(&self) -> Option<PlanarPose> {
+        self.world.true_pose()
+    }
+    fn scene(&self) -> Option<SceneGeometry> {
+        self.world.scene()
+    }
+    fn world(&self) -> Option<WorldView> {
+        self.world.world()
+    }
+}

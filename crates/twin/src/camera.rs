@@ -1,0 +1,465 @@
+//! The twin's overhead webcam: off-screen frames of the MuJoCo scene (mujoco-rs `renderer`, an EGL
+//! pbuffer; Mesa's llvmpipe where there is no GPU and no display), its intrinsics from the MuJoCo
+//! camera, the marker layout read from the model, a 30 Hz frame clock in simulated time, and the
+//! kinematic posing and ground-truth visibility that `vfm camera-check` needs. The tracking itself is
+//! `vfm_vision`, the same code that reads the real webcam.
+
+use mujoco_rs::prelude::*;
+use mujoco_rs::renderer::MjRenderer;
+use nalgebra::{Matrix3, Vector3};
+
+use super::arm;
+use super::names::*;
+use super::sim::Twin;
+use super::TwinError;
+use vfm_vision::layout::LAYOUT_VERSION;
+use vfm_vision::markers::DICTIONARY_NAME;
+use vfm_vision::tracker::TrackerSettings;
+use vfm_vision::{
+    CameraIntrinsics, Degradation, Frame, MarkerLayout, ObjectBoard, ObjectMarker, ObjectTracker,
+    Observation, ReferenceMarker, VisionError,
+};
+
+/// Frame rate of the thesis' webcam (Hz); the twin renders at this rate of simulated time.
+pub const CAMERA_RATE_HZ: f64 = 30.0;
+/// Image size of the overhead camera (px).
+pub const IMAGE_WIDTH: u32 = 640;
+pub const IMAGE_HEIGHT: u32 = 480;
+/// MuJoCo maps a 2-D texture onto a box's +z face with the image's right along the geom's x and
+/// its top along the geom's +y, so a label's marker frame is its geom frame (measured: the detected
+/// marker yaw matches the site yaw within 0.1 deg).
+pub const TEXTURE_YAW_RAD: f64 = 0.0;
+
+/// What can go wrong rendering the twin's camera.
+#[derive(Debug, thiserror::Error)]
+pub enum CameraError {
+    #[error("off-screen renderer: {0} (needs libegl1, libegl-mesa0 and libgl1-mesa-dri)")]
+    Renderer(String),
+    #[error("model is missing the {kind} `{name}` the camera needs")]
+    MissingName { kind: &'static str, name: String },
+    #[error("the {site} site needs user data \"ArUco id, printed size mm\" (got {got:?})")]
+    MarkerUserData { site: String, got: Vec<f64> },
+    #[error(transparent)]
+    Twin(#[from] TwinError),
+    #[error(transparent)]
+    Vision(#[from] VisionError),
+}
+
+fn find(
+    model: &MjModel,
+    kind: MjtObjBase,
+    kind_name: &'static str,
+    name: &str,
+) -> Result<usize, CameraError> {
+    model
+        .name_to_id(kind, name)
+        .ok_or_else(|| CameraError::MissingName {
+            kind: kind_name,
+            name: name.to_string(),
+        })
+}
+
+/// Ideal pinhole intrinsics of a MuJoCo camera rendered at `width`×`height`: f = 0.5·H/tan(fovy/2),
+/// principal point at the image centre, no distortion.
+pub fn intrinsics_of(
+    model: &MjModel,
+    camera: &str,
+    width: u32,
+    height: u32,
+) -> Result<CameraIntrinsics, CameraError> {
+    let id = find(model, MjtObjBase::mjOBJ_CAMERA, "camera", camera)?;
+    let fovy = model.cam_fovy()[id];
+    Ok(CameraIntrinsics::from_fovy(
+        width,
+        height,
+        fovy,
+        &format!("MuJoCo camera `{camera}` (fovy {fovy} deg)"),
+    ))
+}
+
+/// The twin's overhead camera.
+pub struct TwinCamera {
+    renderer: MjRenderer,
+    intrinsics: CameraIntrinsics,
+    camera_id: usize,
+    period_s: f64,
+    next_frame_s: Option<f64>,
+}
+
+impl TwinCamera {
+    /// A 640×480 renderer of the `overhead` camera for this twin's model.
+    pub fn new(twin: &Twin) -> Result<Self, CameraError> {
+        let model = twin.model();
+        let camera_id = find(model, MjtObjBase::mjOBJ_CAMERA, "camera", OVERHEAD_CAMERA)?;
+        let renderer = MjRenderer::builder()
+            .width(IMAGE_WIDTH)
+            .height(IMAGE_HEIGHT)
+            .rgb(true)
+            .depth(false)
+            .camera(MjvCamera::new_fixed(camera_id))
+            .build(model)
+            .map_err(|e| CameraError::Renderer(format!("{e:?}")))?;
+        Ok(Self {
+            renderer,
+            intrinsics: intrinsics_of(model, OVERHEAD_CAMERA, IMAGE_WIDTH, IMAGE_HEIGHT)?,
+            camera_id,
+            period_s: 1.0 / CAMERA_RATE_HZ,
+            next_frame_s: None,
+        })
+    }
+
+    pub fn intrinsics(&self) -> &CameraIntrinsics {
+        &self.intrinsics
+    }
+
+    /// Renders the twin's current state (its kinematics must be up to date: after a step or `forward`).
+    pub fn render(&mut self, twin: &mut Twin) -> Result<Frame, CameraError> {
+        self.renderer
+            .sync_data(twin.data_mut())
+            .map_err(|e| CameraError::Renderer(format!("{e:?}")))?;
+        self.renderer
+            .render()
+            .map_err(|e| CameraError::Renderer(format!("{e:?}")))?;
+        let rgb = self
+            .renderer
+            .rgb_flat()
+            .ok_or_else(|| CameraError::Renderer("RGB rendering is off".into()))?;
+        Ok(Frame::new(IMAGE_WIDTH, IMAGE_HEIGHT, rgb.to_vec())?)
+    }
+
+    /// The 30 Hz clock in simulated time: a frame and its time stamp (the simulated time it shows)
+    /// when the twin's time has reached the next tick of the 30 Hz grid, `None` between ticks. The
+    /// first call renders and starts the grid.
+    pub fn render_if_due(&mut self, twin: &mut Twin) -> Result<Option<(Frame, f64)>, CameraError> {
+        let now = twin.sim_time_s();
+        let due = self.next_frame_s.unwrap_or(now);
+        if now + 1e-12 < due {
+            return Ok(None);
+        }
+        let frame = self.render(twin)?;
+        // Ticks stay on the grid even when the caller steps past several of them.
+        // (`now` may sit a rounding error before `due`: never count a negative tick)
+        let ticks = ((now - due) / self.period_s + 1e-9).floor().max(0.0) + 1.0;
+        self.next_frame_s = Some(due + ticks * self.period_s);
+        Ok(Some((frame, now)))
+    }
+
+    /// World pose of the camera: position and rotation with OpenCV's axes (x right, y down, z forward).
+    pub fn pose_world(&self, twin: &Twin) -> (Vector3<f64>, Matrix3<f64>) {
+        let p = twin.data().cam_xpos()[self.camera_id];
+        let m = Matrix3::from_row_slice(&twin.data().cam_xmat()[self.camera_id]);
+        // MuJoCo cameras look along -z with y up: flip y and z.
+        let cv = Matrix3::from_columns(&[m.column(0).into_owned(), -m.column(1), -m.column(2)]);
+        (Vector3::new(p[0], p[1], p[2]), cv)
+    }
+}
+
+fn marker_user(model: &MjModel, site: usize, name: &str) -> Result<(i32, f64), CameraError> {
+    let n = model.ffi().nuser_site.max(0) as usize;
+    let user = model
+        .site_user()
+        .get(site * n..(site + 1) * n)
+        .map(|u| u.to_vec())
+        .unwrap_or_default();
+    match user.as_slice() {
+        [id, size, ..] if *id >= 0.0 && id.fract() == 0.0 && *size > 0.0 => Ok((*id as i32, *size)),
+        _ => Err(CameraError::MarkerUserData {
+            site: name.to_string(),
+            got: user,
+        }),
+    }
+}
+
+fn site_world(twin: &Twin, site: usize) -> (Vector3<f64>, Matrix3<f64>) {
+    let p = twin.data().site_xpos()[site];
+    (
+        Vector3::new(p[0], p[1], p[2]),
+        Matrix3::from_row_slice(&twin.data().site_xmat()[site]),
+    )
+}
+
+/// The object's marker board sites (`object_marker_0`, `object_marker_1`, ... while they exist).
+pub fn object_marker_sites(model: &MjModel) -> Vec<(usize, String)> {
+    (0..)
+        .map(object_marker_name)
+        .map_while(|name| {
+            model
+                .name_to_id(MjtObjBase::mjOBJ_SITE, &name)
+                .map(|id| (id, name))
+        })
+        .collect()
+}
+
+/// The marker layout of the twin's model: the reference marker's pose in frame O and the object's
+/// marker board (each marker's place on the object), with the ids and printed sizes from the sites'
+/// user data.
+pub fn marker_layout(twin: &Twin) -> Result<MarkerLayout, CameraError> {
+    let model = twin.model();
+    let ref_site = find(model, MjtObjBase::mjOBJ_SITE, "site", REFERENCE_MARKER_SITE)?;
+    let sites = object_marker_sites(model);
+    if sites.is_empty() {
+        return Err(CameraError::MissingName {
+            kind: "site",
+            name: object_marker_name(0),
+        });
+    }
+    let body = find(model, MjtObjBase::mjOBJ_BODY, "body", OBJECT_BODY)?;
+    let (ref_id, ref_mm) = marker_user(model, ref_site, REFERENCE_MARKER_SITE)?;
+    let (o, ro) = twin.frame_o_world();
+    let (p, r) = site_world(twin, ref_site);
+    let p_o = ro.transpose() * (p - o);
+    let r_o = ro.transpose() * r;
+    let (pb, rb) = {
+        let x = twin.data().xpos()[body];
+        (
+            Vector3::new(x[0], x[1], x[2]),
+            Matrix3::from_row_slice(&twin.data().xmat()[body]),
+        )
+    };
+    let mut markers = Vec::new();
+    let mut top_o = f64::NEG_INFINITY;
+    for (site, name) in &sites {
+        let (id, size_mm) = marker_user(model, *site, name)?;
+        let (ps, rs) = site_world(twin, *site);
+        let offset = rb.transpose() * (ps - pb);
+        let r_local = rb.transpose() * rs;
+        top_o = top_o.max((ro.transpose() * (ps - o)).z);
+        markers.push(ObjectMarker {
+            id,
+            size_mm,
+            offset_m: [offset.x, offset.y],
+            yaw_rad: r_local[(1, 0)].atan2(r_local[(0, 0)]) + TEXTURE_YAW_RAD,
+        });
+    }
+    Ok(MarkerLayout {
+        version: LAYOUT_VERSION,
+        dictionary: DICTIONARY_NAME.to_string(),
+        reference: ReferenceMarker {
+            id: ref_id,
+            size_mm: ref_mm,
+            position_o_m: [p_o.x, p_o.y],
+            yaw_o_rad: r_o[(1, 0)].atan2(r_o[(0, 0)]) + TEXTURE_YAW_RAD,
+            height_above_object_m: p_o.z - top_o,
+        },
+        objects: vec![ObjectBoard {
+            object: twin.config().object.file_stem().to_string(),
+            markers,
+        }],
+    })
+}
+
+/// Puts the arm at `inclination_deg` and the object at (x, y, yaw) in frame O without dynamics (the
+/// grip as made by `Twin::new` is kept), for rendering known poses.
+pub fn pose_kinematically(
+    twin: &mut Twin,
+    inclination_deg: f64,
+    x_m: f64,
+    y_m: f64,
+    yaw_rad: f64,
+) -> Result<(), CameraError> {
+    let q = arm::inclined_pose_rad(inclination_deg);
+    let mut adr = Vec::new();
+    {
+        let model = twin.model();
+        if model
+            .name_to_id(MjtObjBase::mjOBJ_JOINT, ARM_JOINTS[0])
+            .is_some()
+        {
+            for name in ARM_JOINTS {
+                adr.push(
+                    model.jnt_qposadr()[find(model, MjtObjBase::mjOBJ_JOINT, "joint", name)?]
+                        as usize,
+                );
+            }
+        }
+        for name in [OBJECT_JOINTS[0], OBJECT_JOINTS[1], OBJECT_JOINTS[3]] {
+            adr.push(
+                model.jnt_qposadr()[find(model, MjtObjBase::mjOBJ_JOINT, "joint", name)?] as usize,
+            );
+        }
+    }
+    let data = twin.data_mut();
+    let n_arm = adr.len() - 3;
+    for (i, &a) in adr[..n_arm].iter().enumerate() {
+        data.qpos_mut()[a] = q[i];
+    }
+    for (v, &a) in [x_m, y_m, yaw_rad].iter().zip(&adr[n_arm..]) {
+        data.qpos_mut()[a] = *v;
+    }
+    data.forward();
+    Ok(())
+}
+
+/// Ground-truth visibility from the camera: the reference marker and at least one marker of the
+/// object's board in full view.
+pub fn markers_visible(twin: &mut Twin, camera: &TwinCamera) -> Result<bool, CameraError> {
+    Ok(marker_visible(twin, camera, REFERENCE_MARKER_GEOM)?
+        && visible_object_markers(twin, camera)? > 0)
+}
+
+/// How many of the object's board markers are in full view by ground truth ([`marker_visible`]).
+pub fn visible_object_markers(twin: &mut Twin, camera: &TwinCamera) -> Result<usize, CameraError> {
+    let names: Vec<String> = object_marker_sites(twin.model())
+        .into_iter()
+        .map(|(_, n)| n)
+        .collect();
+    let mut count = 0;
+    for name in names {
+        if marker_visible(twin, camera, &name)? {
+            count += 1;
+        }
+    }
+    Ok(count)
+}
+
+/// Ground-truth visibility of a marker label geom from the camera: rays from the camera to the
+/// label's centre, corners and edge midpoints (quiet zone included) must first hit the label, rays to
+/// a ring 12 % outside it must hit nothing in front of the label's plane but the body carrying it (no
+/// occluder's edge next to the marker), and all must fall inside the image. Visible geom groups 0-2 only.
+pub fn marker_visible(
+    twin: &mut Twin,
+    camera: &TwinCamera,
+    label_geom: &str,
+) -> Result<bool, CameraError> {
+    let (geom, body, size, centre, rot) = {
+        let model = twin.model();
+        let g = find(model, MjtObjBase::mjOBJ_GEOM, "geom", label_geom)?;
+        let s = model.geom_size()[g];
+        let p = twin.data().geom_xpos()[g];
+        (
+            g,
+            model.geom_bodyid()[g] as usize,
+            s,
+            Vector3::new(p[0], p[1], p[2]),
+            Matrix3::from_row_slice(&twin.data().geom_xmat()[g]),
+        )
+    };
+    let (cam, cam_rot) = camera.pose_world(twin);
+    let groups: [u8; 6] = [1, 1, 1, 0, 0, 0];
+    let points = [
+        (0.0, 0.0),
+        (1.0, 1.0),
+        (1.0, -1.0),
+        (-1.0, 1.0),
+        (-1.0, -1.0),
+        (1.0, 0.0),
+        (-1.0, 0.0),
+        (0.0, 1.0),
+        (0.0, -1.0),
+    ];
+    for (scale, ring) in [(0.99, false), (1.12, true)] {
+        for (a, b) in points.iter().skip(usize::from(ring)) {
+            // the label faces the camera with its +z face (both labels are built that way)
+            let target =
+                centre + rot * Vector3::new(a * size[0] * scale, b * size[1] * scale, size[2]);
+            let dir = target - cam;
+            let c = cam_rot.transpose() * dir;
+            let [u, v] = camera.intrinsics().project_ideal([c.x, c.y, c.z]);
+            if c.z <= 0.0
+                || u < 0.0
+                || v < 0.0
+                || u > f64::from(IMAGE_WIDTH - 1)
+                || v > f64::from(IMAGE_HEIGHT - 1)
+            {
+                return Ok(false);
+            }
+            // mj_ray's distance is in units of `dir`: below 1 means hit before the label's plane.
+            let (hit, distance) = twin.data_mut().ray(
+                &[cam.x, cam.y, cam.z],
+                &[dir.x, dir.y, dir.z],
+                Some(&groups),
+                true,
+                None,
+                None,
+            );
+            let ok = match hit {
+                Some(h) if ring => {
+                    twin.model().geom_bodyid()[h] as usize == body || distance > 0.995
+                }
+                Some(h) => h == geom,
+                None => ring,
+            };
+            if !ok {
+                return Ok(false);
+            }
+        }
+    }
+    Ok(true)
+}
+
+/// The twin's pose source for closed loops: the overhead camera at 30 Hz of simulated time, the
+/// realism knobs, and the same tracker a real webcam feeds.
+pub struct TwinTracking {
+    camera: TwinCamera,
+    tracker: ObjectTracker,
+    degradation: Degradation,
+    seed: u64,
+    frames: u64,
+    /// The last frame the tracker saw (after the realism knobs) and its detections, for the viewer.
+    last_frame: Option<Frame>,
+    last_detections: Vec<vfm_core::MarkerDetection>,
+}
+
+impl TwinTracking {
+    /// Tracks the twin's object with its own marker layout and camera intrinsics.
+    pub fn new(twin: &Twin, degradation: Degradation, seed: u64) -> Result<Self, CameraError> {
+        degradation.validate()?;
+        let camera = TwinCamera::new(twin)?;
+        let layout = marker_layout(twin)?;
+        let object = twin.config().object.file_stem();
+        let tracker = ObjectTracker::new(
+            camera.intrinsics().clone(),
+            &layout,
+            object,
+            TrackerSettings::default(),
+        )?;
+        Ok(Self {
+            camera,
+            tracker,
+            degradation,
+            seed,
+            frames: 0,
+            last_frame: None,
+            last_detections: Vec::new(),
+        })
+    }
+
+    /// Call after every stepping chunk: an observation when a 30 Hz frame was due, `None` otherwise.
+    pub fn poll(&mut self, twin: &mut Twin) -> Result<Option<Observation>, CameraError> {
+        let Some((frame, t)) = self.camera.render_if_due(twin)? else {
+            return Ok(None);
+        };
+        self.frames += 1;
+        let frame = self.degradation.apply(
+            &frame,
+            self.seed.wrapping_mul(1_000_003).wrapping_add(self.frames),
+        )?;
+        let observation = self.tracker.observe(&frame, t)?;
+        self.last_detections = self
+            .tracker
+            .last_detections()
+            .iter()
+            .map(vfm_core::MarkerDetection::from)
+            .collect();
+        self.last_frame = Some(frame);
+        Ok(Some(observation))
+    }
+
+    /// The last frame the tracker saw, if any.
+    pub fn last_frame(&self) -> Option<&Frame> {
+        self.last_frame.as_ref()
+    }
+
+    /// The markers detected in the last frame.
+    pub fn last_detections(&self) -> &[vfm_core::MarkerDetection] {
+        &self.last_detections
+    }
+
+    pub fn camera(&self) -> &TwinCamera {
+        &self.camera
+    }
+
+    pub fn tracker(&self) -> &ObjectTracker {
+        &self.tracker
+    }
+}

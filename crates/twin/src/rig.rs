@@ -1,0 +1,231 @@
+//! The twin as a rig: the finger's commands drive the MuJoCo actuators, poses come at the camera's
+//! frame rate (from frames rendered off-screen through the same ArUco tracker as the webcam's, or
+//! MuJoCo's ground truth), and the clock is simulated time.
+
+use vfm_core::{
+    CameraShot, Clock, Finger, FingerTelemetry, NotTracked, PlanarPose, Pose3, PoseReading,
+    PoseSource, Rig, RigError, SceneGeometry, Spin, WorldView,
+};
+use vfm_vision::tracker::Observation;
+use vfm_vision::Degradation;
+
+use crate::camera::TwinTracking;
+use crate::Twin;
+
+/// How the twin's pose source sees the object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PoseMode {
+    /// The overhead camera rendered at 30 Hz, through the ArUco tracker (as on the real rig).
+    Camera,
+    /// MuJoCo's ground truth, sampled at the camera's frame times (separates control from vision error).
+    Truth,
+}
+
+/// The twin behind the rig traits.
+pub struct TwinRig {
+    twin: Twin,
+    mode: PoseMode,
+    frame_hz: f64,
+    next_frame_s: f64,
+    latest: PoseReading,
+    /// Controlled point on the object, in the object's frame (m): what the pose readings report.
+    point_local_m: [f64; 2],
+    tracking: Option<TwinTracking>,
+    /// The model's geometry, derived once (viewers ask for it at every run's start).
+    scene: std::sync::OnceLock<SceneGeometry>,
+}
+
+impl TwinRig {
+    /// A rig whose poses are MuJoCo's ground truth (`PoseMode::Truth`) or the camera's with the
+    /// given realism (`PoseMode::Camera`, at the camera's 30 Hz whatever `frame_hz` says).
+    pub fn new(twin: Twin, mode: PoseMode, frame_hz: f64, point_local_m: [f64; 2]) -> Self {
+        Self::with_camera(twin, mode, frame_hz, point_local_m, Degradation::WEBCAM, 1)
+            .expect("the twin's camera builds")
+    }
+
+    pub fn with_camera(
+        twin: Twin,
+        mode: PoseMode,
+        frame_hz: f64,
+        point_local_m: [f64; 2],
+        degradation: Degradation,
+        seed: u64,
+    ) -> Result<Self, RigError> {
+        let now = twin.sim_time_s();
+        let tracking = match mode {
+            PoseMode::Camera => {
+                Some(TwinTracking::new(&twin, degradation, seed).map_err(RigError::backend)?)
+            }
+            PoseMode::Truth => None,
+        };
+        let frame_hz = if mode == PoseMode::Camera {
+            crate::camera::CAMERA_RATE_HZ
+        } else {
+            frame_hz
+        };
+        let mut rig = Self {
+            twin,
+            mode,
+            frame_hz,
+            next_frame_s: now,
+            latest: PoseReading::NotTracked {
+                stamp_s: now,
+                reason: NotTracked::NoFrame,
+            },
+            point_local_m,
+            tracking,
+            scene: std::sync::OnceLock::new(),
+        };
+        rig.capture_frame()?;
+        Ok(rig)
+    }
+
+    pub fn twin(&self) -> &Twin {
+        &self.twin
+    }
+
+    pub fn twin_mut(&mut self) -> &mut Twin {
+        &mut self.twin
+    }
+
+    fn capture_frame(&mut self) -> Result<(), RigError> {
+        let stamp_s = self.twin.sim_time_s();
+        match self.mode {
+            PoseMode::Truth => {
+                self.latest = PoseReading::Tracked {
+                    pose: self.twin.object_point_o(self.point_local_m),
+                    stamp_s,
+                };
+            }
+            PoseMode::Camera => {
+                let tracking = self.tracking.as_mut().expect("camera mode has a tracker");
+                let observed = tracking.poll(&mut self.twin).map_err(RigError::backend)?;
+                match observed {
+                    Some(Observation::Tracked(t)) => {
+                        self.latest = PoseReading::Tracked {
+                            pose: t.pose_o.point(self.point_local_m),
+                            stamp_s: t.timestamp_s,
+                        };
+                    }
+                    Some(Observation::NotTracked {
+                        timestamp_s,
+                        reason,
+                    }) => {
+                        self.latest = PoseReading::NotTracked {
+                            stamp_s: timestamp_s,
+                            reason,
+                        };
+                    }
+                    // not due yet: the last frame stands, with its own (older) time stamp
+                    None => {}
+                }
+            }
+        }
+        self.next_frame_s = stamp_s + 1.0 / self.frame_hz;
+        Ok(())
+    }
+}
+
+impl Finger for TwinRig {
+    fn steer(&mut self, theta_rad: f64) -> Result<(), RigError> {
+        self.twin.command_steer(theta_rad);
+        Ok(())
+    }
+
+    fn set_erm(&mut self, freq_hz: f64, spin: Spin) -> Result<(), RigError> {
+        self.twin.set_erm(freq_hz, spin);
+        Ok(())
+    }
+
+    fn stop_erm(&mut self) -> Result<(), RigError> {
+        self.twin.set_erm(0.0, Spin::Ccw);
+        Ok(())
+    }
+
+    fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
+        Ok(FingerTelemetry {
+            steer_rad: self.twin.steer_rad(),
+            erm_hz: self.twin.erm_speed_hz(),
+            homed: true,
+            faulted: false,
+        })
+    }
+}
+
+impl PoseSource for TwinRig {
+    fn latest_pose(&mut self) -> Result<PoseReading, RigError> {
+        Ok(self.latest.clone())
+    }
+
+    fn frame_hz(&self) -> f64 {
+        self.frame_hz
+    }
+
+    fn camera_shot(&self) -> Option<CameraShot<'_>> {
+        let tracking = self.tracking.as_ref()?;
+        let frame = tracking.last_frame()?;
+        let (position, rotation) = tracking.camera().pose_world(&self.twin);
+        let r = rotation;
+        Some(CameraShot {
+            width: frame.width,
+            height: frame.height,
+            rgb8: &frame.rgb,
+            intrinsics: tracking.camera().intrinsics().pinhole(),
+            detections: tracking.last_detections(),
+            pose_world: Some(Pose3 {
+                translation_m: [position.x, position.y, position.z],
+                rotation: [
+                    [r[(0, 0)], r[(0, 1)], r[(0, 2)]],
+                    [r[(1, 0)], r[(1, 1)], r[(1, 2)]],
+                    [r[(2, 0)], r[(2, 1)], r[(2, 2)]],
+                ],
+            }),
+        })
+    }
+}
+
+impl Clock for TwinRig {
+    fn now_s(&self) -> f64 {
+        self.twin.sim_time_s()
+    }
+
+    /// Steps the physics to `t_s`, taking a camera frame at each frame time passed.
+    fn wait_until(&mut self, t_s: f64) -> Result<(), RigError> {
+        let dt = self.twin.timestep_s();
+        while self.twin.sim_time_s() + 0.5 * dt < t_s {
+            let until = self.next_frame_s.min(t_s);
+            let steps = ((until - self.twin.sim_time_s()) / dt).round().max(1.0) as usize;
+            self.twin.step_n(steps)?;
+            if self.twin.sim_time_s() + 0.5 * dt >= self.next_frame_s {
+                self.capture_frame()?;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Rig for TwinRig {
+    fn name(&self) -> &'static str {
+        "twin"
+    }
+
+    fn true_pose(&self) -> Option<PlanarPose> {
+        Some(self.twin.object_point_o(self.point_local_m))
+    }
+
+    fn scene(&self) -> Option<SceneGeometry> {
+        Some(
+            self.scene
+                .get_or_init(|| crate::scene_geometry(self.twin.model()))
+                .clone(),
+        )
+    }
+
+    fn world(&self) -> Option<WorldView> {
+        Some(WorldView {
+            frame_o_world: self.twin.frame_o_pose(),
+            body_poses: crate::body_poses(self.twin.data()),
+            grip_force_n: Some(self.twin.static_grip_n()),
+        })
+    }
+}
