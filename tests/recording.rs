@@ -497,20 +497,23 @@ fn the_run_loop_logs_the_same_streams_on_the_twin_and_through_the_serial_finger(
     let _ = twin_frames;
 }
 
-/// What a simulated world knows and no real rig measures: its bodies, frame O, ground truth, the grip.
+/// What a simulated world knows and no real rig measures: its bodies, ground truth, the grip (frame O's
+/// axes are drawn on every rig; only a world moves them).
 fn world_only(path: &str) -> bool {
     (path.starts_with("world/")
         && !path.starts_with(paths::FRAME_O)
         && !path.starts_with(paths::CAMERA))
-        || path == paths::FRAME_O
         || path.starts_with(paths::OBJECT_TRUTH)
         || path == paths::GRIP_FORCE_N
 }
 
+/// The paths that carry data: static geometry under `world`, and every path with a temporal row (a
+/// plot's series style alone is not data).
 fn logged_paths(rows: &RowCounts) -> std::collections::BTreeSet<String> {
     rows.paths()
         .into_iter()
         .filter(|p| !p.starts_with("__") && p != paths::WORLD)
+        .filter(|p| rows.temporal(p) > 0 || (p.starts_with("world/") && rows.static_(p) > 0))
         .collect()
 }
 
@@ -694,8 +697,9 @@ fn the_twin_the_virtual_finger_and_the_hardware_rig_log_the_same_record() {
     );
     let expected_hardware: std::collections::BTreeSet<String> =
         virtual_finger.difference(&world).cloned().collect();
+    let differ: Vec<&String> = hardware.symmetric_difference(&expected_hardware).collect();
     assert_eq!(
         hardware, expected_hardware,
-        "the hardware rig logs the record and the link, all but what only a simulation knows"
+        "the hardware rig logs the record and the link, all but what only a simulation knows; differing: {differ:?}"
     );
 }
