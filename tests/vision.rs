@@ -136,7 +136,7 @@ fn the_fingers_hide_some_board_markers_and_the_others_track() {
         pose_kinematically(&mut rig.twin, 0.0, x, y, yaw).unwrap();
         let visible = visible_object_markers(&mut rig.twin, &rig.camera).unwrap();
         assert!(
-            visible >= 1 && visible < 10,
+            (1..10).contains(&visible),
             "{visible} markers in view at ({x}, {y}, {yaw})"
         );
         let frame = rig.camera.render(&mut rig.twin).unwrap();

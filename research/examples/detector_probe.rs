@@ -1,4 +1,6 @@
 //! Design aid: which ArUco detector parameters find every marker on hard webcam-like frames.
+// 6.283 (not TAU) keeps the probe's recorded sample of poses.
+#![allow(clippy::approx_constant, clippy::useless_vec)]
 use opencv::aruco;
 use opencv::core::{Point2f, Vector};
 use opencv::prelude::*;

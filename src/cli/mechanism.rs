@@ -34,7 +34,7 @@ pub struct ProtocolArgs {
 
 impl ProtocolArgs {
     fn protocol(&self) -> anyhow::Result<StepProtocol> {
-        if self.steps == 0 || !(self.step_s > 0.0) {
+        if self.steps == 0 || self.step_s.is_nan() || self.step_s <= 0.0 {
             anyhow::bail!("--steps must be >= 1 and --step-s > 0");
         }
         Ok(StepProtocol {
@@ -175,10 +175,10 @@ pub(super) const UPHILL_DRIVE_S: f64 = 0.5;
 const CONTINUOUS_MOTION_MM_S: f64 = 1.0;
 
 /// Random steps on a fresh rig: gravity's in-plane direction (None when level) and the result.
-fn run_steps(
-    rig_args: &RigArgs,
-    protocol: &StepProtocol,
-) -> anyhow::Result<(Option<[f64; 2]>, Result<VelocityResult, vfm_core::RigError>)> {
+/// The downhill direction (where the rig knows it) and the run's outcome, kept apart from set-up errors.
+type StepsOutcome = (Option<[f64; 2]>, Result<VelocityResult, vfm_core::RigError>);
+
+fn run_steps(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<StepsOutcome> {
     let settings = rig_args.settings(None)?;
     let protocol = &vfm_experiments::calibrate::protocol_within_grasp(
         &rig_args.model_source()?,

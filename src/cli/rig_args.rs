@@ -266,16 +266,16 @@ impl RigArgs {
     }
 
     pub fn settings(&self, interrupt: Option<Arc<AtomicBool>>) -> anyhow::Result<RunSettings> {
-        if !(self.freq_hz > 0.0) {
+        if self.freq_hz.is_nan() || self.freq_hz <= 0.0 {
             anyhow::bail!(
                 "--freq-hz must be > 0 to drive the object (got {})",
                 self.freq_hz
             );
         }
-        if !(self.frame_hz > 0.0) {
+        if self.frame_hz.is_nan() || self.frame_hz <= 0.0 {
             anyhow::bail!("--frame-hz must be > 0");
         }
-        if !(self.erm_steer_tolerance_deg > 0.0) {
+        if self.erm_steer_tolerance_deg.is_nan() || self.erm_steer_tolerance_deg <= 0.0 {
             anyhow::bail!(
                 "--erm-steer-tolerance-deg must be > 0 (got {})",
                 self.erm_steer_tolerance_deg
@@ -324,6 +324,7 @@ impl RigArgs {
 }
 
 /// A rig behind the safety wrapper, whichever backend was chosen.
+#[allow(clippy::large_enum_variant)] // built once per run; boxing would only add indirection
 pub enum AnyRig {
     Hardware(SafeRig<HardwareRig<WebcamPoses>>),
     Twin(SafeRig<TwinRig>),

@@ -1212,7 +1212,7 @@ pub fn reduced_frequency_speeds(
                 .find(|(o, ..)| *o == target.object)
                 .expect("built above");
             let mut rig = SafeRig::new(ReducedRig::new(
-                ReducedModel::new(reduced.clone(), grip_n, 0.0),
+                ReducedModel::new(*reduced, grip_n, 0.0),
                 30.0,
                 [0.0, 0.0],
             ));
