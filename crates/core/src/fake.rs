@@ -76,11 +76,6 @@ impl FakeRig {
         self.worst_erm_on_steer_error_deg
     }
 
-    /// The object's true pose now.
-    pub fn object(&self) -> PlanarPose {
-        self.object
-    }
-
     fn frame_index(&self, t_s: f64) -> u64 {
         (t_s * self.settings.frame_hz + 1e-9).floor() as u64
     }

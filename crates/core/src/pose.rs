@@ -22,10 +22,6 @@ impl PlanarPose {
             yaw_rad: self.yaw_rad,
         }
     }
-
-    pub fn position_m(&self) -> [f64; 2] {
-        [self.x_m, self.y_m]
-    }
 }
 
 /// An angle wrapped into (−π, π].
@@ -54,15 +50,6 @@ impl Pose3 {
         rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
     };
 
-    /// From a position and a row-major rotation matrix (MuJoCo's `xpos` and `xmat`).
-    pub fn from_row_major(xpos: [f64; 3], xmat: [f64; 9]) -> Self {
-        let m = xmat;
-        Self {
-            translation_m: xpos,
-            rotation: [[m[0], m[1], m[2]], [m[3], m[4], m[5]], [m[6], m[7], m[8]]],
-        }
-    }
-
     /// From a position and a unit quaternion (w, x, y, z).
     pub fn from_quaternion(xpos: [f64; 3], wxyz: [f64; 4]) -> Self {
         let n = wxyz.iter().map(|v| v * v).sum::<f64>().sqrt();
@@ -85,20 +72,6 @@ impl Pose3 {
                     2.0 * (y * z + w * x),
                     1.0 - 2.0 * (x * x + y * y),
                 ],
-            ],
-        }
-    }
-
-    /// A camera given with MuJoCo's axes (x right, y up, looking along −z) as an OpenCV camera pose
-    /// (x right, y down, z forward), the convention [`crate::CameraShot::pose_world`] takes.
-    pub fn from_gl_camera(cam_xpos: [f64; 3], cam_xmat: [f64; 9]) -> Self {
-        let m = cam_xmat;
-        Self {
-            translation_m: cam_xpos,
-            rotation: [
-                [m[0], -m[1], -m[2]],
-                [m[3], -m[4], -m[5]],
-                [m[6], -m[7], -m[8]],
             ],
         }
     }

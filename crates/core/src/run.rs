@@ -136,7 +136,6 @@ pub struct RunStart {
     pub rig: &'static str,
     /// The rig's 3-D geometry, where it has one.
     pub scene: Option<SceneGeometry>,
-    pub freq_hz: f64,
 }
 
 /// Watches a run: called once at the start, at every control frame, and once at the end. It may ask
@@ -184,7 +183,6 @@ pub fn run_controller_observed(
     observer.on_start(&RunStart {
         rig: rig.name(),
         scene: rig.scene(),
-        freq_hz: settings.freq_hz,
     });
     let mut frame_index = 0u64;
     let period_s = 1.0 / rig.frame_hz();

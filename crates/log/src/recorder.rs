@@ -97,8 +97,7 @@ pub struct CameraView<'a> {
     pub cx: f64,
     pub cy: f64,
     pub detections: &'a [MarkerDetection],
-    /// The camera in world, OpenCV axes (x right, y down, z forward), where known; see
-    /// [`Pose3::from_gl_camera`].
+    /// The camera in world, OpenCV axes (x right, y down, z forward), where known.
     pub pose_world: Option<Pose3>,
 }
 

@@ -29,10 +29,6 @@ impl<'a> RunLogger<'a> {
         self.path_m = path_m.to_vec();
         self
     }
-
-    pub fn recorder(&mut self) -> &mut Recorder {
-        self.recorder
-    }
 }
 
 impl RunObserver for RunLogger<'_> {

@@ -3,8 +3,8 @@
 //! MuJoCo's ground truth), and the clock is simulated time.
 
 use vfm_core::{
-    CameraShot, Clock, Finger, FingerTelemetry, NotTracked, PlanarPose, Pose3, PoseReading,
-    PoseSource, Rig, RigError, SceneGeometry, Spin, WorldView,
+    CameraShot, Clock, Finger, FingerTelemetry, NotTracked, PlanarPose, PoseReading, PoseSource,
+    Rig, RigError, SceneGeometry, Spin, WorldView,
 };
 use vfm_vision::tracker::Observation;
 use vfm_vision::Degradation;
@@ -165,21 +165,13 @@ impl PoseSource for TwinRig {
         let tracking = self.tracking.as_ref()?;
         let frame = tracking.last_frame()?;
         let (position, rotation) = tracking.camera().pose_world(&self.twin);
-        let r = rotation;
         Some(CameraShot {
             width: frame.width,
             height: frame.height,
             rgb8: &frame.rgb,
             intrinsics: tracking.camera().intrinsics().pinhole(),
             detections: tracking.last_detections(),
-            pose_world: Some(Pose3 {
-                translation_m: [position.x, position.y, position.z],
-                rotation: [
-                    [r[(0, 0)], r[(0, 1)], r[(0, 2)]],
-                    [r[(1, 0)], r[(1, 1)], r[(1, 2)]],
-                    [r[(2, 0)], r[(2, 1)], r[(2, 2)]],
-                ],
-            }),
+            pose_world: Some(crate::sim::pose3(&position, &rotation)),
         })
     }
 }

@@ -588,15 +588,8 @@ impl Twin {
 
     /// Frame O in world, as the rig's value types carry poses.
     pub fn frame_o_pose(&self) -> vfm_core::Pose3 {
-        let (o, r) = self.frame_o_world();
-        vfm_core::Pose3 {
-            translation_m: [o.x, o.y, o.z],
-            rotation: [
-                [r[(0, 0)], r[(0, 1)], r[(0, 2)]],
-                [r[(1, 0)], r[(1, 1)], r[(1, 2)]],
-                [r[(2, 0)], r[(2, 1)], r[(2, 2)]],
-            ],
-        }
+        let (origin, rotation) = self.frame_o_world();
+        pose3(&origin, &rotation)
     }
 
     /// Pose of the marker site in frame O.
@@ -634,6 +627,19 @@ impl Twin {
     pub fn o_to_world(&self, p_o: Point3<f64>) -> Point3<f64> {
         let (o, r) = self.frame_o_world();
         Point3::from(o + r * p_o.coords)
+    }
+}
+
+/// An origin and a rotation (columns = the frame's axes) as the rig's value type.
+pub fn pose3(origin: &Vector3<f64>, rotation: &Matrix3<f64>) -> vfm_core::Pose3 {
+    let r = rotation;
+    vfm_core::Pose3 {
+        translation_m: [origin.x, origin.y, origin.z],
+        rotation: [
+            [r[(0, 0)], r[(0, 1)], r[(0, 2)]],
+            [r[(1, 0)], r[(1, 1)], r[(1, 2)]],
+            [r[(2, 0)], r[(2, 1)], r[(2, 2)]],
+        ],
     }
 }
 
