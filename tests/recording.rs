@@ -703,3 +703,27 @@ fn the_twin_the_virtual_finger_and_the_hardware_rig_log_the_same_record() {
         "the hardware rig logs the record and the link, all but what only a simulation knows; differing: {differ:?}"
     );
 }
+
+/// `--save out/run.rrd` in a fresh checkout: the folder is made, as for every other output file.
+#[test]
+fn save_makes_the_recording_s_folder() {
+    let dir = std::env::temp_dir().join(format!("vfm-save-dir-{}", std::process::id()));
+    let path = dir.join("new").join("sim.rrd");
+    let out = Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args(["sim", "--scene", "finger", "--duration-s", "0.02", "--save"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows = rows_per_entity(&std::fs::read(&path).unwrap()).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(
+        rows.temporal(paths::OBJECT_TRUTH),
+        3,
+        "100 Hz over 20 ms, from the first sample"
+    );
+}

@@ -13,6 +13,8 @@ pub struct RerunFlags {
     args: rerun::clap::RerunArgs,
     requested: bool,
     stdout: bool,
+    /// `--save FILE.rrd`, where given.
+    save: Option<std::path::PathBuf>,
 }
 
 /// The argument ids `rerun::clap::RerunArgs` defines that turn logging on.
@@ -27,6 +29,11 @@ impl RerunFlags {
     /// True with `--stdout`: the recording is written to stdout, so the command must print nothing else there.
     pub fn to_stdout(&self) -> bool {
         self.stdout
+    }
+
+    /// The file `--save` writes, where given.
+    pub fn save_path(&self) -> Option<&std::path::Path> {
+        self.save.as_deref()
     }
 
     /// The wrapped Rerun arguments (used only when [`Self::requested`]).
@@ -63,10 +70,16 @@ impl FromArgMatches for RerunFlags {
             .flatten()
             .copied()
             .unwrap_or(false);
+        let save = matches
+            .try_get_one::<std::path::PathBuf>("save")
+            .ok()
+            .flatten()
+            .cloned();
         Ok(Self {
             args,
             requested,
             stdout,
+            save,
         })
     }
 

@@ -157,6 +157,16 @@ impl Recorder {
         if !flags.requested() {
             return Ok(Self::disabled());
         }
+        // `--save out/run.rrd` in a fresh checkout: make the folder, as every other output file does.
+        if let Some(parent) = flags
+            .save_path()
+            .and_then(|p| p.parent())
+            .filter(|p| !p.as_os_str().is_empty())
+        {
+            std::fs::create_dir_all(parent).map_err(|e| LogError::Start {
+                reason: format!("cannot create {} for the recording: {e}", parent.display()),
+            })?;
+        }
         let (stream, _serve_guard) = flags
             .rerun_args()
             .init_with_blueprint(APPLICATION_ID, super::default_blueprint(clock, layout))
