@@ -156,6 +156,10 @@ fn rig_commands_fail_clearly_on_bad_input() {
             "cannot read path file",
         ),
         (
+            &["goto", "--x-mm", "1", "--y-mm", "1", "--rig", "hardware"],
+            "vfm rig init",
+        ),
+        (
             &[
                 "goto",
                 "--x-mm",
@@ -163,11 +167,13 @@ fn rig_commands_fail_clearly_on_bad_input() {
                 "--y-mm",
                 "1",
                 "--rig",
-                "hardware",
-                "--port",
-                "/dev/ttyVFM-missing",
+                "/nonexistent/rig.toml",
             ],
-            "not found",
+            "cannot read it",
+        ),
+        (
+            &["goto", "--x-mm", "1", "--y-mm", "1", "--rig", "twni"],
+            "unknown rig `twni`",
         ),
         (
             &["goto", "--x-mm", "1", "--y-mm", "1", "--object", "spoon"],

@@ -737,6 +737,9 @@ fn cardboard_turns_about_its_dent_under_gravity_without_translating() {
 fn experiments_and_calibration_refuse_settings_they_would_ignore_or_that_measure_nothing() {
     let out = std::env::temp_dir().join(format!("vfm-refused-{}", std::process::id()));
     let out_arg = out.to_str().unwrap();
+    // A rig file that passes its checks (the port and the camera exist): the refusal comes after.
+    let rig = crate::util::rig_file("refused", "/dev/null", "rig.toml");
+    let rig = rig.to_str().unwrap();
     let cases: [(&[&str], &str); 8] = [
         (
             &["experiment", "frequency", "--freq-hz", "250"],
@@ -761,10 +764,7 @@ fn experiments_and_calibration_refuse_settings_they_would_ignore_or_that_measure
         ),
         (&["calibrate", "--steps", "0"], "--steps"),
         (&["calibrate", "--freq-hz", "0"], "--freq-hz"),
-        (
-            &["experiment", "inclination", "--rig", "hardware"],
-            "by hand",
-        ),
+        (&["experiment", "inclination", "--rig", rig], "by hand"),
     ];
     for (args, names) in cases {
         let stderr = vfm_refused(&[args, &["--out", out_arg]].concat());

@@ -56,3 +56,36 @@ fn copy_tree(from: &std::path::Path, to: &std::path::Path) {
         }
     }
 }
+
+/// `vfm rig init` into a fresh folder `name` under the temp dir, with `port` and `camera` set:
+/// the rig file's path.
+pub fn rig_file(name: &str, port: &str, camera: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("vfm-rig-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args(["rig", "init", "--out", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "rig init: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let path = dir.join("rig.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let text = text
+        .lines()
+        .map(|line| {
+            if line.starts_with("port = ") {
+                format!("port = {port:?}")
+            } else if line.starts_with("camera = ") {
+                format!("camera = {camera:?}")
+            } else {
+                line.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(&path, text).unwrap();
+    path
+}

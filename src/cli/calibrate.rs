@@ -126,9 +126,9 @@ fn disk_climbs(
     grip_n: f64,
     angle_deg: f64,
 ) -> anyhow::Result<bool> {
-    let mut rig_args = RigArgs::for_object(ObjectKind::Disk, model, freq_hz, grip_n, None);
+    let mut rig_args = RigArgs::for_object(ObjectKind::Disk, model, freq_hz, grip_n, None)?
+        .with_params_json(params_json.to_string());
     rig_args.inclination_deg = angle_deg;
-    rig_args.params_json = Some(params_json.to_string());
     match super::mechanism::measure_uphill(&rig_args)? {
         super::mechanism::Uphill::Speed(None) => {
             anyhow::bail!("uphill drive of the disk at {angle_deg}° and {grip_n} N: the object was not tracked at both ends (or the slope has no downhill)")
@@ -394,8 +394,8 @@ fn mujoco_random_steps(
     params_json: String,
     protocol: &StepProtocol,
 ) -> anyhow::Result<Result<vfm_experiments::mechanism::VelocityResult, vfm_core::RigError>> {
-    let mut rig_args = RigArgs::for_object(object, PhysicsModel::Mujoco, freq_hz, grip_n, None);
-    rig_args.params_json = Some(params_json);
+    let rig_args = RigArgs::for_object(object, PhysicsModel::Mujoco, freq_hz, grip_n, None)?
+        .with_params_json(params_json);
     let settings = rig_args.settings(None)?;
     let mut rig = AnyRig::build(&rig_args)?;
     let protocol = protocol_within_grasp(&rig_args.model_source()?, object, protocol)?;

@@ -55,6 +55,11 @@ pub struct CameraCheckArgs {
     /// Write every frame, with the detections drawn, into this directory.
     #[arg(long)]
     pub save_frames: Option<PathBuf>,
+    /// Write every frame as the tracker saw it (no drawing: ArUco re-detects them) into this
+    /// directory: `%04d.png`, the same frames as `frames.avi` (MJPG, 30 fps), and `truth.csv`
+    /// (MuJoCo's pose of each frame). A camera input for `vfm track-camera` and rig files.
+    #[arg(long)]
+    pub save_raw: Option<PathBuf>,
     /// Write the report here.
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -105,13 +110,27 @@ pub fn run(args: CameraCheckArgs) -> anyhow::Result<()> {
         degradation,
         seed: args.seed,
     };
-    if let Some(dir) = &args.save_frames {
+    for dir in [&args.save_frames, &args.save_raw].into_iter().flatten() {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
+    let mut raw_video = match &args.save_raw {
+        Some(dir) => Some(RawVideo::create(&dir.join("frames.avi"))?),
+        None => None,
+    };
     let bar = super::progress_bar(args.frames as u64, "camera-check");
     let mut save_error = None;
-    let report = run_camera_check(&config, |index, _frame, draw| {
+    let report = run_camera_check(&config, |index, frame, draw| {
         bar.inc(1);
+        if let (Some(dir), None) = (&args.save_raw, &save_error) {
+            let result = frame
+                .to_png()
+                .map_err(anyhow::Error::from)
+                .and_then(|png| super::write_atomically(&dir.join(format!("{index:04}.png")), &png))
+                .and_then(|()| raw_video.as_mut().expect("with save_raw").write(frame));
+            if let Err(e) = result {
+                save_error = Some(e);
+            }
+        }
         if let (Some(dir), None) = (&args.save_frames, &save_error) {
             let path = dir.join(format!("frame_{index:04}.png"));
             let result = draw()
@@ -125,6 +144,24 @@ pub fn run(args: CameraCheckArgs) -> anyhow::Result<()> {
     bar.finish_and_clear();
     if let Some(e) = save_error {
         return Err(e.context("saving frames"));
+    }
+    if let (Some(dir), Some(video)) = (&args.save_raw, raw_video) {
+        video.finish()?;
+        let mut csv = String::from("frame,inclination_deg,x_mm,y_mm,yaw_deg\n");
+        for f in &report.per_frame {
+            let [x, y, yaw] = f.truth_mm_deg;
+            csv.push_str(&format!(
+                "{},{:.4},{x:.5},{y:.5},{yaw:.5}\n",
+                f.index, f.inclination_deg
+            ));
+        }
+        super::write_atomically(&dir.join("truth.csv"), csv.as_bytes())?;
+        println!(
+            "raw frames: {}/%04d.png, {}/frames.avi, truth in {}/truth.csv",
+            dir.display(),
+            dir.display(),
+            dir.display()
+        );
     }
     let p = &report.position_error_mm;
     let o = &report.orientation_error_deg;
@@ -148,4 +185,51 @@ pub fn run(args: CameraCheckArgs) -> anyhow::Result<()> {
         super::write_json_atomically(path, &report)?;
     }
     Ok(())
+}
+
+/// The raw frames as an MJPG AVI at the camera's 30 fps (OpenCV's own writer).
+struct RawVideo {
+    writer: opencv::videoio::VideoWriter,
+    path: PathBuf,
+}
+
+impl RawVideo {
+    fn create(path: &std::path::Path) -> anyhow::Result<Self> {
+        use opencv::prelude::*;
+        use opencv::videoio::VideoWriter;
+        let fourcc = VideoWriter::fourcc('M', 'J', 'P', 'G')?;
+        let (w, h) = (
+            vfm_twin::camera::IMAGE_WIDTH as i32,
+            vfm_twin::camera::IMAGE_HEIGHT as i32,
+        );
+        let mut writer = VideoWriter::new(
+            path.as_os_str(),
+            fourcc,
+            vfm_twin::camera::CAMERA_RATE_HZ,
+            opencv::core::Size::new(w, h),
+            true,
+        )?;
+        // The highest MJPG quality: the frames' own realism (noise, blur, JPEG) is the test.
+        let _ = writer.set(opencv::videoio::VIDEOWRITER_PROP_QUALITY, 100.0);
+        if !writer.is_opened()? {
+            anyhow::bail!("OpenCV cannot write {}", path.display());
+        }
+        Ok(Self {
+            writer,
+            path: path.to_path_buf(),
+        })
+    }
+
+    fn write(&mut self, frame: &vfm_vision::Frame) -> anyhow::Result<()> {
+        use opencv::prelude::*;
+        self.writer
+            .write(&frame.to_bgr()?)
+            .with_context(|| format!("writing {}", self.path.display()))
+    }
+
+    fn finish(mut self) -> anyhow::Result<()> {
+        use opencv::prelude::*;
+        self.writer.release()?;
+        Ok(())
+    }
 }

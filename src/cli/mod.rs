@@ -10,7 +10,11 @@ mod experiment;
 mod make_markers;
 mod mechanism;
 mod rig_args;
+mod rig_cmd;
+mod rig_file;
 mod sim;
+mod track_camera;
+mod virtual_finger;
 
 use std::io::Write;
 use std::path::Path;
@@ -47,6 +51,15 @@ pub enum Command {
     CalibrateCamera(calibrate_camera::CalibrateCameraArgs),
     /// Write the ArUco marker labels (PNG) the models and the printed rig use.
     MakeMarkers(make_markers::MakeMarkersArgs),
+    /// The real rig: `init` writes a rig file and what goes with it, `check` tests every part.
+    #[command(subcommand)]
+    Rig(rig_cmd::RigCommand),
+    /// Run the finger's firmware logic on a pseudo-terminal (the twin as its world, its camera as
+    /// an MJPEG stream): the hardware path with no hardware.
+    VirtualFinger(virtual_finger::VirtualFingerArgs),
+    /// Track the object from a camera, a video file or an image sequence, with no finger: poses to
+    /// CSV/JSON (with per-frame not-tracked reasons) and to Rerun.
+    TrackCamera(track_camera::TrackCameraArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
@@ -60,6 +73,9 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::CameraCheck(args) => camera_check::run(args),
         Command::CalibrateCamera(args) => calibrate_camera::run(args),
         Command::MakeMarkers(args) => make_markers::run(args),
+        Command::Rig(command) => rig_cmd::run(command),
+        Command::VirtualFinger(args) => virtual_finger::run(args),
+        Command::TrackCamera(args) => track_camera::run(args),
     }
 }
 

@@ -14,6 +14,8 @@ use vfm_twin::{Grip, ObjectKind, SceneKind, Twin, TwinConfig};
 use vfm_twin::{PoseMode, ReducedRig, TwinRig};
 use vfm_vision::WebcamPoses;
 
+use super::rig_file::RigFile;
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum RigKind {
     /// The MuJoCo twin.
@@ -33,14 +35,21 @@ pub enum PhysicsModel {
     Reduced,
 }
 
+/// The rig flags as typed; [`RigArgs`] is what they resolve to (read once, checked once).
 #[derive(Debug, Clone, Args)]
-pub struct RigArgs {
+pub struct RigFlags {
     /// Physics of the twin rig.
     #[arg(long, value_enum, default_value_t = PhysicsModel::Mujoco)]
     pub model: PhysicsModel,
-    /// Which rig to drive.
-    #[arg(long, value_enum, default_value_t = RigKind::Twin)]
-    pub rig: RigKind,
+    /// Which rig to drive: `twin`, `virtual-finger` (the serial path against the firmware logic on a
+    /// pty, the twin as the world) or a rig file (`rig/rig.toml`: the real finger and webcam;
+    /// `vfm rig init` writes one).
+    #[arg(
+        long,
+        default_value = "twin",
+        value_name = "twin|virtual-finger|FILE.toml"
+    )]
+    pub rig: String,
     /// Pose source of the twin: `camera` = rendered frames through the ArUco tracker (as on the rig),
     /// `truth` = MuJoCo's ground truth at the frame times (separates control from vision error).
     #[arg(long, value_enum, default_value_t = PoseMode::Camera)]
@@ -50,30 +59,19 @@ pub struct RigArgs {
     /// estimate the webcam frames' jitter would swamp, see docs/user-guide.md, "Camera in the loop"].
     #[arg(long, value_enum)]
     pub realism: Option<super::camera_check::Realism>,
-    /// Serial port of the real finger (hardware rig).
+    /// The grasped object [default: the rig file's, else disk].
     #[arg(long)]
-    pub port: Option<String>,
-    /// Webcam index or video file (hardware rig).
-    #[arg(long)]
-    pub camera: Option<String>,
-    /// Camera intrinsics file (`vfm calibrate-camera` writes it; hardware rig).
-    #[arg(long)]
-    pub intrinsics: Option<std::path::PathBuf>,
-    /// Marker layout file: the printed reference and object markers (hardware rig).
-    #[arg(long)]
-    pub markers: Option<std::path::PathBuf>,
-    /// Object in the twin.
-    #[arg(long, default_value = RigArgs::DEFAULT_OBJECT)]
-    pub object: String,
+    pub object: Option<String>,
     /// Twin scene.
     #[arg(long, value_enum, default_value_t = SceneKind::Full)]
     pub scene: SceneKind,
-    /// Grip preload f_b (N) [default: the parameter file's mechanism.grip_preload_n, 0.5 N shipped].
+    /// Grip preload f_b (N) [default: the rig file's, else the parameter file's
+    /// mechanism.grip_preload_n, 0.5 N shipped].
     #[arg(long)]
     pub grip_n: Option<f64>,
-    /// Gripper inclination (deg): set through the arm on the twin; given by the user on hardware.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    pub inclination_deg: f64,
+    /// Gripper inclination (deg): set through the arm on the twin; the rig file's on hardware [default: 0].
+    #[arg(long, allow_negative_numbers = true)]
+    pub inclination_deg: Option<f64>,
     /// ERM frequency while driving (Hz).
     #[arg(long, default_value_t = RigArgs::DEFAULT_FREQ_HZ)]
     pub freq_hz: f64,
@@ -82,13 +80,14 @@ pub struct RigArgs {
     /// Initial COM position in frame O (mm), twin only.
     #[arg(long, num_args = 2, value_names = ["X", "Y"], default_values_t = [0.0, 0.0], allow_negative_numbers = true)]
     pub start_mm: Vec<f64>,
-    /// The controlled point, in the object's frame (mm): the thesis drives a marker, not the COM.
-    #[arg(long, num_args = 2, value_names = ["X", "Y"], default_values_t = [0.0, 0.0], allow_negative_numbers = true)]
-    pub point_mm: Vec<f64>,
-    /// Camera frame rate (Hz): the control loop runs at it.
-    #[arg(long, default_value_t = 30.0)]
-    pub frame_hz: f64,
-    /// Give up after this long (s).
+    /// The controlled point, in the object's frame (mm): the thesis drives a marker, not the COM
+    /// [default: the rig file's, else 0 0].
+    #[arg(long, num_args = 2, value_names = ["X", "Y"], allow_negative_numbers = true)]
+    pub point_mm: Option<Vec<f64>>,
+    /// Camera frame rate (Hz): the control loop runs at it [default: the rig file's, else 30].
+    #[arg(long)]
+    pub frame_hz: Option<f64>,
+    /// Give up after this long (s; wall time on hardware, simulated time on the twin).
     #[arg(long, default_value_t = 30.0)]
     pub timeout_s: f64,
     /// The ERM waits until the shaft is this close to the commanded θ (deg; 180 = never waits).
@@ -100,9 +99,148 @@ pub struct RigArgs {
     /// Twin parameter file to use instead of the embedded models/vfm/params.json (e.g. `vfm calibrate`'s).
     #[arg(long)]
     pub params: Option<std::path::PathBuf>,
-    /// A parameter file's text, in place of `--params` (the calibration's trial values; no flag).
-    #[arg(skip)]
-    pub params_json: Option<String>,
+}
+
+/// The rig a command drives, resolved from [`RigFlags`] once: the rig file read and checked, the
+/// parameter file read, defaults filled in. Commands and experiments pass this, never argv.
+#[derive(Debug, Clone)]
+pub struct RigArgs {
+    pub model: PhysicsModel,
+    pub rig: RigKind,
+    /// The real rig's file (with `rig == Hardware`).
+    pub hardware: Option<Box<RigFile>>,
+    pub pose: PoseMode,
+    pub realism: Option<super::camera_check::Realism>,
+    pub object: String,
+    pub scene: SceneKind,
+    pub grip_n: Option<f64>,
+    pub inclination_deg: f64,
+    pub freq_hz: f64,
+    pub spin: Spin,
+    pub start_mm: Vec<f64>,
+    pub point_mm: Vec<f64>,
+    pub frame_hz: f64,
+    pub timeout_s: f64,
+    pub erm_steer_tolerance_deg: f64,
+    pub camera_seed: u64,
+    /// Where `--params` was read from (for records); its text is in `models`.
+    pub params: Option<std::path::PathBuf>,
+    /// The model files and the parameter file in force.
+    pub models: vfm_twin::ModelSource,
+}
+
+impl Default for RigArgs {
+    /// The twin with the embedded model, every flag at its default.
+    fn default() -> Self {
+        Self {
+            model: PhysicsModel::Mujoco,
+            rig: RigKind::Twin,
+            hardware: None,
+            pose: PoseMode::Camera,
+            realism: None,
+            object: Self::DEFAULT_OBJECT.into(),
+            scene: SceneKind::Full,
+            grip_n: None,
+            inclination_deg: 0.0,
+            freq_hz: Self::DEFAULT_FREQ_HZ,
+            spin: Spin::Ccw,
+            start_mm: vec![0.0, 0.0],
+            point_mm: vec![0.0, 0.0],
+            frame_hz: 30.0,
+            timeout_s: 30.0,
+            erm_steer_tolerance_deg: vfm_core::DEFAULT_ERM_STEER_TOLERANCE_DEG,
+            camera_seed: 1,
+            params: None,
+            models: vfm_twin::ModelSource::Embedded,
+        }
+    }
+}
+
+impl RigFlags {
+    /// Reads the rig file and the parameter file, and fills in the defaults.
+    pub fn resolve(&self) -> anyhow::Result<RigArgs> {
+        let (rig, hardware) = match self.rig.as_str() {
+            "twin" => (RigKind::Twin, None),
+            "virtual-finger" => (RigKind::VirtualFinger, None),
+            "hardware" => anyhow::bail!(
+                "--rig hardware is now a rig file: `--rig rig/rig.toml` names the port, camera, \
+                 intrinsics and markers (`vfm rig init --out rig/` writes one)"
+            ),
+            path => {
+                let path = std::path::Path::new(path);
+                if !path.exists() && path.extension().is_none_or(|e| e != "toml") {
+                    anyhow::bail!(
+                        "unknown rig `{}`: use twin, virtual-finger or a rig file (FILE.toml, \
+                         `vfm rig init` writes one)",
+                        self.rig
+                    );
+                }
+                (RigKind::Hardware, Some(Box::new(RigFile::load(path)?)))
+            }
+        };
+        let file = hardware.as_deref();
+        let models = match &self.params {
+            Some(path) => vfm_twin::ModelSource::Embedded.with_params_file(path)?,
+            None => vfm_twin::ModelSource::Embedded,
+        };
+        let point_mm = match (&self.point_mm, file) {
+            (Some(p), _) => p.clone(),
+            (None, Some(f)) => f.point_mm.to_vec(),
+            (None, None) => vec![0.0, 0.0],
+        };
+        Ok(RigArgs {
+            model: self.model,
+            rig,
+            pose: self.pose,
+            realism: self.realism,
+            object: self
+                .object
+                .clone()
+                .or_else(|| file.map(|f| f.object.clone()))
+                .unwrap_or_else(|| RigArgs::DEFAULT_OBJECT.into()),
+            scene: self.scene,
+            grip_n: self.grip_n.or(file.map(|f| f.grip_n)),
+            inclination_deg: self
+                .inclination_deg
+                .or(file.map(|f| f.inclination_deg))
+                .unwrap_or(0.0),
+            freq_hz: self.freq_hz,
+            spin: self.spin,
+            start_mm: self.start_mm.clone(),
+            point_mm,
+            frame_hz: self.frame_hz.or(file.map(|f| f.frame_hz)).unwrap_or(30.0),
+            timeout_s: self.timeout_s,
+            erm_steer_tolerance_deg: self.erm_steer_tolerance_deg,
+            camera_seed: self.camera_seed,
+            params: self.params.clone(),
+            models,
+            hardware,
+        })
+    }
+}
+
+/// The flags are parsed into [`RigFlags`] and resolved at once: a bad rig or parameter file is a
+/// usage error, reported before the command starts.
+impl clap::FromArgMatches for RigArgs {
+    fn from_arg_matches(matches: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        let flags = RigFlags::from_arg_matches(matches)?;
+        flags.resolve().map_err(|e| {
+            clap::Error::raw(clap::error::ErrorKind::ValueValidation, format!("{e:#}\n"))
+        })
+    }
+    fn update_from_arg_matches(&mut self, matches: &clap::ArgMatches) -> Result<(), clap::Error> {
+        *self = Self::from_arg_matches(matches)?;
+        Ok(())
+    }
+}
+
+impl clap::Args for RigArgs {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        RigFlags::augment_args(cmd)
+    }
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        RigFlags::augment_args_for_update(cmd)
+    }
 }
 
 impl RigArgs {
@@ -203,21 +341,33 @@ impl RigArgs {
         freq_hz: f64,
         grip_n: f64,
         params: Option<std::path::PathBuf>,
-    ) -> Self {
-        use clap::Parser;
-        #[derive(Parser)]
-        struct Wrapper {
-            #[command(flatten)]
-            rig: RigArgs,
+    ) -> anyhow::Result<Self> {
+        let models = match &params {
+            Some(path) => vfm_twin::ModelSource::Embedded.with_params_file(path)?,
+            None => vfm_twin::ModelSource::Embedded,
+        };
+        Ok(Self {
+            object: object.to_string(),
+            model,
+            freq_hz,
+            grip_n: Some(grip_n),
+            params,
+            models,
+            pose: PoseMode::Truth,
+            ..Self::default()
+        })
+    }
+
+    /// These flags with a parameter file's text in place of the one in force (a calibration's trial).
+    pub fn with_params_json(&self, params_json: String) -> Self {
+        Self {
+            models: vfm_twin::ModelSource::WithParams {
+                base: Box::new(vfm_twin::ModelSource::Embedded),
+                params_json,
+                path: self.params.clone(),
+            },
+            ..self.clone()
         }
-        let mut rig = Wrapper::parse_from(["vfm"]).rig;
-        rig.object = object.to_string();
-        rig.model = model;
-        rig.freq_hz = freq_hz;
-        rig.grip_n = Some(grip_n);
-        rig.params = params;
-        rig.pose = PoseMode::Truth;
-        rig
     }
 
     pub fn twin_config(&self) -> anyhow::Result<TwinConfig> {
@@ -236,16 +386,7 @@ impl RigArgs {
     }
 
     pub fn model_source(&self) -> anyhow::Result<vfm_twin::ModelSource> {
-        let source = vfm_twin::ModelSource::Embedded;
-        Ok(match (&self.params_json, &self.params) {
-            (Some(json), path) => vfm_twin::ModelSource::WithParams {
-                base: Box::new(source),
-                params_json: json.clone(),
-                path: path.clone(),
-            },
-            (None, Some(path)) => source.with_params_file(path)?,
-            (None, None) => source,
-        })
+        Ok(self.models.clone())
     }
 
     /// f_b (N): `--grip-n`, else the parameter file's (`--params` or the embedded one).
@@ -346,35 +487,20 @@ impl AnyRig {
                 )))
             }
             RigKind::Hardware => {
-                let port = args.port.as_deref().ok_or_else(|| {
-                    anyhow::anyhow!("--rig hardware needs --port (e.g. /dev/ttyACM0)")
-                })?;
-                // The finger first: a missing or busy port is the error a user must see at once.
-                let finger = SerialFinger::connect(port, Default::default())?;
-                let camera = args.camera.as_deref().ok_or_else(|| {
-                    anyhow::anyhow!(
-                        "--rig hardware needs --camera (a device index or a video file)"
-                    )
-                })?;
-                let intrinsics = args.intrinsics.as_deref().ok_or_else(|| anyhow::anyhow!("--rig hardware needs --intrinsics FILE (write it with `vfm calibrate-camera`)"))?;
-                let markers = args.markers.as_deref().ok_or_else(|| {
-                    anyhow::anyhow!(
-                        "--rig hardware needs --markers FILE (the printed marker layout)"
-                    )
-                })?;
-                let intrinsics = vfm_vision::CameraIntrinsics::load(intrinsics)?;
-                let layout = vfm_vision::MarkerLayout::load(markers)?;
-                let tracker = vfm_vision::ObjectTracker::new(
-                    intrinsics,
-                    &layout,
+                let file = args
+                    .hardware
+                    .as_deref()
+                    .ok_or_else(|| anyhow::anyhow!("the hardware rig needs a rig file"))?;
+                // Everything on the host side first: a bad object fails before the port opens.
+                let mut tracker = vfm_vision::ObjectTracker::new(
+                    file.intrinsics.clone(),
+                    &file.layout,
                     &args.object,
                     Default::default(),
                 )?;
-                let source = vfm_vision::VideoSource::open(
-                    vfm_vision::VideoInput::parse(camera),
-                    Some((640, 480)),
-                    Some(args.frame_hz),
-                )?;
+                let finger = connect_finger(&file.port)?;
+                let mut source = open_camera(file, args.frame_hz)?;
+                warn_on_inclination(&mut source, &mut tracker, args.inclination_deg)?;
                 let start = std::time::Instant::now();
                 let poses =
                     WebcamPoses::new(source, tracker, start, args.frame_hz, args.point_local_m());
@@ -423,6 +549,64 @@ impl AnyRig {
             .collect()
     }
 }
+
+/// Opens the finger's port, pings and homes it; errors say what to do.
+pub fn connect_finger(port: &str) -> anyhow::Result<SerialFinger> {
+    SerialFinger::connect(port, Default::default())
+        .map_err(|e| anyhow::anyhow!("{}", vfm_hw::explain(&e, port)))
+}
+
+/// The rig file's camera, at its size and rate.
+pub fn open_camera(file: &RigFile, frame_hz: f64) -> anyhow::Result<vfm_vision::VideoSource> {
+    Ok(vfm_vision::VideoSource::open(
+        file.camera.clone(),
+        Some(file.camera_size_px),
+        Some(frame_hz),
+    )?)
+}
+
+/// The object plane's tilt as the camera sees it in the first frame, against the rig file's: a run
+/// with the wrong inclination stated would be recorded under the wrong condition.
+fn warn_on_inclination(
+    source: &mut vfm_vision::VideoSource,
+    tracker: &mut vfm_vision::ObjectTracker,
+    stated_deg: f64,
+) -> anyhow::Result<()> {
+    // A few frames: one frame's plane normal scatters by ~1° on a webcam.
+    let mut normals = Vec::new();
+    let mut last_reason = None;
+    for _ in 0..INCLINATION_FRAMES {
+        let Some((frame, stamp)) = source.next_frame()? else {
+            break;
+        };
+        match tracker.observe(&frame, stamp)? {
+            vfm_vision::Observation::Tracked(t) => normals.push(t.plane_normal_cam),
+            vfm_vision::Observation::NotTracked { reason, .. } => last_reason = Some(reason),
+        }
+    }
+    if normals.is_empty() {
+        eprintln!(
+            "warning: the first {INCLINATION_FRAMES} frames are not tracked ({}): the inclination \
+             cannot be checked",
+            last_reason.map_or("no frame".to_string(), |r| r.to_string())
+        );
+        return Ok(());
+    }
+    let measured = vfm_vision::checks::tilt_deg(&normals);
+    if (measured - stated_deg.abs()).abs() > INCLINATION_WARN_DEG {
+        eprintln!(
+            "warning: the camera sees the object plane tilted {measured:.1}° but the rig file says \
+             inclination_deg = {stated_deg}: set it to what the arm holds"
+        );
+    }
+    Ok(())
+}
+
+/// Frames the inclination check at a run's start reads.
+const INCLINATION_FRAMES: usize = 15;
+
+/// A stated and a measured inclination further apart than this get a warning (deg).
+pub const INCLINATION_WARN_DEG: f64 = 2.0;
 
 /// Ctrl-C stops the run through the loop (which stops the ERM) instead of killing the process.
 pub fn interrupt_flag() -> Arc<AtomicBool> {

@@ -97,6 +97,8 @@ pub struct RunReport {
     /// The same from ground truth, where known (deg).
     pub true_orientation_change_deg: Option<f64>,
     pub time_s: f64,
+    /// Frames whose work ran past the next frame's time (wall-clock rigs; 0 on simulated time).
+    pub late_frames: u64,
     pub frames: Vec<FrameRecord>,
 }
 
@@ -192,6 +194,7 @@ pub fn run_controller_observed(
     let start_true_yaw = rig.true_pose().map(|p| p.yaw_rad);
     let mut frames = Vec::new();
     let mut t = start_s;
+    let mut late_frames = 0u64;
     let outcome = loop {
         if settings
             .interrupt
@@ -252,10 +255,18 @@ pub fn run_controller_observed(
         if controller.finished() {
             break Ok(true);
         }
-        if t - start_s >= settings.timeout_s {
+        // The rig's clock, not a count of frames: on hardware a slow frame takes wall time.
+        if rig.now_s() - start_s >= settings.timeout_s {
             break Ok(false);
         }
         t += period_s;
+        let now = rig.now_s();
+        if now > t {
+            // This frame's work ran past the next frame's time (only a wall clock does that):
+            // count it and start the schedule again from now rather than running frames back to back.
+            late_frames += 1;
+            t = now;
+        }
         rig.wait_until(t)?;
     };
     // Every exit stops the ERM; an error while stopping must not hide the first one.
@@ -303,6 +314,7 @@ pub fn run_controller_observed(
             .zip(rig.true_pose())
             .map(|(a, end)| wrap_pi(end.yaw_rad - a).abs().to_degrees()),
         time_s: rig.now_s() - start_s,
+        late_frames,
         frames,
     };
     observer.on_end(&report);

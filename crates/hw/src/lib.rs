@@ -46,10 +46,16 @@ impl SerialFinger {
         Self::start(link)
     }
 
-    /// Pings, homes and waits for the homing to finish.
+    /// Pings, clears a host-silence fault left by an earlier host, homes and waits for the homing.
     pub fn start(mut link: Link) -> Result<Self, RigError> {
         link.ping().map_err(link_error)?;
-        let telemetry = link.read_telemetry().map_err(link_error)?;
+        let mut telemetry = link.read_telemetry().map_err(link_error)?;
+        // The watchdog stopped the ERM when the last host went quiet; the ERM is off, so a new
+        // host may clear it (a homing timeout is cleared by the homing below).
+        if telemetry.faults.host_silence {
+            link.clear_fault().map_err(link_error)?;
+            telemetry = link.read_telemetry().map_err(link_error)?;
+        }
         if telemetry.homing != HomingState::Homed {
             link.home().map_err(link_error)?;
             link.wait_homed(Duration::from_secs(10))
@@ -77,8 +83,12 @@ impl Finger for SerialFinger {
         self.link.set_erm(hz, proto_spin(spin)).map_err(link_error)
     }
 
+    /// The ERM off, the steering held: `Stop` would also drop the steering set point, and the run
+    /// loop stops the ERM on every frame the shaft is still turning.
     fn stop_erm(&mut self) -> Result<(), RigError> {
-        self.link.stop().map_err(link_error)
+        self.link
+            .set_erm(0, vfm_link::Spin::Forward)
+            .map_err(link_error)
     }
 
     fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
@@ -99,6 +109,87 @@ impl Finger for SerialFinger {
     fn link_counters(&self) -> Option<LinkCounters> {
         Some(counters(self.link.stats()))
     }
+}
+
+/// A finger error in words a user can act on: what happened, and what to do.
+pub fn explain(error: &RigError, port: &str) -> String {
+    let Some(link) = error.backend_error::<LinkError>() else {
+        return error.to_string();
+    };
+    match link {
+        LinkError::PortNotFound { .. } => format!(
+            "serial port {port} does not exist: plug in the finger's Nucleo (`ls /dev/ttyACM*` lists \
+             it), or start `vfm virtual-finger` and use the port it prints"
+        ),
+        LinkError::PortBusy { .. } => {
+            let holders = port_holders(port);
+            if holders.is_empty() {
+                format!("serial port {port} is busy: another program has it open (close it and retry)")
+            } else {
+                format!(
+                    "serial port {port} is busy: held by {} (close it and retry)",
+                    holders.join(", ")
+                )
+            }
+        }
+        LinkError::PermissionDenied { .. } => format!(
+            "no permission to open {port}: add yourself to the dialout group \
+             (`sudo usermod -aG dialout $USER`, then log in again)"
+        ),
+        LinkError::Open { source, .. } if source.to_string().contains("Not a typewriter") => {
+            format!(
+                "{port} is not a serial port (it cannot take a baud rate): name the finger's tty, \
+                 e.g. /dev/ttyACM0"
+            )
+        }
+        LinkError::Timeout { .. } => format!(
+            "{link}: nothing on {port} answers the finger's protocol (is it the Nucleo running the \
+             VFM firmware? a wrong port, or a board still booting, stays silent)"
+        ),
+        LinkError::Refused {
+            reason: vfm_link::NakReason::Faulted,
+            request,
+        } => format!(
+            "the finger refused {request:?}: its host-silence watchdog stopped the ERM (no valid \
+             frame for 500 ms while it ran: the host stalled or the cable dropped). The fault stays \
+             latched until cleared; reconnecting clears it (re-run the command, or `vfm rig check`)"
+        ),
+        other => other.to_string(),
+    }
+}
+
+/// The processes that hold `port` open, as `PID (name)`, where /proc tells.
+pub fn port_holders(port: &str) -> Vec<String> {
+    let Ok(target) = std::fs::canonicalize(port) else {
+        return Vec::new();
+    };
+    let Ok(procs) = std::fs::read_dir("/proc") else {
+        return Vec::new();
+    };
+    let mut holders = Vec::new();
+    for entry in procs.flatten() {
+        let name = entry.file_name();
+        let Some(pid) = name
+            .to_str()
+            .filter(|n| n.bytes().all(|b| b.is_ascii_digit()))
+        else {
+            continue;
+        };
+        if pid == std::process::id().to_string() {
+            continue;
+        }
+        let Ok(fds) = std::fs::read_dir(entry.path().join("fd")) else {
+            continue;
+        };
+        if fds
+            .flatten()
+            .any(|fd| std::fs::read_link(fd.path()).is_ok_and(|l| l == target))
+        {
+            let comm = std::fs::read_to_string(entry.path().join("comm")).unwrap_or_default();
+            holders.push(format!("PID {pid} ({})", comm.trim()));
+        }
+    }
+    holders
 }
 
 /// The real rig: serial finger, a pose source (the webcam pipeline), wall-clock time.

@@ -3,12 +3,15 @@
 //! knows nothing of MuJoCo (the twin's camera renders into [`Frame`]s in `vfm-twin`).
 
 pub mod calibrate;
+pub mod checks;
 pub mod degrade;
 pub mod detector;
 pub mod frame;
 pub mod intrinsics;
 pub mod layout;
 pub mod markers;
+pub mod mjpeg;
+pub mod sheet;
 pub mod tracker;
 pub mod webcam;
 mod webcam_poses;

@@ -2,7 +2,9 @@
 //! through OpenCV `videoio`, giving [`Frame`]s with their capture time.
 
 use std::path::PathBuf;
-use std::time::Instant;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::{Duration, Instant};
 
 use opencv::core::Mat;
 use opencv::prelude::*;
@@ -18,13 +20,16 @@ pub enum VideoInput {
     Device(i32),
     /// A video file (or an image sequence pattern such as `frames/%04d.png`).
     File(PathBuf),
+    /// A network stream (`http://…/camera.mjpg` of an IP camera or `vfm virtual-finger`, `rtsp://…`).
+    Stream(String),
 }
 
 impl VideoInput {
-    /// A bare integer is a device index; anything else is a path.
+    /// A bare integer is a device index, `scheme://…` a stream; anything else is a path.
     pub fn parse(text: &str) -> Self {
         match text.parse::<i32>() {
             Ok(i) => VideoInput::Device(i),
+            Err(_) if text.contains("://") => VideoInput::Stream(text.to_string()),
             Err(_) => VideoInput::File(PathBuf::from(text)),
         }
     }
@@ -33,16 +38,84 @@ impl VideoInput {
         match self {
             VideoInput::Device(i) => format!("camera {i}"),
             VideoInput::File(p) => p.display().to_string(),
+            VideoInput::Stream(url) => url.clone(),
         }
     }
 }
 
-/// An open camera or video file.
+/// An open camera, stream or video file. A live input (camera, stream) is read on its own thread
+/// as fast as it delivers, so [`VideoSource::next_frame`] gives the newest frame, never one that
+/// waited in a driver's or a socket's queue (V4L2 keeps four: 130 ms of lag at 30 fps).
 pub struct VideoSource {
-    capture: videoio::VideoCapture,
     input: VideoInput,
+    reader: Reader,
     started: Instant,
     frames_read: u64,
+    frames_dropped: u64,
+    last_capture: Instant,
+}
+
+enum Reader {
+    File(videoio::VideoCapture),
+    Live(LiveGrabber),
+}
+
+/// The newest frame of a live input, written by the grab thread.
+#[derive(Default)]
+struct Slot {
+    /// Frames grabbed so far.
+    seq: u64,
+    latest: Option<(Frame, Instant)>,
+    failure: Option<String>,
+}
+
+struct LiveGrabber {
+    shared: Arc<(Mutex<Slot>, Condvar)>,
+    stop: Arc<AtomicBool>,
+    thread: Option<std::thread::JoinHandle<()>>,
+    last_seq: u64,
+}
+
+impl Drop for LiveGrabber {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
+    }
+}
+
+/// A live input that gives no frame for this long has stopped.
+const LIVE_FRAME_TIMEOUT: Duration = Duration::from_secs(3);
+
+fn grab(mut capture: videoio::VideoCapture, shared: &(Mutex<Slot>, Condvar), stop: &AtomicBool) {
+    let (slot, ready) = shared;
+    while !stop.load(Ordering::Relaxed) {
+        let mut mat = Mat::default();
+        let outcome = match capture.read(&mut mat) {
+            Ok(true) if !mat.empty() => {
+                let captured = Instant::now();
+                Frame::from_bgr_mat(&mat)
+                    .map(|f| (f, captured))
+                    .map_err(|e| e.to_string())
+            }
+            Ok(_) => Err("the camera stopped delivering frames".to_string()),
+            Err(e) => Err(e.to_string()),
+        };
+        let mut slot = slot.lock().expect("grab slot");
+        match outcome {
+            Ok(frame) => {
+                slot.seq += 1;
+                slot.latest = Some(frame);
+                ready.notify_all();
+            }
+            Err(reason) => {
+                slot.failure = Some(reason);
+                ready.notify_all();
+                return;
+            }
+        }
+    }
 }
 
 impl VideoSource {
@@ -64,6 +137,7 @@ impl VideoSource {
                 }
                 videoio::VideoCapture::from_file(p.as_os_str(), videoio::CAP_ANY)?
             }
+            VideoInput::Stream(url) => videoio::VideoCapture::from_file(url, videoio::CAP_FFMPEG)?,
         };
         let mut capture = capture;
         if !capture.is_opened()? {
@@ -78,36 +152,102 @@ impl VideoSource {
         if let (VideoInput::Device(_), Some(fps)) = (&input, fps) {
             capture.set(videoio::CAP_PROP_FPS, fps)?;
         }
+        let reader = match &input {
+            VideoInput::File(_) => Reader::File(capture),
+            VideoInput::Device(_) | VideoInput::Stream(_) => {
+                let shared = Arc::new((Mutex::new(Slot::default()), Condvar::new()));
+                let stop = Arc::new(AtomicBool::new(false));
+                let thread = {
+                    let (shared, stop) = (Arc::clone(&shared), Arc::clone(&stop));
+                    std::thread::Builder::new()
+                        .name("vfm-camera-grab".into())
+                        .spawn(move || grab(capture, &shared, &stop))
+                        .map_err(|e| fail(format!("cannot start its reader thread: {e}")))?
+                };
+                Reader::Live(LiveGrabber {
+                    shared,
+                    stop,
+                    thread: Some(thread),
+                    last_seq: 0,
+                })
+            }
+        };
+        let now = Instant::now();
         Ok(Self {
-            capture,
             input,
-            started: Instant::now(),
+            reader,
+            started: now,
             frames_read: 0,
+            frames_dropped: 0,
+            last_capture: now,
         })
     }
 
-    /// The next frame and its time stamp (s): the file's position for a video, wall time since
-    /// opening for a camera. `None` at the end of a file.
+    /// The next frame and its time stamp (s): the file's position for a video, the capture time
+    /// since opening for a camera or a stream (the newest frame; older ones are dropped and
+    /// counted). `None` at the end of a file.
     pub fn next_frame(&mut self) -> Result<Option<(Frame, f64)>, VisionError> {
-        let mut mat = Mat::default();
-        if !self.capture.read(&mut mat)? || mat.empty() {
-            return match self.input {
-                VideoInput::File(_) => Ok(None),
-                VideoInput::Device(_) => Err(VisionError::VideoOpen {
-                    source_name: self.input.describe(),
-                    reason: "the camera stopped delivering frames".into(),
-                }),
-            };
-        }
-        self.frames_read += 1;
-        let timestamp_s = match self.input {
-            VideoInput::File(_) => self.capture.get(videoio::CAP_PROP_POS_MSEC)? * 1e-3,
-            VideoInput::Device(_) => self.started.elapsed().as_secs_f64(),
+        let source_name = self.input.describe();
+        let (frame, timestamp_s) = match &mut self.reader {
+            Reader::File(capture) => {
+                let mut mat = Mat::default();
+                if !capture.read(&mut mat)? || mat.empty() {
+                    return Ok(None);
+                }
+                self.last_capture = Instant::now();
+                let stamp = capture.get(videoio::CAP_PROP_POS_MSEC)? * 1e-3;
+                (Frame::from_bgr_mat(&mat)?, stamp)
+            }
+            Reader::Live(grabber) => {
+                let (slot, ready) = &*grabber.shared;
+                let mut slot = slot.lock().expect("grab slot");
+                let deadline = Instant::now() + LIVE_FRAME_TIMEOUT;
+                while slot.seq <= grabber.last_seq && slot.failure.is_none() {
+                    let left = deadline.saturating_duration_since(Instant::now());
+                    if left.is_zero() {
+                        return Err(VisionError::VideoOpen {
+                            source_name,
+                            reason: format!(
+                                "no frame for {} s (unplugged, or another program took it?)",
+                                LIVE_FRAME_TIMEOUT.as_secs()
+                            ),
+                        });
+                    }
+                    slot = ready.wait_timeout(slot, left).expect("grab slot").0;
+                }
+                if slot.seq <= grabber.last_seq {
+                    let reason = slot.failure.clone().unwrap_or_default();
+                    return Err(VisionError::VideoOpen {
+                        source_name,
+                        reason,
+                    });
+                }
+                self.frames_dropped += slot.seq - grabber.last_seq - 1;
+                grabber.last_seq = slot.seq;
+                let (frame, captured) = slot.latest.take().expect("a grabbed frame");
+                self.last_capture = captured;
+                let stamp = captured
+                    .saturating_duration_since(self.started)
+                    .as_secs_f64();
+                (frame, stamp)
+            }
         };
-        Ok(Some((Frame::from_bgr_mat(&mat)?, timestamp_s)))
+        self.frames_read += 1;
+        Ok(Some((frame, timestamp_s)))
     }
 
     pub fn frames_read(&self) -> u64 {
         self.frames_read
+    }
+
+    /// Live frames that arrived while the reader was busy and were skipped for a newer one.
+    pub fn frames_dropped(&self) -> u64 {
+        self.frames_dropped
+    }
+
+    /// When the last frame given out was captured (grabbed from the driver or the stream; read, for
+    /// a file): the time stamp a wall-clock rig puts on its pose.
+    pub fn last_capture(&self) -> Instant {
+        self.last_capture
     }
 }

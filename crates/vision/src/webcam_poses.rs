@@ -62,6 +62,12 @@ impl PoseSource for WebcamPoses {
                 })
             }
         };
+        // The pose is as old as the frame's capture, not as the moment it was read.
+        let stamp_s = self
+            .source
+            .last_capture()
+            .saturating_duration_since(self.clock_start)
+            .as_secs_f64();
         let observed = self
             .tracker
             .observe(&frame, stamp_s)

@@ -127,7 +127,8 @@ impl Finger {
                 self.steering_target_deg = None;
                 // Started on the next tick, which has a fresh switch reading.
                 self.homing_requested = true;
-                self.homing.abort();
+                // The old reference is gone (home_count): telemetry must not report it as Homed.
+                self.homing.forget();
                 Reply::Ack
             }
             Request::SetSteeringAngle { angle_deg } => {

@@ -76,6 +76,12 @@ impl Homing {
         }
     }
 
+    /// Forget any reference (a new homing was asked for): reads `NotHomed` until it starts, so a
+    /// host polling for `Homed` never sees the previous homing's result.
+    pub fn forget(&mut self) {
+        self.state = HomingState::NotHomed;
+    }
+
     /// One control tick.
     pub fn step(
         &mut self,

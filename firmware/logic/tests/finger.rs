@@ -134,6 +134,25 @@ fn steering_is_refused_before_homing() {
     );
 }
 
+/// A host that sends `Home` to a homed finger and polls for `Homed` must wait for the new homing:
+/// the previous reference is gone the moment `Home` is acknowledged.
+#[test]
+fn rehoming_never_reports_the_previous_homing() {
+    let mut rig = Rig::default();
+    assert!(rig.run_until_homed(10_000));
+    assert_eq!(rig.request(Request::Home), Reply::Ack);
+    assert_ne!(rig.telemetry().homing, HomingState::Homed);
+    assert_eq!(
+        rig.request(Request::SetSteeringAngle { angle_deg: 10.0 }),
+        Reply::Nak(NakReason::NotHomed)
+    );
+    assert!(rig.run_until_homed(10_000));
+    assert_eq!(
+        rig.request(Request::SetSteeringAngle { angle_deg: 10.0 }),
+        Reply::Ack
+    );
+}
+
 #[test]
 fn pi_step_response_settles_within_one_degree() {
     for target_deg in [90.0, -135.0, 2.0, 180.0] {
