@@ -124,7 +124,7 @@ fn goto_reports_the_fields_users_script_against() {
 
 #[test]
 fn rig_commands_fail_clearly_on_bad_input() {
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 8] = [
         (&["track", "--path", "zigzag"], "unknown path `zigzag`"),
         (
             &[

@@ -7,5 +7,6 @@ mod control;
 mod mechanism;
 mod models;
 mod recording;
+mod rig;
 mod twin_physics;
 mod vision;

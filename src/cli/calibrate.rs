@@ -488,7 +488,7 @@ fn frequency_csv(fit: &MechanismFit) -> String {
 fn mechanism_report(fit: Option<&MechanismFit>) -> String {
     let Some(fit) = fit else {
         return "Not fitted: the ERM's eccentric mass and the bending plate's stiffness keep the file's values (the thesis gives fig. 5.4 only as a figure; \
-                `--frequency-targets` fits them to a measured curve, e.g. the points.csv of `vfm experiment frequency --rig hardware`).\n\n"
+                `--frequency-targets` fits them to a measured curve, e.g. the points.csv of `vfm experiment frequency --rig rig/rig.toml`).\n\n"
             .to_string();
     };
     let mut table = String::new();

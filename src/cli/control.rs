@@ -75,7 +75,8 @@ pub fn goto(args: GotoArgs) -> anyhow::Result<()> {
         &settings,
         &mut RunLogger::new(&mut recorder),
         |_| {},
-    )?;
+    )
+    .map_err(|e| args.rig.explain(e))?;
     vfm_log::log_run_end(&mut recorder, report.reached, &rig.safety_events());
     let output = GotoOutput {
         goal_mm: [args.x_mm, args.y_mm],
@@ -112,6 +113,13 @@ pub fn goto(args: GotoArgs) -> anyhow::Result<()> {
         report.orientation_change_deg
     );
     println!("time              {:.2} s", report.time_s);
+    if report.late_frames > 0 {
+        println!(
+            "late frames       {} of {} (their work ran past the next frame's time)",
+            report.late_frames,
+            report.frames.len()
+        );
+    }
     if let Some(path) = &args.json {
         super::write_json_atomically(path, &output)?;
     }
@@ -141,7 +149,8 @@ pub fn track(args: TrackArgs) -> anyhow::Result<()> {
         &path,
         &settings,
         &mut RunLogger::new(&mut recorder).with_path(&path.points_m),
-    )?;
+    )
+    .map_err(|e| args.rig.explain(e))?;
     vfm_log::log_run_end(&mut recorder, result.completed, &rig.safety_events());
     let (report, rmse_mm) = (&result.report, result.rmse_mm);
     println!("rig               {}", report.rig);

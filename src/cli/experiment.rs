@@ -75,8 +75,10 @@ pub fn run(command: ExperimentCommand) -> anyhow::Result<()> {
 }
 
 /// The thesis' Table 5.1, as `../shared/data/thesis-results.json` has it.
-const THESIS_DIRECT: [[f64; 2]; 3] = [[1.58, 0.49], [11.40, 15.62], [63.75, 42.86]];
-const THESIS_VIA_ORIGIN: [[f64; 2]; 3] = [[1.47, 0.54], [4.27, 4.34], [66.55, 36.48]];
+/// Table 5.1's rows as the report's columns: error, orientation change, path length.
+fn thesis_columns(row: vfm_experiments::thesis::GoalControlRow) -> [[f64; 2]; 3] {
+    [row.error_mm, row.orientation_change_deg, row.path_length_mm]
+}
 
 #[derive(Debug, Serialize)]
 struct GoalsResults {
@@ -185,8 +187,16 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
          |---|---|---|---|---|---|---|---|\n",
         args.trials, args.seed, args.goal_radius_mm, results.rig, results.pose
     );
-    report += &row("direct", &results.direct, &THESIS_DIRECT);
-    report += &row("via origin", &results.via_origin, &THESIS_VIA_ORIGIN);
+    report += &row(
+        "direct",
+        &results.direct,
+        &thesis_columns(vfm_experiments::thesis::TABLE_5_1_DIRECT),
+    );
+    report += &row(
+        "via origin",
+        &results.via_origin,
+        &thesis_columns(vfm_experiments::thesis::TABLE_5_1_VIA_ORIGIN),
+    );
     let _ = writeln!(
         report,
         "\nVia the origin cuts the mean orientation change by {:.0} % (thesis: 62 %).",
@@ -296,9 +306,15 @@ fn paths(args: PathsArgs) -> anyhow::Result<()> {
     let report = format!(
         "# Table 5.2 in the twin\n\n{} runs per path, rig `{}`, pose `{}`, 60 points per path.\n\n\
          | path | size (mm) | tracking RMSE (mm) | thesis | completed |\n|---|---|---|---|---|\n\
-         | rectangle | 15 × 15 | {} | 1.73 ± 0.50 | {}/{} |\n| circle | 9 (radius) | {} | 1.99 ± 0.31 | {}/{} |\n",
-        args.runs, out.rig, out.pose, out.rectangle.rmse_mm, out.rectangle.completed, out.rectangle.runs,
-        out.circle.rmse_mm, out.circle.completed, out.circle.runs
+         | rectangle | 15 × 15 | {} | {:.2} ± {:.2} | {}/{} |\n| circle | 9 (radius) | {} | {:.2} ± {:.2} | {}/{} |\n",
+        args.runs, out.rig, out.pose, out.rectangle.rmse_mm,
+        vfm_experiments::thesis::TABLE_5_2_RECTANGLE_RMSE_MM[0],
+        vfm_experiments::thesis::TABLE_5_2_RECTANGLE_RMSE_MM[1],
+        out.rectangle.completed, out.rectangle.runs,
+        out.circle.rmse_mm,
+        vfm_experiments::thesis::TABLE_5_2_CIRCLE_RMSE_MM[0],
+        vfm_experiments::thesis::TABLE_5_2_CIRCLE_RMSE_MM[1],
+        out.circle.completed, out.circle.runs
     );
     super::write_report_set(
         &args.out,

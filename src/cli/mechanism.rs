@@ -694,14 +694,6 @@ const NOT_TRANSLATING_GOAL_TIMEOUT_S: f64 = 3.0;
 /// grasp within 3 s of random steps, and the other objects' friction was calibrated grasped at the COM.
 const MARKER_GRASP_WITHIN: f64 = 0.65;
 
-/// What Table 5.3 / §5.3.3 say each object did.
-fn thesis_motion(object: ObjectKind) -> &'static str {
-    match object {
-        ObjectKind::Cardboard => "rotates",
-        _ => "translates",
-    }
-}
-
 #[derive(Debug, Serialize)]
 struct ObjectsResults {
     objects: Vec<ObjectResult>,
@@ -709,18 +701,6 @@ struct ObjectsResults {
     model: String,
     grip_n: f64,
     protocol: StepProtocol,
-}
-
-/// Table 5.3 (velocity, accuracy) as `../shared/data/thesis-results.json` has it; cardboard: none.
-fn thesis_table_5_3(object: ObjectKind) -> Option<([f64; 2], [f64; 2])> {
-    match object {
-        ObjectKind::UtilityKnife => Some(([9.7, 1.22], [2.01, 0.38])),
-        ObjectKind::Ruler => Some(([1.95, 0.1], [2.56, 0.21])),
-        ObjectKind::IdCard => Some(([12.95, 20.35], [1.82, 1.17])),
-        ObjectKind::PaperSheet => Some(([1.41, 1.55], [2.5, 0.2])),
-        ObjectKind::Paperboard => Some(([1.84, 1.39], [2.15, 0.59])),
-        ObjectKind::Cardboard | ObjectKind::Disk => None,
-    }
 }
 
 pub fn objects(mut args: ObjectsArgs) -> anyhow::Result<()> {
@@ -808,7 +788,8 @@ pub fn objects(mut args: ObjectsArgs) -> anyhow::Result<()> {
             let mut rig = AnyRig::build(&point_args)?;
             let (accuracy, reached) = goal_accuracy(rig.as_rig(), &goals, &settings)?;
             bar.inc(1);
-            let thesis = thesis_table_5_3(object);
+            let thesis = vfm_experiments::thesis::table_5_3(object)
+                .map(|row| (row.velocity_mm_s, row.accuracy_mm));
             Ok(ObjectResult {
                 name: object.to_string(),
                 velocity_mm_s: v.velocity_mm_s,
@@ -823,7 +804,7 @@ pub fn objects(mut args: ObjectsArgs) -> anyhow::Result<()> {
                 grasp_mm: [marker[0] * 1e3, marker[1] * 1e3],
                 thesis_velocity_mm_s: thesis.map(|t| MeanStd::thesis(t.0)),
                 thesis_accuracy_mm: thesis.map(|t| MeanStd::thesis(t.1)),
-                thesis_motion: thesis_motion(object).to_string(),
+                thesis_motion: vfm_experiments::thesis::table_5_3_motion(object).to_string(),
             })
         })
         .collect();

@@ -273,7 +273,10 @@ impl RigArgs {
         let reduced = self.runs_reduced();
         let camera = self.rig == RigKind::Hardware || (!reduced && self.pose == PoseMode::Camera);
         RunSetup {
-            rig: lower(&self.rig),
+            rig: match &self.hardware {
+                Some(file) => format!("hardware ({})", file.path.display()),
+                None => lower(&self.rig),
+            },
             // the virtual finger's world is always the MuJoCo twin (--model applies to the twin rig only)
             model: match self.rig {
                 RigKind::Hardware => "real rig".into(),
@@ -399,6 +402,16 @@ impl RigArgs {
         match self.grip_n {
             Some(newtons) => Ok(newtons),
             None => Ok(vfm_twin::default_grip_n(models)?),
+        }
+    }
+
+    /// A run's error in words a user can act on (the finger's link errors explained, with the port).
+    pub fn explain(&self, error: vfm_core::RigError) -> anyhow::Error {
+        match &self.hardware {
+            Some(file) if error.backend_error::<vfm_link::LinkError>().is_some() => {
+                anyhow::anyhow!("{}", vfm_hw::explain(&error, &file.port))
+            }
+            _ => error.into(),
         }
     }
 
@@ -552,6 +565,13 @@ impl AnyRig {
 
 /// Opens the finger's port, pings and homes it; errors say what to do.
 pub fn connect_finger(port: &str) -> anyhow::Result<SerialFinger> {
+    let holders = vfm_hw::port_holders(port);
+    if !holders.is_empty() {
+        anyhow::bail!(
+            "serial port {port} is busy: held by {} (close it and retry)",
+            holders.join(", ")
+        );
+    }
     SerialFinger::connect(port, Default::default())
         .map_err(|e| anyhow::anyhow!("{}", vfm_hw::explain(&e, port)))
 }
@@ -579,9 +599,17 @@ fn warn_on_inclination(
         let Some((frame, stamp)) = source.next_frame()? else {
             break;
         };
-        match tracker.observe(&frame, stamp)? {
-            vfm_vision::Observation::Tracked(t) => normals.push(t.plane_normal_cam),
-            vfm_vision::Observation::NotTracked { reason, .. } => last_reason = Some(reason),
+        if let vfm_vision::Observation::NotTracked { reason, .. } =
+            tracker.observe(&frame, stamp)?
+        {
+            last_reason = Some(reason);
+        }
+        if let Some(n) = vfm_vision::checks::board_plane_normal(
+            tracker.last_detections(),
+            tracker.board(),
+            tracker.intrinsics(),
+        )? {
+            normals.push(n);
         }
     }
     if normals.is_empty() {

@@ -263,6 +263,19 @@ fn run_checks(args: &CheckArgs, doctor: &mut Doctor) -> Result<(), usize> {
 }
 
 fn check_port(doctor: &mut Doctor, port: &str) -> Option<Link> {
+    // Asked of the OS first: as root, the port's exclusive lock does not stop a second opener,
+    // and two programs reading one port each get half of the replies.
+    let holders = vfm_hw::port_holders(port);
+    if !holders.is_empty() {
+        doctor.report(
+            "port found and free",
+            Err((
+                format!("{port} is busy: held by {}", holders.join(", ")),
+                "close that program (a serial terminal, another vfm) and re-run".into(),
+            )),
+        );
+        return None;
+    }
     match Link::open(port, Default::default()) {
         Ok(link) => {
             doctor.report("port found and free", Ok(format!("{port} opened")));
@@ -602,7 +615,6 @@ fn check_markers(doctor: &mut Doctor, file: &RigFile, source: &mut VideoSource) 
             Ok(Observation::Tracked(t)) => {
                 tracked += 1;
                 residuals.push(t.residual_mm);
-                tilts.push(t.plane_normal_cam);
             }
             Ok(Observation::NotTracked { reason, .. }) => last_reason = Some(reason),
             Err(e) => {
@@ -614,6 +626,15 @@ fn check_markers(doctor: &mut Doctor, file: &RigFile, source: &mut VideoSource) 
         for d in tracker.last_detections() {
             if board_ids.contains(&d.id) {
                 seen_ids.insert(d.id);
+            }
+        }
+        if let Some(board) = file.layout.object(&file.object) {
+            if let Ok(Some(n)) = vfm_vision::checks::board_plane_normal(
+                tracker.last_detections(),
+                board,
+                &file.intrinsics,
+            ) {
+                tilts.push(n);
             }
         }
     }

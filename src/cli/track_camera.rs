@@ -50,6 +50,9 @@ struct TrackedFrame {
     yaw_deg: Option<f64>,
     markers_used: Option<u32>,
     residual_mm: Option<f64>,
+    /// The object plane's tilt from the camera's axis (deg), from one pose fit to every corner of the
+    /// board's markers (two or more seen): the gripper's inclination with the camera looking down.
+    plane_tilt_deg: Option<f64>,
     /// Ids of every marker detected in the frame.
     marker_ids: Vec<i32>,
     not_tracked: Option<NotTracked>,
@@ -118,6 +121,12 @@ pub fn run(args: TrackCameraArgs) -> anyhow::Result<()> {
             pose_world: None,
         });
         let marker_ids = detections.iter().map(|d| d.id).collect();
+        let plane_tilt_deg = vfm_vision::checks::board_plane_normal(
+            tracker.last_detections(),
+            tracker.board(),
+            tracker.intrinsics(),
+        )?
+        .map(|n| vfm_vision::checks::tilt_deg(&[n]));
         let record = match observation {
             Observation::Tracked(t) => {
                 recorder.log_object_pose(None, Some(t.pose_o));
@@ -138,7 +147,10 @@ pub fn run(args: TrackCameraArgs) -> anyhow::Result<()> {
                 tracked_frame(index, t_s, None, marker_ids, Some(reason))
             }
         };
-        frames.push(record);
+        frames.push(TrackedFrame {
+            plane_tilt_deg,
+            ..record
+        });
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -158,12 +170,12 @@ pub fn run(args: TrackCameraArgs) -> anyhow::Result<()> {
         per_frame: frames,
     };
     let mut csv = String::from(
-        "frame,t_s,tracked,x_mm,y_mm,yaw_deg,markers_used,residual_mm,marker_ids,not_tracked\n",
+        "frame,t_s,tracked,x_mm,y_mm,yaw_deg,markers_used,residual_mm,plane_tilt_deg,marker_ids,not_tracked\n",
     );
     let opt = |v: Option<f64>| v.map(|v| format!("{v:.4}")).unwrap_or_default();
     for f in &report.per_frame {
         csv.push_str(&format!(
-            "{},{:.4},{},{},{},{},{},{},{},{}\n",
+            "{},{:.4},{},{},{},{},{},{},{},{},{}\n",
             f.frame,
             f.t_s,
             f.tracked,
@@ -172,6 +184,7 @@ pub fn run(args: TrackCameraArgs) -> anyhow::Result<()> {
             opt(f.yaw_deg),
             f.markers_used.map(|m| m.to_string()).unwrap_or_default(),
             opt(f.residual_mm),
+            opt(f.plane_tilt_deg),
             f.marker_ids
                 .iter()
                 .map(i32::to_string)
@@ -220,6 +233,7 @@ fn tracked_frame(
         yaw_deg: pose.map(|p| p.yaw_rad.to_degrees()),
         markers_used: tracked.map(|t| t.markers_used),
         residual_mm: tracked.map(|t| t.residual_mm),
+        plane_tilt_deg: None,
         marker_ids,
         not_tracked,
     }

@@ -21,6 +21,8 @@ pub struct FakeRigSettings {
     pub yaw_noise_rad: f64,
     /// From this time on the camera delivers no new frame: the pose keeps its old stamp (s).
     pub camera_freezes_at_s: Option<f64>,
+    /// Each pose reading takes this much of the rig's time (s): a slow tracker on a wall clock.
+    pub pose_read_s: f64,
 }
 
 impl Default for FakeRigSettings {
@@ -36,6 +38,7 @@ impl Default for FakeRigSettings {
             frame_hz: 30.0,
             yaw_noise_rad: 0.0,
             camera_freezes_at_s: None,
+            pose_read_s: 0.0,
         }
     }
 }
@@ -117,6 +120,9 @@ impl Finger for FakeRig {
 
 impl PoseSource for FakeRig {
     fn latest_pose(&mut self) -> Result<PoseReading, RigError> {
+        if self.settings.pose_read_s > 0.0 {
+            self.wait_until(self.now_s + self.settings.pose_read_s)?;
+        }
         let stamp_s = match self.settings.camera_freezes_at_s {
             Some(frozen) if self.now_s > frozen => frozen,
             _ => self.now_s,
@@ -203,5 +209,41 @@ mod tests {
             report.final_error_mm
         );
         assert!(!rig.erm_running(), "the loop leaves the ERM off");
+    }
+
+    /// On a clock that runs while the loop works (the hardware's), the timeout is the clock's
+    /// seconds, not a count of frames, and frames that overran their slot are counted.
+    #[test]
+    fn the_timeout_is_the_rig_clock_s_and_late_frames_are_counted() {
+        let mut rig = FakeRig::new(FakeRigSettings {
+            pose_read_s: 0.1, // three 30 Hz periods per frame
+            ..Default::default()
+        });
+        let goal = [50e-3, 0.0]; // never reached: the object does not move
+        let settings = RunSettings {
+            timeout_s: 2.0,
+            ..Default::default()
+        };
+        let report = run_controller(
+            &mut rig,
+            &mut GoalController::direct(goal, GOAL_TOLERANCE_M),
+            goal,
+            &settings,
+            |_| {},
+        )
+        .unwrap();
+        assert!(!report.reached);
+        let last_s = report.frames.last().unwrap().t_s;
+        assert!(
+            (1.8..2.2).contains(&last_s),
+            "the last frame at {last_s} s of a 2 s timeout"
+        );
+        let frames = report.frames.len() as u64;
+        assert!((18..=22).contains(&frames), "{frames} frames");
+        assert!(
+            report.late_frames + 2 >= frames,
+            "{} late of {frames}",
+            report.late_frames
+        );
     }
 }

@@ -41,19 +41,15 @@ pub struct SpeedTarget {
 
 /// Table 5.3's mean velocities (the cardboard did not translate: no target).
 pub fn thesis_targets() -> Vec<SpeedTarget> {
-    [
-        (ObjectKind::UtilityKnife, 9.7),
-        (ObjectKind::Ruler, 1.95),
-        (ObjectKind::IdCard, 12.95),
-        (ObjectKind::PaperSheet, 1.41),
-        (ObjectKind::Paperboard, 1.84),
-    ]
-    .into_iter()
-    .map(|(object, velocity_mm_s)| SpeedTarget {
-        object,
-        velocity_mm_s,
-    })
-    .collect()
+    ObjectKind::ALL
+        .into_iter()
+        .filter_map(|object| {
+            crate::thesis::table_5_3(object).map(|row| SpeedTarget {
+                object,
+                velocity_mm_s: row.velocity_mm_s[0],
+            })
+        })
+        .collect()
 }
 
 /// Reads `object,velocity_mm_s` rows (a header line and `#` comments allowed).
@@ -534,8 +530,8 @@ pub struct InclinationThresholds {
 
 impl InclinationThresholds {
     pub const THESIS: Self = Self {
-        slide_above_deg: 25.0,
-        stop_above_deg: 60.0,
+        slide_above_deg: crate::thesis::FIG_5_5_SLIDE_ABOVE_DEG,
+        stop_above_deg: crate::thesis::FIG_5_5_STOP_ABOVE_DEG,
         margin_deg: 5.0,
     };
 }

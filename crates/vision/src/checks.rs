@@ -1,8 +1,14 @@
 //! What a rig check asks of the camera: is the reference marker seen, how well does its pose fit,
 //! and how far is the object plane tilted from the camera's axis.
 
+use opencv::calib3d;
+use opencv::core::{Mat, Point2f, Point3f, Vector};
+use opencv::prelude::*;
+
 use crate::detector::marker_poses;
-use crate::{CameraIntrinsics, Frame, MarkerDetector, MarkerLayout, VisionError};
+use crate::{
+    CameraIntrinsics, DetectedMarker, Frame, MarkerDetector, MarkerLayout, ObjectBoard, VisionError,
+};
 
 /// The reference marker as one frame shows it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,4 +52,54 @@ pub fn tilt_deg(normals: &[[f64; 3]]) -> f64 {
         return f64::NAN;
     }
     (sum[2].abs() / norm).clamp(0.0, 1.0).acos().to_degrees()
+}
+
+/// The object plane's unit normal in the camera frame (towards the camera) from one pose fit to
+/// every corner of the board's detected markers: spread over the whole board, far better
+/// conditioned than any one small marker's pose (the tracker's plane normal, from single-marker
+/// candidates, reads 1-2° on a level twin). `None` with fewer than two of the board's markers.
+pub fn board_plane_normal(
+    detections: &[DetectedMarker],
+    board: &ObjectBoard,
+    intrinsics: &CameraIntrinsics,
+) -> Result<Option<[f64; 3]>, VisionError> {
+    let mut object = Vector::<Point3f>::new();
+    let mut image = Vector::<Point2f>::new();
+    let mut markers = 0;
+    for d in detections {
+        let Some(m) = board.markers.iter().find(|m| m.id == d.id) else {
+            continue;
+        };
+        markers += 1;
+        for (corner, px) in m.corners_m().iter().zip(d.corners_px) {
+            object.push(Point3f::new(corner[0] as f32, corner[1] as f32, 0.0));
+            image.push(Point2f::new(px[0], px[1]));
+        }
+    }
+    if markers < 2 {
+        return Ok(None);
+    }
+    let mut rvec = Mat::default();
+    let mut tvec = Mat::default();
+    let solved = calib3d::solve_pnp(
+        &object,
+        &image,
+        &intrinsics.camera_matrix()?,
+        &intrinsics.distortion_mat()?,
+        &mut rvec,
+        &mut tvec,
+        false,
+        calib3d::SOLVEPNP_IPPE,
+    )?;
+    if !solved {
+        return Ok(None);
+    }
+    let mut rot = Mat::default();
+    calib3d::rodrigues_def(&rvec, &mut rot)?;
+    let n = [
+        *rot.at_2d::<f64>(0, 2)?,
+        *rot.at_2d::<f64>(1, 2)?,
+        *rot.at_2d::<f64>(2, 2)?,
+    ];
+    Ok(Some(n))
 }
