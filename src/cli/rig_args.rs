@@ -565,6 +565,10 @@ impl AnyRig {
 
 /// Opens the finger's port, pings and homes it; errors say what to do.
 pub fn connect_finger(port: &str) -> anyhow::Result<SerialFinger> {
+    let explain = |e: vfm_core::RigError| anyhow::anyhow!("{}", vfm_hw::explain(&e, port));
+    let link = vfm_link::Link::open(port, Default::default())
+        .map_err(|e| explain(vfm_core::RigError::backend(e)))?;
+    // Nothing sent yet: a port another program reads would split the replies between the two.
     let holders = vfm_hw::port_holders(port);
     if !holders.is_empty() {
         anyhow::bail!(
@@ -572,8 +576,7 @@ pub fn connect_finger(port: &str) -> anyhow::Result<SerialFinger> {
             holders.join(", ")
         );
     }
-    SerialFinger::connect(port, Default::default())
-        .map_err(|e| anyhow::anyhow!("{}", vfm_hw::explain(&e, port)))
+    SerialFinger::start(link).map_err(explain)
 }
 
 /// The rig file's camera, at its size and rate.

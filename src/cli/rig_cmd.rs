@@ -263,8 +263,23 @@ fn run_checks(args: &CheckArgs, doctor: &mut Doctor) -> Result<(), usize> {
 }
 
 fn check_port(doctor: &mut Doctor, port: &str) -> Option<Link> {
-    // Asked of the OS first: as root, the port's exclusive lock does not stop a second opener,
-    // and two programs reading one port each get half of the replies.
+    let link = match Link::open(port, Default::default()) {
+        Ok(link) => link,
+        Err(e) => {
+            let explained = vfm_hw::explain(&vfm_core::RigError::backend(e), port);
+            doctor.report(
+                "port found and free",
+                Err((
+                    explained,
+                    "plug in the Nucleo, close other programs on the port, or start `vfm virtual-finger`"
+                        .into(),
+                )),
+            );
+            return None;
+        }
+    };
+    // Opened, nothing sent yet. As root the port's exclusive lock does not stop a second opener,
+    // and two programs reading one port each get half of the replies: ask the OS who holds it.
     let holders = vfm_hw::port_holders(port);
     if !holders.is_empty() {
         doctor.report(
@@ -276,24 +291,8 @@ fn check_port(doctor: &mut Doctor, port: &str) -> Option<Link> {
         );
         return None;
     }
-    match Link::open(port, Default::default()) {
-        Ok(link) => {
-            doctor.report("port found and free", Ok(format!("{port} opened")));
-            Some(link)
-        }
-        Err(e) => {
-            let explained = vfm_hw::explain(&vfm_core::RigError::backend(e), port);
-            doctor.report(
-                "port found and free",
-                Err((
-                    explained,
-                    "plug in the Nucleo, close other programs on the port, or start `vfm virtual-finger`"
-                        .into(),
-                )),
-            );
-            None
-        }
-    }
+    doctor.report("port found and free", Ok(format!("{port} opened")));
+    Some(link)
 }
 
 fn check_firmware(doctor: &mut Doctor, link: &mut Link) -> bool {
