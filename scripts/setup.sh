@@ -1,12 +1,22 @@
 #!/usr/bin/env bash
 # Idempotent set-up for a fresh Debian/Ubuntu machine: system packages, the MuJoCo 3.17.0 library
 # (from the `mujoco==3.17.0` PyPI wheel) and the firmware's rustup target. Safe to run every time.
+# `--viewer` also installs the pinned Rerun viewer (rerun-sdk==0.36.3, the SDK's version) into a venv
+# in the cache; its `rerun` is then ~/.cache/vfm/viewer/bin/rerun.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 cache="${XDG_CACHE_HOME:-$HOME/.cache}/vfm"
 mkdir -p "$cache"
+viewer=0
+for arg in "$@"; do
+  case "$arg" in
+    --viewer) viewer=1 ;;
+    *) echo "setup: unknown option $arg (the one option is --viewer)" >&2; exit 2 ;;
+  esac
+done
 
 apt_packages=(libegl1 libegl-mesa0 libgl1-mesa-dri libopencv-dev clang libclang-dev qemu-system-arm python3-pip fonts-dejavu-core)
+[ "$viewer" -eq 1 ] && apt_packages+=(python3-venv)
 missing=()
 for p in "${apt_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -56,4 +66,17 @@ fi
 # The firmware cross-builds for the Nucleo's Cortex-M4F.
 if command -v rustup >/dev/null 2>&1; then
   rustup target list --installed | grep -q thumbv7em-none-eabihf || rustup target add thumbv7em-none-eabihf
+fi
+
+# The viewer, pinned to the SDK's version (a newer viewer may not read this SDK's recordings).
+if [ "$viewer" -eq 1 ]; then
+  rerun_version=0.36.3
+  venv="$cache/viewer"
+  if [ ! -x "$venv/bin/rerun" ] || [ "$("$venv/bin/rerun" --version 2>/dev/null | awk 'NR == 1 {print $2}')" != "$rerun_version" ]; then
+    echo "setup: installing the Rerun viewer $rerun_version into $venv (about 100 MB)"
+    python3 -m venv "$venv"
+    "$venv/bin/pip" install --quiet "rerun-sdk==$rerun_version"
+  fi
+  "$venv/bin/rerun" analytics disable >/dev/null 2>&1 || true
+  echo "setup: the Rerun viewer is $venv/bin/rerun"
 fi

@@ -24,7 +24,7 @@ fn decode(recorder: &mut Recorder, storage: &rerun::sink::MemorySinkStorage) -> 
 
 #[test]
 fn twin_drift_records_scene_bodies_poses_control_and_decimated_signals() {
-    let (mut recorder, storage) = Recorder::memory(Clock::Sim, Layout::OpenLoopTwin).unwrap();
+    let (mut recorder, storage) = Recorder::memory(Clock::Sim, Layout::OPEN_LOOP_TWIN).unwrap();
     let run = DriftRun {
         freq_hz: 200.0,
         spin: Spin::Ccw,
@@ -87,14 +87,16 @@ fn twin_drift_records_scene_bodies_poses_control_and_decimated_signals() {
         paths::ERM_COMMANDED_HZ,
         paths::ERM_MEASURED_HZ,
         paths::ERM_SPIN,
+        paths::GRIP_FORCE_N, // f_b at rest: known from the start
     ] {
         assert_eq!(rows.temporal(path), 21, "{path}");
         assert_eq!(rows.static_(path), 1, "{path} series name");
     }
     // Filtered and differenced signals have no value before the first step.
     for path in [
-        paths::GRIP_FORCE_N,
+        paths::BALL_NORMAL_N,
         paths::PAD_NORMAL_N,
+        paths::SLEEVE_N,
         paths::VELOCITY_X_MM_S,
         paths::VELOCITY_Y_MM_S,
         paths::SPEED_MM_S,
@@ -133,7 +135,7 @@ fn run_loop_recording(rig: Rig) -> RowCounts {
     } else {
         Clock::Wall
     };
-    let (mut recorder, storage) = Recorder::memory(clock, Layout::RunLoop).unwrap();
+    let (mut recorder, storage) = Recorder::memory(clock, Layout::run_loop(true, true)).unwrap();
     let mut twin = Twin::new(TwinConfig {
         scene: SceneKind::Full,
         ..TwinConfig::default()
@@ -198,7 +200,9 @@ fn run_loop_recording(rig: Rig) -> RowCounts {
             erm_measured_hz: Some(190.0),
             erm_spin: Some(1),
             grip_force_n: Some(0.5),
+            ball_normal_force_n: (rig == Rig::Twin).then_some(0.55),
             pad_normal_force_n: (rig == Rig::Twin).then_some(0.6),
+            sleeve_force_n: (rig == Rig::Twin).then_some(0.65),
             object_velocity_mm_s: Some([5.0, 0.0]),
         });
         if rig == Rig::Hardware {
@@ -306,9 +310,11 @@ fn twin_and_hardware_run_loops_log_the_same_paths_for_the_same_data() {
 fn no_rerun_flag_means_no_recording() {
     let none = RerunFlags::parse_from(Vec::<String>::new()).unwrap();
     assert!(!none.requested());
-    assert!(!Recorder::from_flags(&none, Clock::Sim, Layout::RunLoop)
-        .unwrap()
-        .is_enabled());
+    assert!(
+        !Recorder::from_flags(&none, Clock::Sim, Layout::run_loop(true, true))
+            .unwrap()
+            .is_enabled()
+    );
     for args in [
         &["--save", "x.rrd"][..],
         &["--spawn"],
@@ -427,7 +433,7 @@ fn the_run_loop_logs_the_same_streams_on_the_twin_and_through_the_serial_finger(
     for hardware in [false, true] {
         let (mut recorder, storage) = Recorder::memory(
             if hardware { Clock::Wall } else { Clock::Sim },
-            Layout::RunLoop,
+            Layout::run_loop(true, true),
         )
         .unwrap();
         let mut controller = GoalController::direct(goal, GOAL_TOLERANCE_M);
@@ -504,7 +510,8 @@ fn world_only(path: &str) -> bool {
         && !path.starts_with(paths::FRAME_O)
         && !path.starts_with(paths::CAMERA))
         || path.starts_with(paths::OBJECT_TRUTH)
-        || path == paths::GRIP_FORCE_N
+        // forces: a simulated world computes them
+        || path.starts_with("plots/force/")
 }
 
 /// The paths that carry data: static geometry under `world`, and every path with a temporal row (a
@@ -549,7 +556,8 @@ fn the_twin_the_virtual_finger_and_the_hardware_rig_log_the_same_record() {
         .unwrap()
     };
     let record = |rig: &mut dyn Rig, clock: Clock| {
-        let (mut recorder, storage) = Recorder::memory(clock, Layout::RunLoop).unwrap();
+        let (mut recorder, storage) =
+            Recorder::memory(clock, Layout::run_loop(true, true)).unwrap();
         let mut controller = GoalController::direct(goal, GOAL_TOLERANCE_M);
         let report = run_controller_observed(
             rig,
@@ -725,5 +733,106 @@ fn save_makes_the_recording_s_folder() {
         rows.temporal(paths::OBJECT_TRUTH),
         3,
         "100 Hz over 20 ms, from the first sample"
+    );
+}
+
+/// A `goto` recording, from the twin and through the virtual finger, as a user makes it: every view
+/// of the rig's default blueprint has data; the grip series is the f_b the run reports; the first
+/// control frame is at the JSON's first frame time.
+#[test]
+fn goto_recordings_fill_every_view_with_the_run_s_own_numbers() {
+    let dir = std::env::temp_dir().join(format!("vfm-goto-views-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (rig, layout) in [
+        ("twin", Layout::run_loop(true, false)),
+        ("virtual-finger", Layout::run_loop(true, true)),
+    ] {
+        let rrd = dir.join(format!("{rig}.rrd"));
+        let json = dir.join(format!("{rig}.json"));
+        let out = Command::new(env!("CARGO_BIN_EXE_vfm"))
+            .args([
+                "goto",
+                "--x-mm",
+                "6",
+                "--y-mm",
+                "-4",
+                "--timeout-s",
+                "10",
+                "--rig",
+                rig,
+            ])
+            .arg("--save")
+            .arg(&rrd)
+            .arg("--json")
+            .arg(&json)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{rig}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let rows = rows_per_entity(&std::fs::read(&rrd).unwrap()).unwrap();
+        let paths_logged = rows.paths();
+        for origin in layout.view_origins() {
+            let has_data = paths_logged.iter().any(|p| {
+                (p == origin || p.starts_with(&format!("{origin}/")))
+                    && (rows.temporal(p) > 0 || rows.static_(p) > 0)
+                    // the series' static names are not data
+                    && !(p.starts_with("plots/") && rows.temporal(p) == 0)
+            });
+            assert!(has_data, "{rig}: the view at {origin} has no data");
+        }
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let f_b = report["run"]["grip_n"]
+            .as_f64()
+            .expect("the run reports f_b");
+        let grip = &rows.scalars[paths::GRIP_FORCE_N];
+        assert!(!grip.is_empty());
+        for g in grip {
+            assert!(
+                (g - f_b).abs() <= 0.02 * f_b,
+                "{rig}: grip series {g} N, f_b {f_b} N"
+            );
+        }
+        let first_json_s = report["run"]["frames"][0]["t_s"].as_f64().unwrap();
+        let first_recorded_s = rows.first_sim_time_s[paths::THETA_COMMANDED_DEG];
+        assert!(
+            (first_recorded_s - first_json_s).abs() < 1e-6,
+            "{rig}: the recording starts at {first_recorded_s} s, the JSON at {first_json_s} s"
+        );
+        // The forces are the run's own: the ball's mean normal force near f_b, the pad's positive.
+        let ball = &rows.scalars[paths::BALL_NORMAL_N];
+        let mean_ball = ball.iter().sum::<f64>() / ball.len() as f64;
+        assert!(
+            (mean_ball - f_b).abs() < 0.5 * f_b,
+            "{rig}: ball normal force mean {mean_ball} N against f_b {f_b} N"
+        );
+    }
+}
+
+/// `--connect` to an address where no viewer listens fails fast with a message, not a hang.
+#[test]
+fn connect_to_no_viewer_fails_within_seconds() {
+    let start = std::time::Instant::now();
+    let out = Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args([
+            "goto",
+            "--x-mm",
+            "5",
+            "--y-mm",
+            "0",
+            "--connect",
+            "rerun+http://127.0.0.1:1/proxy",
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(start.elapsed() < std::time::Duration::from_secs(10));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("no Rerun viewer at rerun+http://127.0.0.1:1/proxy"),
+        "{stderr}"
     );
 }

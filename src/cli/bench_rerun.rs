@@ -176,7 +176,7 @@ fn one_run(
         Some(path) => Recorder::from_flags(
             &RerunFlags::parse_from(["--save".as_ref(), path.as_os_str()])?,
             Clock::Sim,
-            Layout::RunLoop,
+            Layout::run_loop(true, false),
         )?,
         None => Recorder::disabled(),
     };

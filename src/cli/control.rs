@@ -61,13 +61,14 @@ struct GotoOutput<'a> {
 pub fn goto(args: GotoArgs) -> anyhow::Result<()> {
     let goal = [args.x_mm * 1e-3, args.y_mm * 1e-3];
     let settings = args.rig.settings(Some(interrupt_flag()))?;
+    // The recorder first: `--connect` to no viewer fails before the rig starts.
+    let mut recorder = recorder_for(&args.rerun, &args.rig)?;
     let mut rig = AnyRig::build(&args.rig)?;
     let mut controller = if args.via_origin {
         GoalController::via_origin(goal, GOAL_TOLERANCE_M)
     } else {
         GoalController::direct(goal, GOAL_TOLERANCE_M)
     };
-    let mut recorder = recorder_for(&args.rerun, &args.rig)?;
     let report = run_controller_observed(
         rig.as_rig(),
         &mut controller,
@@ -142,8 +143,8 @@ struct TrackOutput<'a> {
 pub fn track(args: TrackArgs) -> anyhow::Result<()> {
     let path = Path::parse(&args.path)?;
     let settings = args.rig.settings(Some(interrupt_flag()))?;
-    let mut rig = AnyRig::build(&args.rig)?;
     let mut recorder = recorder_for(&args.rerun, &args.rig)?;
+    let mut rig = AnyRig::build(&args.rig)?;
     let result = track_path(
         rig.as_rig(),
         &path,
@@ -190,7 +191,15 @@ fn recorder_for(flags: &RerunFlags, rig: &RigArgs) -> anyhow::Result<Recorder> {
     } else {
         Clock::Sim
     };
-    Ok(Recorder::from_flags(flags, clock, Layout::RunLoop)?)
+    use super::rig_args::RigKind;
+    // The views this rig fills: a simulated world has a scene and forces; a serial finger a link.
+    let simulated_world = rig.rig != RigKind::Hardware;
+    let link = rig.rig != RigKind::Twin;
+    Ok(Recorder::from_flags(
+        flags,
+        clock,
+        Layout::run_loop(simulated_world, link),
+    )?)
 }
 
 fn truth_note(truth: Option<f64>) -> String {

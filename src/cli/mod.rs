@@ -6,6 +6,7 @@ mod calibrate;
 mod calibrate_camera;
 mod camera_check;
 mod control;
+mod demo;
 mod experiment;
 mod make_markers;
 mod mechanism;
@@ -32,6 +33,9 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// The twin, camera in the loop, drives the disk to a goal and around a circle; one Rerun
+    /// recording (out/demo.rrd) and a summary (out/demo.json).
+    Demo(demo::DemoArgs),
     /// Run the twin open-loop at a fixed steering angle and report how the object drifts.
     Sim(Box<sim::SimArgs>),
     /// Measure stepping speed: our loop against raw mj_step, finger-only and full scene.
@@ -64,6 +68,7 @@ pub enum Command {
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
+        Command::Demo(args) => demo::run(args),
         Command::Sim(args) => sim::run(*args),
         Command::Bench(args) => bench::run(args),
         Command::Goto(args) => control::goto(args),

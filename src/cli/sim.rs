@@ -105,7 +105,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
         duration_s: args.duration_s,
         sample_hz: args.sample_hz,
     };
-    let mut recorder = Recorder::from_flags(&args.rerun, Clock::Sim, Layout::OpenLoopTwin)?;
+    let mut recorder = Recorder::from_flags(&args.rerun, Clock::Sim, Layout::OPEN_LOOP_TWIN)?;
     let mut logger = TwinLogger::new(&mut recorder, TwinLogRates::default())?;
     let bar = super::progress_bar(1000, "simulating");
     let summary = run_drift_observed(

@@ -87,7 +87,7 @@ pub fn run(args: TrackCameraArgs) -> anyhow::Result<()> {
         Some(file.camera_size_px),
         Some(file.frame_hz),
     )?;
-    let mut recorder = Recorder::from_flags(&args.rerun, Clock::Wall, Layout::RunLoop)?;
+    let mut recorder = Recorder::from_flags(&args.rerun, Clock::Wall, Layout::CAMERA_ONLY)?;
     let stop = interrupt_flag();
     let pinhole = file.intrinsics.pinhole();
     let mut frames = Vec::new();

@@ -99,6 +99,8 @@ pub struct RunReport {
     pub time_s: f64,
     /// Frames whose work ran past the next frame's time (wall-clock rigs; 0 on simulated time).
     pub late_frames: u64,
+    /// f_b, the grip preload the world delivered at the start (N), where the rig computes it.
+    pub grip_n: Option<f64>,
     pub frames: Vec<FrameRecord>,
 }
 
@@ -192,6 +194,7 @@ pub fn run_controller_observed(
     let start_rest = read_at_rest(rig, settings.rest_frames, period_s)?;
     let start_s = rig.now_s();
     let start_true_yaw = rig.true_pose().map(|p| p.yaw_rad);
+    let grip_n = rig.world().and_then(|w| w.grip_force_n);
     let mut frames = Vec::new();
     let mut t = start_s;
     let mut late_frames = 0u64;
@@ -315,6 +318,7 @@ pub fn run_controller_observed(
             .map(|(a, end)| wrap_pi(end.yaw_rad - a).abs().to_degrees()),
         time_s: rig.now_s() - start_s,
         late_frames,
+        grip_n,
         frames,
     };
     observer.on_end(&report);

@@ -77,6 +77,7 @@ pub struct TwinLogger<'a> {
     signals: Decimator,
     control: Decimator,
     pad_force: LowPass,
+    ball_force: LowPass,
     sleeve_force: LowPass,
     velocity: [LowPass; 2],
     last_pose: Option<(f64, PlanarPose)>,
@@ -99,6 +100,7 @@ impl<'a> TwinLogger<'a> {
             signals: Decimator::new(rates.signals_hz),
             control: Decimator::new(rates.control_hz),
             pad_force: LowPass::new(rates.force_cutoff_hz),
+            ball_force: LowPass::new(rates.force_cutoff_hz),
             sleeve_force: LowPass::new(rates.force_cutoff_hz),
             velocity: [
                 LowPass::new(rates.velocity_cutoff_hz),
@@ -160,6 +162,7 @@ impl DriftObserver for TwinLogger<'_> {
         if self.steps.is_multiple_of(self.force_every_steps) {
             let dt = self.timestep_s * self.force_every_steps as f64;
             self.pad_force.update(twin.pad_normal_force_n(), dt);
+            self.ball_force.update(twin.ball_normal_force_n(), dt);
             self.sleeve_force.update(twin.sleeve_force_n(), dt);
         }
     }
@@ -218,8 +221,10 @@ impl DriftObserver for TwinLogger<'_> {
                 erm_commanded_hz: Some(run.spin.sign() * run.freq_hz),
                 erm_measured_hz: Some(twin.erm_speed_hz()),
                 erm_spin: Some(if erm_on { run.spin.sign() as i8 } else { 0 }),
-                grip_force_n: self.sleeve_force.value(),
+                grip_force_n: Some(twin.static_grip_n()),
+                ball_normal_force_n: self.ball_force.value(),
                 pad_normal_force_n: self.pad_force.value(),
+                sleeve_force_n: self.sleeve_force.value(),
                 object_velocity_mm_s: velocity,
                 position_error_mm: None,
             });

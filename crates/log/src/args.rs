@@ -15,7 +15,12 @@ pub struct RerunFlags {
     stdout: bool,
     /// `--save FILE.rrd`, where given.
     save: Option<std::path::PathBuf>,
+    /// `--connect [URL]`, where given (`Some(None)`: the default URL).
+    connect: Option<Option<String>>,
 }
+
+/// Where `--connect` with no URL sends the recording (Rerun's default).
+pub const DEFAULT_CONNECT_URL: &str = "rerun+http://127.0.0.1:9876/proxy";
 
 /// The argument ids `rerun::clap::RerunArgs` defines that turn logging on.
 const SINK_FLAGS: [&str; 4] = ["spawn", "save", "connect", "stdout"];
@@ -34,6 +39,13 @@ impl RerunFlags {
     /// The file `--save` writes, where given.
     pub fn save_path(&self) -> Option<&std::path::Path> {
         self.save.as_deref()
+    }
+
+    /// The viewer `--connect` sends to, where given.
+    pub fn connect_url(&self) -> Option<&str> {
+        self.connect
+            .as_ref()
+            .map(|url| url.as_deref().unwrap_or(DEFAULT_CONNECT_URL))
     }
 
     /// The wrapped Rerun arguments (used only when [`Self::requested`]).
@@ -75,11 +87,24 @@ impl FromArgMatches for RerunFlags {
             .ok()
             .flatten()
             .cloned();
+        // `--connect` with or without a URL (the value is optional).
+        let connect = matches!(
+            matches.value_source("connect"),
+            Some(ValueSource::CommandLine | ValueSource::EnvVariable)
+        )
+        .then(|| {
+            matches
+                .try_get_one::<String>("connect")
+                .ok()
+                .flatten()
+                .cloned()
+        });
         Ok(Self {
             args,
             requested,
             stdout,
             save,
+            connect,
         })
     }
 

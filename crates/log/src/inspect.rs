@@ -16,6 +16,10 @@ pub struct RowCounts {
     pub temporal_rows: BTreeMap<String, usize>,
     /// Rows of the blueprint (viewer layout) sent with the recording, all entities together.
     pub blueprint_rows: usize,
+    /// The earliest time of each entity's rows on the `sim_time` timeline (s).
+    pub first_sim_time_s: BTreeMap<String, f64>,
+    /// Every value of each time series (the `Scalars` rows), in logging order.
+    pub scalars: BTreeMap<String, Vec<f64>>,
 }
 
 impl RowCounts {
@@ -68,6 +72,21 @@ pub fn rows_per_entity(rrd: &[u8]) -> Result<RowCounts, LogError> {
         }
         let path = chunk.entity_path().to_string();
         let path = path.trim_start_matches('/').to_string();
+        for column in chunk.timelines().values() {
+            if column.name() == "sim_time" {
+                let t = column.time_range().min().as_i64() as f64 * 1e-9;
+                let first = counts.first_sim_time_s.entry(path.clone()).or_insert(t);
+                *first = first.min(t);
+            }
+        }
+        for id in chunk.components_identifiers() {
+            if id.as_str().ends_with("scalars") {
+                let values = counts.scalars.entry(path.clone()).or_default();
+                for slice in chunk.iter_slices::<f64>(id) {
+                    values.extend_from_slice(slice);
+                }
+            }
+        }
         let map = if chunk.is_static() {
             &mut counts.static_rows
         } else {

@@ -7,7 +7,7 @@
 //! # What a run loop calls
 //! The command flattens [`RerunFlags`] into its arguments (`#[command(flatten)] rerun: RerunFlags`), makes
 //! the recorder with `Recorder::from_flags(&args.rerun, Clock::Sim /* twin */ or Clock::Wall /* hardware */,
-//! Layout::RunLoop)?`, and hands `vfm_core::run_controller_observed` a [`RunLogger`] over it. The logger
+//! Layout::run_loop(world, link))?`, and hands `vfm_core::run_controller_observed` a [`RunLogger`] over it. The logger
 //! is a `vfm_core::RunObserver`: at the start it logs the rig's geometry (`Rig::scene`, where the rig has a
 //! model of itself) with [`Recorder::log_scene_static`]; at every control frame (30 Hz), from the loop's
 //! `FrameRecord` and what the rig offers through the core traits:
@@ -101,9 +101,15 @@ pub mod paths {
     pub const ERM_MEASURED_HZ: &str = "plots/erm/measured_hz";
     /// +1 ccw, −1 cw, 0 off.
     pub const ERM_SPIN: &str = "plots/erm/spin";
+    /// f_b, the grip preload: the ball's normal force on the object at rest (ERM off).
     pub const GRIP_FORCE_N: &str = "plots/force/grip_n";
-    /// Pad contact normal force, low-passed.
+    /// The ball's normal force on the object while it runs (averaged: mean over each control frame, or
+    /// low-passed at physics rate).
+    pub const BALL_NORMAL_N: &str = "plots/force/ball_normal_n";
+    /// The pad's normal force on the object (averaged, as the ball's).
     pub const PAD_NORMAL_N: &str = "plots/force/pad_normal_n";
+    /// The sleeve's spring force (averaged): the preload as the vibration leaves it.
+    pub const SLEEVE_N: &str = "plots/force/sleeve_n";
     pub const VELOCITY_X_MM_S: &str = "plots/velocity/x_mm_s";
     pub const VELOCITY_Y_MM_S: &str = "plots/velocity/y_mm_s";
     pub const SPEED_MM_S: &str = "plots/velocity/speed_mm_s";

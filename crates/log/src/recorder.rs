@@ -17,6 +17,8 @@ const TRAIL_MAX_POINTS: usize = 4000;
 const TRAIL_MIN_STEP_M: f64 = 0.1e-3;
 /// Length of the θ arrow on the object plane (m).
 const THETA_ARROW_M: f32 = 0.015;
+/// How far a pose's label sits beside its centre (m).
+const LABEL_SIDE_M: f32 = 6e-3;
 /// Axis length of the object pose markers (m).
 const OBJECT_AXES_M: f32 = 0.02;
 /// Time series are buffered and sent as columns once they span this much of the run's time (s): one message per
@@ -75,10 +77,13 @@ pub struct Signals {
     pub erm_measured_hz: Option<f64>,
     /// +1 ccw, −1 cw, 0 off.
     pub erm_spin: Option<i8>,
-    /// Grip preload f_b (N).
+    /// Grip preload f_b (N): the ball's normal force at rest.
     pub grip_force_n: Option<f64>,
-    /// Pad contact normal force (N), low-passed (see [`super::LowPass`]).
+    /// The ball's, the pad's normal force and the sleeve's spring force while running (N), averaged
+    /// (a frame's mean, or low-passed with [`super::LowPass`]).
+    pub ball_normal_force_n: Option<f64>,
     pub pad_normal_force_n: Option<f64>,
+    pub sleeve_force_n: Option<f64>,
     /// Object velocity in frame O (mm/s); the speed is logged with it.
     pub object_velocity_mm_s: Option<[f64; 2]>,
 }
@@ -109,10 +114,61 @@ pub enum EventLevel {
     Error,
 }
 
+/// How long `--connect` waits for a viewer to accept the connection.
+const CONNECT_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(3);
+
+/// `--connect URL` with no viewer there would buffer in memory and block at the end of the run: find
+/// out first, within [`CONNECT_TIMEOUT`].
+fn check_viewer_listens(url: &str) -> Result<(), LogError> {
+    use std::net::ToSocketAddrs;
+    let fail = |why: String| LogError::Start {
+        reason: format!(
+            "no Rerun viewer at {url}: {why}. Start one with `rerun` (`scripts/setup.sh --viewer` \
+             installs it), or record to a file with --save FILE.rrd"
+        ),
+    };
+    let authority = url
+        .split("://")
+        .nth(1)
+        .and_then(|rest| rest.split('/').next())
+        .filter(|a| !a.is_empty())
+        .ok_or_else(|| fail("not a rerun+http://HOST:PORT/proxy URL".into()))?;
+    let default_port = if url.starts_with("rerun+https") {
+        443
+    } else {
+        9876
+    };
+    let with_port = if authority
+        .rsplit_once(':')
+        .is_some_and(|(_, p)| p.parse::<u16>().is_ok())
+    {
+        authority.to_string()
+    } else {
+        format!("{authority}:{default_port}")
+    };
+    let addrs: Vec<_> = with_port
+        .to_socket_addrs()
+        .map_err(|e| fail(format!("cannot resolve {with_port}: {e}")))?
+        .collect();
+    let connected = addrs
+        .iter()
+        .any(|a| std::net::TcpStream::connect_timeout(a, CONNECT_TIMEOUT).is_ok());
+    if connected {
+        Ok(())
+    } else {
+        Err(fail(format!(
+            "nothing accepted a connection on {with_port} within {} s",
+            CONNECT_TIMEOUT.as_secs()
+        )))
+    }
+}
+
 /// Logs a run to Rerun, or does nothing when disabled.
 pub struct Recorder {
     stream: Option<RecordingStream>,
-    clock: Clock,
+    pub(super) clock: Clock,
+    /// The views sent; the scene's focus is sent again with them once the scene is known.
+    pub(super) layout: Option<Layout>,
     wall_start_s: f64,
     trail: Vec<[f32; 3]>,
     estimate_shown: bool,
@@ -141,6 +197,7 @@ impl Recorder {
         Self {
             stream: None,
             clock: Clock::Sim,
+            layout: None,
             wall_start_s: 0.0,
             trail: Vec::new(),
             estimate_shown: false,
@@ -167,13 +224,18 @@ impl Recorder {
                 reason: format!("cannot create {} for the recording: {e}", parent.display()),
             })?;
         }
+        if let Some(url) = flags.connect_url() {
+            check_viewer_listens(url)?;
+        }
         let (stream, _serve_guard) = flags
             .rerun_args()
             .init_with_blueprint(APPLICATION_ID, super::default_blueprint(clock, layout))
             .map_err(|e| LogError::Start {
                 reason: format!("{e:#}"),
             })?;
-        Ok(Self::from_stream(stream, clock))
+        let mut recorder = Self::from_stream(stream, clock);
+        recorder.layout = Some(layout);
+        Ok(recorder)
     }
 
     /// Wraps a stream made elsewhere and logs the static conventions (`world` up axis, series names).
@@ -200,7 +262,9 @@ impl Recorder {
             .map_err(|e| LogError::Start {
                 reason: e.to_string(),
             })?;
-        Ok((Self::from_stream(stream, clock), storage))
+        let mut recorder = Self::from_stream(stream, clock);
+        recorder.layout = Some(layout);
+        Ok((recorder, storage))
     }
 
     pub fn is_enabled(&self) -> bool {
@@ -268,10 +332,12 @@ impl Recorder {
             (paths::ERM_COMMANDED_HZ, "ERM commanded (Hz)"),
             (paths::ERM_MEASURED_HZ, "ERM measured (Hz, + ccw)"),
             (paths::ERM_SPIN, "ERM spin (+1 ccw, -1 cw, 0 off)"),
-            (paths::GRIP_FORCE_N, "grip f_b (N)"),
-            (paths::PAD_NORMAL_N, "pad normal force, low-passed (N)"),
-            (paths::VELOCITY_X_MM_S, "v_x (mm/s)"),
-            (paths::VELOCITY_Y_MM_S, "v_y (mm/s)"),
+            (paths::GRIP_FORCE_N, "f_b: ball normal force at rest (N)"),
+            (paths::BALL_NORMAL_N, "ball normal force, running mean (N)"),
+            (paths::PAD_NORMAL_N, "pad normal force, running mean (N)"),
+            (paths::SLEEVE_N, "sleeve spring force, running mean (N)"),
+            (paths::VELOCITY_X_MM_S, "v_x in O (mm/s)"),
+            (paths::VELOCITY_Y_MM_S, "v_y in O (mm/s)"),
             (paths::SPEED_MM_S, "speed (mm/s)"),
             (paths::ROUND_TRIP_MS, "round trip (ms)"),
             (paths::CRC_ERRORS, "CRC errors"),
@@ -304,6 +370,7 @@ impl Recorder {
                 pose,
                 "truth",
                 [60, 200, 60],
+                LABEL_SIDE_M,
             ));
         }
         match estimate {
@@ -312,8 +379,9 @@ impl Recorder {
                     &rec,
                     paths::OBJECT_ESTIMATE,
                     pose,
-                    "estimate",
+                    "camera",
                     [230, 120, 30],
+                    -LABEL_SIDE_M,
                 ));
                 self.estimate_shown = true;
             }
@@ -404,7 +472,9 @@ impl Recorder {
             (paths::ERM_MEASURED_HZ, signals.erm_measured_hz),
             (paths::ERM_SPIN, signals.erm_spin.map(f64::from)),
             (paths::GRIP_FORCE_N, signals.grip_force_n),
+            (paths::BALL_NORMAL_N, signals.ball_normal_force_n),
             (paths::PAD_NORMAL_N, signals.pad_normal_force_n),
+            (paths::SLEEVE_N, signals.sleeve_force_n),
             (
                 paths::VELOCITY_X_MM_S,
                 signals.object_velocity_mm_s.map(|v| v[0]),
@@ -569,22 +639,25 @@ fn on_plane(p: [f64; 2]) -> [f32; 3] {
     [p[0] as f32, p[1] as f32, 0.0]
 }
 
+/// A pose's axes and centre in frame O, its label `label_side_m` off the centre along the object's y
+/// (truth and estimate sit on top of each other: their labels go to opposite sides).
 fn log_planar_pose(
     rec: &RecordingStream,
     path: &str,
     pose: PlanarPose,
     label: &str,
     color: [u8; 3],
+    label_side_m: f32,
 ) -> rerun::RecordingStreamResult<()> {
     let half = (pose.yaw_rad * 0.5) as f32;
     let transform = rerun::Transform3D::from_translation_rotation(
         [pose.x_m as f32, pose.y_m as f32, 0.0],
         rerun::Quaternion::from_xyzw([0.0, 0.0, half.sin(), half.cos()]),
     );
-    let marker = rerun::Points3D::new([[0.0f32, 0.0, 0.0]])
-        .with_labels([label])
+    let marker = rerun::Points3D::new([[0.0f32, 0.0, 0.0], [0.0, label_side_m, 0.0]])
+        .with_labels(["", label])
         .with_colors([color])
-        .with_radii([0.8e-3]);
+        .with_radii([0.8e-3, 0.0]);
     rec.log(
         path,
         &[

@@ -4,7 +4,52 @@
 
 use vfm_core::{FrameRecord, PlanarPose, Rig, RunObserver, RunStart};
 
-use super::{CameraView, ControlView, EventLevel, Recorder, Signals};
+use super::{CameraView, ControlView, EventLevel, LowPass, Recorder, Signals};
+
+/// The measured velocity is differenced from frame to frame and low-passed at this cut-off (Hz):
+/// webcam poses jitter by ~0.3 mm, 9 mm/s at 30 Hz unfiltered.
+const VELOCITY_CUTOFF_HZ: f64 = 2.0;
+
+/// The object's velocity in frame O from its measured positions (mm/s), low-passed.
+#[derive(Debug, Clone)]
+pub struct PoseVelocity {
+    last: Option<(f64, [f64; 2])>,
+    filters: [LowPass; 2],
+}
+
+impl Default for PoseVelocity {
+    fn default() -> Self {
+        Self {
+            last: None,
+            filters: [LowPass::new(VELOCITY_CUTOFF_HZ); 2],
+        }
+    }
+}
+
+impl PoseVelocity {
+    /// Feeds a position (mm) measured at `stamp_s`; the filtered velocity once two distinct frames
+    /// were seen. A repeated stamp (the same frame again) changes nothing.
+    pub fn update(&mut self, stamp_s: f64, position_mm: [f64; 2]) -> Option<[f64; 2]> {
+        match self.last {
+            Some((t, p)) if stamp_s > t + 1e-9 => {
+                let dt = stamp_s - t;
+                self.last = Some((stamp_s, position_mm));
+                Some([
+                    self.filters[0].update((position_mm[0] - p[0]) / dt, dt),
+                    self.filters[1].update((position_mm[1] - p[1]) / dt, dt),
+                ])
+            }
+            Some(_) => self.filters[0]
+                .value()
+                .zip(self.filters[1].value())
+                .map(|(x, y)| [x, y]),
+            None => {
+                self.last = Some((stamp_s, position_mm));
+                None
+            }
+        }
+    }
+}
 
 /// Logs a run to a [`Recorder`] (a disabled one costs nothing).
 pub struct RunLogger<'a> {
@@ -13,6 +58,9 @@ pub struct RunLogger<'a> {
     path_m: Vec<[f64; 2]>,
     /// Whether the last frame was tracked: events mark the changes, not every frame.
     tracked: Option<bool>,
+    velocity: PoseVelocity,
+    /// Added to every record's time: a run that follows another in the same recording.
+    time_offset_s: f64,
 }
 
 impl<'a> RunLogger<'a> {
@@ -21,7 +69,16 @@ impl<'a> RunLogger<'a> {
             recorder,
             path_m: Vec::new(),
             tracked: None,
+            velocity: PoseVelocity::default(),
+            time_offset_s: 0.0,
         }
+    }
+
+    /// Logs this run `offset_s` later on the timeline (the second run of a recording starts where the
+    /// first ended). The records' own times, as the JSON has them, are unchanged.
+    pub fn with_time_offset(mut self, offset_s: f64) -> Self {
+        self.time_offset_s = offset_s;
+        self
     }
 
     /// Shows `path_m` (frame O, m) as the planned path, with the current goal as its carrot.
@@ -50,7 +107,7 @@ impl RunObserver for RunLogger<'_> {
         if !recorder.is_enabled() {
             return;
         }
-        recorder.set_time(record.t_s, record.index as i64);
+        recorder.set_time(self.time_offset_s + record.t_s, record.index as i64);
         let world = rig.world();
         if let Some(world) = &world {
             recorder.log_body_poses(&world.body_poses);
@@ -102,6 +159,9 @@ impl RunObserver for RunLogger<'_> {
             (Some(p), Some(g)) => Some((p[0] - g[0]).hypot(p[1] - g[1])),
             _ => None,
         };
+        let velocity = record
+            .measured_mm
+            .and_then(|p| self.velocity.update(record.pose_stamp_s, p));
         let spin = if record.erm_on {
             record.spin.sign() as i8
         } else {
@@ -114,9 +174,11 @@ impl RunObserver for RunLogger<'_> {
             erm_commanded_hz: Some(record.erm_commanded_hz),
             erm_measured_hz: Some(record.erm_measured_hz),
             erm_spin: Some(spin),
-            grip_force_n: world.and_then(|w| w.grip_force_n),
-            pad_normal_force_n: None,
-            object_velocity_mm_s: None,
+            grip_force_n: world.as_ref().and_then(|w| w.grip_force_n),
+            ball_normal_force_n: world.as_ref().and_then(|w| w.ball_normal_force_n),
+            pad_normal_force_n: world.as_ref().and_then(|w| w.pad_normal_force_n),
+            sleeve_force_n: world.as_ref().and_then(|w| w.sleeve_force_n),
+            object_velocity_mm_s: velocity,
         });
         if let Some(link) = &record.link {
             recorder.log_link_stats(link);

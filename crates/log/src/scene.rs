@@ -45,6 +45,39 @@ pub fn geom_entity_paths(scene: &SceneGeometry) -> Vec<String> {
         .collect()
 }
 
+/// The bodies the 3-D views focus on, by MJCF name: the gripper (both fingers hang below it) with
+/// the object for the grasp view; the object, the VFM's pad and the passive finger's ball mount for
+/// the object plane's close-up.
+const GRASP_ROOTS: [&str; 2] = ["gripper_base", "object"];
+const PLANE_ROOTS: [&str; 3] = ["object", "vfm_pad", "passive_mount"];
+
+/// Where the 3-D views look in this scene. Without a gripper (the finger-only scene) the whole rig is
+/// the grasp: every top-level body, not the floor.
+pub fn focus_of(scene: &SceneGeometry) -> super::blueprint::Focus {
+    let all = body_entity_paths(scene);
+    let find = |names: &[&str]| -> Vec<String> {
+        names
+            .iter()
+            .filter_map(|n| scene.bodies.iter().position(|b| b.name == *n))
+            .map(|b| all[b].clone())
+            .collect()
+    };
+    let mut grasp = find(&GRASP_ROOTS);
+    if !scene.bodies.iter().any(|b| b.name == GRASP_ROOTS[0]) {
+        grasp = scene
+            .bodies
+            .iter()
+            .zip(&all)
+            .filter(|(b, _)| b.parent.is_none())
+            .map(|(_, p)| p.clone())
+            .collect();
+    }
+    super::blueprint::Focus {
+        grasp,
+        plane: find(&PLANE_ROOTS),
+    }
+}
+
 pub(crate) fn transform(pose: &Pose3) -> rerun::Transform3D {
     let [w, x, y, z] = pose.quaternion_wxyz();
     let t = pose.translation_m;
@@ -68,6 +101,18 @@ impl Recorder {
         let Some(rec) = self.stream().cloned() else {
             return;
         };
+        // Now that the scene is known, the 3-D views are narrowed to the grasp.
+        if let Some(layout) = self.layout.filter(|l| l.scene) {
+            let focus = focus_of(scene);
+            let sent = super::blueprint::blueprint(self.clock, layout, Some(&focus)).send(
+                &rec,
+                rerun::blueprint::BlueprintActivation {
+                    make_active: true,
+                    make_default: true,
+                },
+            );
+            self.record(sent);
+        }
         for (body, path) in scene.bodies.iter().zip(&all) {
             if !body.moving {
                 self.record(rec.log_static(path.as_str(), &transform(&body.offset)));

@@ -33,7 +33,15 @@ pub struct TwinRig {
     tracking: Option<TwinTracking>,
     /// The model's geometry, derived once (viewers ask for it at every run's start).
     scene: std::sync::OnceLock<SceneGeometry>,
+    /// Ball, pad and sleeve forces summed over the samples since the last frame, and their count.
+    force_sums: [f64; 3],
+    force_samples: u32,
+    /// Their means over the last frame interval (N).
+    frame_forces: Option<[f64; 3]>,
 }
+
+/// Forces are sampled every this many physics steps (50 kHz / 8: 31 samples per 200 Hz period).
+const FORCE_SAMPLE_EVERY_STEPS: u64 = 8;
 
 impl TwinRig {
     /// A rig whose poses are MuJoCo's ground truth (`PoseMode::Truth`) or the camera's with the
@@ -75,6 +83,9 @@ impl TwinRig {
             point_local_m,
             tracking,
             scene: std::sync::OnceLock::new(),
+            force_sums: [0.0; 3],
+            force_samples: 0,
+            frame_forces: None,
         };
         rig.capture_frame()?;
         Ok(rig)
@@ -89,6 +100,11 @@ impl TwinRig {
     }
 
     fn capture_frame(&mut self) -> Result<(), RigError> {
+        if self.force_samples > 0 {
+            let n = f64::from(self.force_samples);
+            self.frame_forces = Some(self.force_sums.map(|f| f / n));
+            (self.force_sums, self.force_samples) = ([0.0; 3], 0);
+        }
         let stamp_s = self.twin.sim_time_s();
         match self.mode {
             PoseMode::Truth => {
@@ -187,7 +203,18 @@ impl Clock for TwinRig {
         while self.twin.sim_time_s() + 0.5 * dt < t_s {
             let until = self.next_frame_s.min(t_s);
             let steps = ((until - self.twin.sim_time_s()) / dt).round().max(1.0) as usize;
-            self.twin.step_n(steps)?;
+            // The same steps as `step_n`; every few, the forces are read for the frame's means.
+            let (mut sums, mut samples, mut step) = (self.force_sums, self.force_samples, 0u64);
+            self.twin.step_n_observed(steps, |twin| {
+                step += 1;
+                if step.is_multiple_of(FORCE_SAMPLE_EVERY_STEPS) {
+                    sums[0] += twin.ball_normal_force_n();
+                    sums[1] += twin.pad_normal_force_n();
+                    sums[2] += twin.sleeve_force_n();
+                    samples += 1;
+                }
+            })?;
+            (self.force_sums, self.force_samples) = (sums, samples);
             if self.twin.sim_time_s() + 0.5 * dt >= self.next_frame_s {
                 self.capture_frame()?;
             }
@@ -218,6 +245,9 @@ impl Rig for TwinRig {
             frame_o_world: self.twin.frame_o_pose(),
             body_poses: crate::body_poses(self.twin.data()),
             grip_force_n: Some(self.twin.static_grip_n()),
+            ball_normal_force_n: self.frame_forces.map(|f| f[0]),
+            pad_normal_force_n: self.frame_forces.map(|f| f[1]),
+            sleeve_force_n: self.frame_forces.map(|f| f[2]),
         })
     }
 }

@@ -77,6 +77,9 @@ pub fn scene_geometry(model: &MjModel) -> SceneGeometry {
         })
         .collect();
     let mut geoms = Vec::new();
+    // Unnamed geoms are numbered within their body (`<body>/geoms/geom0`, ...): stable when other
+    // bodies gain or lose geoms.
+    let mut unnamed_in_body = vec![0usize; model.ffi().nbody as usize];
     for g in 0..model.ffi().ngeom as usize {
         let body = model.geom_bodyid()[g] as usize;
         let (Some(rgba), Some(shape)) = (
@@ -85,9 +88,19 @@ pub fn scene_geometry(model: &MjModel) -> SceneGeometry {
         ) else {
             continue;
         };
+        let name = match model
+            .id_to_name(MjtObjBase::mjOBJ_GEOM, g)
+            .filter(|n| !n.is_empty())
+        {
+            Some(n) => entity_name(Some(n), "geom", g),
+            None => {
+                unnamed_in_body[body] += 1;
+                format!("geom{}", unnamed_in_body[body] - 1)
+            }
+        };
         geoms.push(SceneGeom {
             body: body.checked_sub(1),
-            name: entity_name(model.id_to_name(MjtObjBase::mjOBJ_GEOM, g), "geom", g),
+            name,
             shape,
             rgba,
             offset: Pose3::from_quaternion(model.geom_pos()[g], model.geom_quat()[g]),
