@@ -1,17 +1,21 @@
 #!/usr/bin/env bash
-# Records a `vfm sim --save`, serves it with Rerun's web viewer bound to 127.0.0.1 and screenshots the viewer with
-# headless Chromium (WebGL on SwiftShader): assets/screenshots/rerun_sim.png by default.
-# Needs: the `rerun` CLI (`pip install rerun-sdk==0.36.3`) and Chromium (`apt-get install chromium`).
-# usage: scripts/screenshot.sh [OUT.png] [extra vfm sim flags...]
+# Records `vfm demo` (the disk driven to a goal and around a circle, camera in the loop), serves it
+# with Rerun's web viewer bound to 127.0.0.1 and screenshots the viewer with headless Chromium (WebGL
+# on SwiftShader): assets/screenshots/rerun_demo.png by default.
+# Needs: the `rerun` CLI (`scripts/setup.sh --viewer` installs rerun-sdk==0.36.3) and Chromium
+# (`apt-get install chromium`).
+# usage: scripts/screenshot.sh [OUT.png] [extra vfm demo flags...]
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
-out=${1:-$repo/assets/screenshots/rerun_sim.png}
+out=${1:-$repo/assets/screenshots/rerun_demo.png}
 shift || true
 width=${VFM_SCREENSHOT_WIDTH:-1600} height=${VFM_SCREENSHOT_HEIGHT:-1000}
 web_port=${VFM_SCREENSHOT_WEB_PORT:-9090} grpc_port=${VFM_SCREENSHOT_GRPC_PORT:-9876} devtools_port=${VFM_SCREENSHOT_DEVTOOLS_PORT:-9222}
-wait_s=${VFM_SCREENSHOT_WAIT_S:-25}
+wait_s=${VFM_SCREENSHOT_WAIT_S:-60}
 
-command -v rerun >/dev/null || { echo "screenshot: no rerun CLI; pip install rerun-sdk==0.36.3" >&2; exit 1; }
+cache="${XDG_CACHE_HOME:-$HOME/.cache}/vfm"
+[ -x "$cache/viewer/bin/rerun" ] && PATH="$cache/viewer/bin:$PATH"
+command -v rerun >/dev/null || { echo "screenshot: no rerun CLI; scripts/setup.sh --viewer installs it" >&2; exit 1; }
 chromium=$(command -v chromium || command -v chromium-browser || command -v google-chrome || true)
 [ -n "$chromium" ] || { echo "screenshot: no Chromium; apt-get install chromium" >&2; exit 1; }
 version=$(rerun --version 2>/dev/null | awk 'NR == 1 {print $2}') || true
@@ -31,8 +35,8 @@ trap cleanup EXIT
 bash "$repo/scripts/setup.sh"
 export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$HOME/.cache/vfm/target}
 (cd "$repo" && cargo build --release --quiet)
-rrd="$work/sim.rrd"
-"$CARGO_TARGET_DIR/release/vfm" sim --duration-s 0.6 --steer-deg 30 --freq-hz 220 "$@" --save "$rrd"
+rrd="$work/demo.rrd"
+"$CARGO_TARGET_DIR/release/vfm" demo --json "$work/demo.json" "$@" --save "$rrd"
 
 setsid rerun --serve-web "$rrd" --bind 127.0.0.1 --web-viewer-port "$web_port" --port "$grpc_port" >"$work/rerun.log" 2>&1 &
 pids+=($!)

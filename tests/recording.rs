@@ -836,3 +836,36 @@ fn connect_to_no_viewer_fails_within_seconds() {
         "{stderr}"
     );
 }
+
+/// `vfm sim --camera` logs the overhead camera at its 30 Hz: the frame, the detected markers and the
+/// tracker's pose, with the camera view in the blueprint.
+#[test]
+fn vfm_sim_camera_logs_frames_detections_and_the_tracked_pose() {
+    let path = std::env::temp_dir().join(format!("vfm-sim-camera-{}.rrd", std::process::id()));
+    let out = Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args(["sim", "--duration-s", "0.1", "--camera", "--save"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows = rows_per_entity(&std::fs::read(&path).unwrap()).unwrap();
+    std::fs::remove_file(&path).ok();
+    // frames at 0, 33, 67 and 100 ms
+    assert_eq!(rows.temporal(paths::CAMERA_IMAGE), 4);
+    assert_eq!(rows.temporal(paths::MARKERS), 4);
+    assert!(
+        rows.temporal(paths::OBJECT_ESTIMATE) >= 3,
+        "{:?}",
+        rows.temporal_rows
+    );
+    let refused = Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args(["sim", "--camera"])
+        .output()
+        .unwrap();
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("--save"));
+}

@@ -7,7 +7,7 @@ use clap::Args;
 use serde::Serialize;
 
 use vfm_core::control::{GoalController, Path, GOAL_TOLERANCE_M};
-use vfm_core::{run_controller_observed, Clock as _};
+use vfm_core::run_controller_observed;
 use vfm_experiments::paths::track_path;
 use vfm_log::{Clock, Layout, Recorder, RerunFlags, RunLogger};
 
@@ -58,29 +58,23 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     let mut recorder = Recorder::from_flags(&flags, Clock::Sim, Layout::run_loop(true, false))?;
     println!("demo: the twin (MuJoCo, camera in the loop through ArUco) drives the disk");
     let mut rig = AnyRig::build(&rig_args)?;
-    let first_start_s = rig.as_rig().now_s();
+    // One logger for both runs: it puts the second after the first on the recording's timeline.
+    let mut logger = RunLogger::new(&mut recorder);
     let goto = run_controller_observed(
         rig.as_rig(),
         &mut GoalController::direct(goal, GOAL_TOLERANCE_M),
         goal,
         &settings,
-        &mut RunLogger::new(&mut recorder),
+        &mut logger,
         |_| {},
     )?;
     println!(
         "  1. to ({:.0}, {:.0}) mm: reached {}, final error {:.2} mm, {:.2} s",
         args.goal_mm[0], args.goal_mm[1], goto.reached, goto.final_error_mm, goto.time_s
     );
-    // The second run follows the first on the recording's timeline.
-    let offset_s = rig.as_rig().now_s() - first_start_s;
-    let track = track_path(
-        rig.as_rig(),
-        &path,
-        &settings,
-        &mut RunLogger::new(&mut recorder)
-            .with_path(&path.points_m)
-            .with_time_offset(offset_s),
-    )?;
+    logger.set_path(&path.points_m);
+    let track = track_path(rig.as_rig(), &path, &settings, &mut logger)?;
+    drop(logger);
     println!(
         "  2. {} path: completed {}, tracking RMSE {:.2} mm, {:.2} s",
         path.name, track.completed, track.rmse_mm, track.report.time_s

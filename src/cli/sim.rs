@@ -38,8 +38,9 @@ pub struct SimArgs {
     /// Object: disk, utility_knife, ruler, id_card, paper_sheet, paperboard, cardboard.
     #[arg(long, default_value = "disk")]
     pub object: String,
-    /// Simulated duration (s).
-    #[arg(long, default_value_t = 2.0)]
+    /// Simulated duration (s): at 200 Hz the disk drifts ~18 mm/s, and it leaves the grasp ~30 mm
+    /// from O.
+    #[arg(long, default_value_t = 1.0)]
     pub duration_s: f64,
     /// Scene: the full rig, or the finger alone (faster).
     #[arg(long, value_enum, default_value_t = SceneKind::Full)]
@@ -59,6 +60,10 @@ pub struct SimArgs {
     /// Write the summary and trajectory here.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Log the overhead camera too (with a Rerun flag): frames rendered at 30 Hz, the detected
+    /// markers and the pose the ArUco tracker measures next to the truth.
+    #[arg(long)]
+    pub camera: bool,
     /// Rerun logging (none of these flags: no logging).
     #[command(flatten)]
     pub rerun: RerunFlags,
@@ -105,8 +110,23 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
         duration_s: args.duration_s,
         sample_hz: args.sample_hz,
     };
-    let mut recorder = Recorder::from_flags(&args.rerun, Clock::Sim, Layout::OPEN_LOOP_TWIN)?;
+    if args.camera && !args.rerun.requested() {
+        anyhow::bail!(
+            "--camera logs the camera to Rerun: add --save FILE.rrd, --spawn or --connect"
+        );
+    }
+    if args.camera && args.scene != SceneKind::Full {
+        anyhow::bail!("--camera needs --scene full (the finger-only scene has no overhead camera)");
+    }
+    let layout = Layout {
+        camera: args.camera,
+        ..Layout::OPEN_LOOP_TWIN
+    };
+    let mut recorder = Recorder::from_flags(&args.rerun, Clock::Sim, layout)?;
     let mut logger = TwinLogger::new(&mut recorder, TwinLogRates::default())?;
+    if args.camera {
+        logger = logger.with_camera();
+    }
     let bar = super::progress_bar(1000, "simulating");
     let summary = run_drift_observed(
         config,

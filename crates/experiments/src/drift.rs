@@ -127,6 +127,9 @@ pub trait DriftObserver {
     fn on_step(&mut self, _twin: &Twin) {}
     /// After every trajectory sample (`sample_hz`), including the first one at the start.
     fn on_sample(&mut self, _twin: &Twin) {}
+    /// After [`Self::on_sample`], with the twin to render from (rendering syncs the renderer's scene
+    /// from the state; the state itself is left as it is).
+    fn on_sample_render(&mut self, _twin: &mut Twin) {}
     /// After the run, with its summary.
     fn on_end(&mut self, _twin: &Twin, _summary: &DriftSummary) {}
 }
@@ -176,6 +179,7 @@ pub fn run_drift_observed(
     };
     record(&twin);
     observer.on_sample(&twin);
+    observer.on_sample_render(&mut twin);
     let every_step = observer.wants_every_step();
     let (mut grip_sum, mut normal_sum) = (0.0, 0.0);
     for i in 0..samples {
@@ -188,6 +192,7 @@ pub fn run_drift_observed(
         normal_sum += twin.pad_normal_force_n();
         record(&twin);
         observer.on_sample(&twin);
+        observer.on_sample_render(&mut twin);
         on_progress((i + 1) as f64 / samples as f64);
     }
     let (fit_from_s, [vx, vy]) = fitted_velocity(&trajectory, run.duration_s);

@@ -87,6 +87,9 @@ pub struct TwinLogger<'a> {
     force_every_steps: usize,
     steps: usize,
     frame: i64,
+    /// With [`TwinLogger::with_camera`]: the overhead camera at its 30 Hz through the ArUco tracker.
+    camera_wanted: bool,
+    camera: Option<vfm_twin::camera::TwinTracking>,
 }
 
 impl<'a> TwinLogger<'a> {
@@ -112,7 +115,16 @@ impl<'a> TwinLogger<'a> {
             force_every_steps: 1,
             steps: 0,
             frame: 0,
+            camera_wanted: false,
+            camera: None,
         })
+    }
+
+    /// Also renders the overhead camera at 30 Hz (clean frames) and logs each frame, its detected
+    /// markers and the pose the tracker measured next to the truth.
+    pub fn with_camera(mut self) -> Self {
+        self.camera_wanted = true;
+        self
     }
 
     pub fn rates(&self) -> TwinLogRates {
@@ -136,8 +148,16 @@ impl DriftObserver for TwinLogger<'_> {
             .round()
             .max(1.0) as usize;
         self.recorder.set_time(twin.sim_time_s(), 0);
-        // No camera: `vfm sim` renders no frames, and a pinhole without an image blanked every time series plot of
-        // the 0.36 web viewer's page. The camera pipeline logs frames through `Recorder::log_camera`.
+        // The camera only with its frames: a pinhole without an image blanked every time series plot of the
+        // 0.36 web viewer's page.
+        if self.camera_wanted {
+            match vfm_twin::camera::TwinTracking::new(twin, vfm_vision::Degradation::CLEAN, 1) {
+                Ok(tracking) => self.camera = Some(tracking),
+                Err(e) => self
+                    .recorder
+                    .log_event(EventLevel::Warn, &format!("no camera: {e}")),
+            }
+        }
         self.recorder
             .log_scene_static(&vfm_twin::scene_geometry(twin.model()));
         let spin = if run.spin.sign() > 0.0 { "ccw" } else { "cw" };
@@ -165,6 +185,42 @@ impl DriftObserver for TwinLogger<'_> {
             self.ball_force.update(twin.ball_normal_force_n(), dt);
             self.sleeve_force.update(twin.sleeve_force_n(), dt);
         }
+    }
+
+    fn on_sample_render(&mut self, twin: &mut Twin) {
+        let Some(tracking) = self.camera.as_mut() else {
+            return;
+        };
+        let observation = match tracking.poll(twin) {
+            Ok(Some(observation)) => observation,
+            Ok(None) => return,
+            Err(e) => {
+                self.recorder
+                    .log_event(EventLevel::Warn, &format!("camera: {e}"));
+                self.camera = None;
+                return;
+            }
+        };
+        let Some(frame) = tracking.last_frame() else {
+            return;
+        };
+        let k = tracking.camera().intrinsics().pinhole();
+        let (position, rotation) = tracking.camera().pose_world(twin);
+        self.recorder.set_time(twin.sim_time_s(), self.frame);
+        self.recorder.log_camera(&vfm_log::CameraView {
+            width: frame.width,
+            height: frame.height,
+            rgb8: Some(&frame.rgb),
+            fx: k.fx,
+            fy: k.fy,
+            cx: k.cx,
+            cy: k.cy,
+            detections: tracking.last_detections(),
+            pose_world: Some(vfm_twin::sim::pose3(&position, &rotation)),
+        });
+        let estimate = observation.tracked().map(|t| t.pose_o);
+        self.recorder
+            .log_object_pose(Some(twin.object_pose_o()), estimate);
     }
 
     fn on_sample(&mut self, twin: &Twin) {

@@ -17,6 +17,20 @@ const TRAIL_MAX_POINTS: usize = 4000;
 const TRAIL_MIN_STEP_M: f64 = 0.1e-3;
 /// Length of the θ arrow on the object plane (m).
 const THETA_ARROW_M: f32 = 0.015;
+/// JPEG quality of the camera frames in a recording: the viewer's copy, not the tracker's input.
+const CAMERA_JPEG_QUALITY: u8 = 85;
+
+fn jpeg(rgb: &[u8], width: u32, height: u32) -> Result<Vec<u8>, image::ImageError> {
+    let mut out = Vec::with_capacity(64 * 1024);
+    image::codecs::jpeg::JpegEncoder::new_with_quality(&mut out, CAMERA_JPEG_QUALITY).encode(
+        rgb,
+        width,
+        height,
+        image::ExtendedColorType::Rgb8,
+    )?;
+    Ok(out)
+}
+
 /// How far a pose's label sits beside its centre (m).
 const LABEL_SIDE_M: f32 = 6e-3;
 /// Axis length of the object pose markers (m).
@@ -581,10 +595,16 @@ impl Recorder {
         if let Some(rgb) = camera.rgb8 {
             let expected = camera.width as usize * camera.height as usize * 3;
             if rgb.len() == expected {
-                self.record(rec.log(
-                    paths::CAMERA_IMAGE,
-                    &rerun::Image::from_rgb24(rgb.to_vec(), [camera.width, camera.height]),
-                ));
+                match jpeg(rgb, camera.width, camera.height) {
+                    Ok(bytes) => self.record(
+                        rec.log(
+                            paths::CAMERA_IMAGE,
+                            &rerun::EncodedImage::from_file_contents(bytes)
+                                .with_media_type(rerun::MediaType::JPEG),
+                        ),
+                    ),
+                    Err(e) => self.fail(&format!("cannot encode the camera frame: {e}")),
+                }
             } else {
                 self.fail(&format!(
                     "camera image has {} bytes, {}x{} RGB8 needs {expected}",

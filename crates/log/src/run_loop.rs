@@ -59,8 +59,13 @@ pub struct RunLogger<'a> {
     /// Whether the last frame was tracked: events mark the changes, not every frame.
     tracked: Option<bool>,
     velocity: PoseVelocity,
-    /// Added to every record's time: a run that follows another in the same recording.
-    time_offset_s: f64,
+    /// The rig's clock at the first run's first frame: later runs (a path's approach and the path,
+    /// a demo's goal and its path) go on the timeline where they happened, after it.
+    origin_s: Option<f64>,
+    /// This run's start on the recording's timeline (0 for the first run: its times are the JSON's).
+    run_offset_s: f64,
+    /// The rig that started the current run, announced at its first frame.
+    starting: Option<&'static str>,
 }
 
 impl<'a> RunLogger<'a> {
@@ -70,21 +75,22 @@ impl<'a> RunLogger<'a> {
             path_m: Vec::new(),
             tracked: None,
             velocity: PoseVelocity::default(),
-            time_offset_s: 0.0,
+            origin_s: None,
+            run_offset_s: 0.0,
+            starting: None,
         }
-    }
-
-    /// Logs this run `offset_s` later on the timeline (the second run of a recording starts where the
-    /// first ended). The records' own times, as the JSON has them, are unchanged.
-    pub fn with_time_offset(mut self, offset_s: f64) -> Self {
-        self.time_offset_s = offset_s;
-        self
     }
 
     /// Shows `path_m` (frame O, m) as the planned path, with the current goal as its carrot.
     pub fn with_path(mut self, path_m: &[[f64; 2]]) -> Self {
-        self.path_m = path_m.to_vec();
+        self.set_path(path_m);
         self
+    }
+
+    /// [`Self::with_path`] for the next run of the same logger (runs after the first follow it on
+    /// the timeline).
+    pub fn set_path(&mut self, path_m: &[[f64; 2]]) {
+        self.path_m = path_m.to_vec();
     }
 }
 
@@ -96,10 +102,8 @@ impl RunObserver for RunLogger<'_> {
         if let Some(scene) = &start.scene {
             self.recorder.log_scene_static(scene);
         }
-        self.recorder.log_event(
-            EventLevel::Info,
-            &format!("run started on the {} rig", start.rig),
-        );
+        // Announced at the run's first frame, on its time.
+        self.starting = Some(start.rig);
     }
 
     fn on_frame(&mut self, record: &FrameRecord, rig: &dyn Rig) {
@@ -107,7 +111,18 @@ impl RunObserver for RunLogger<'_> {
         if !recorder.is_enabled() {
             return;
         }
-        recorder.set_time(self.time_offset_s + record.t_s, record.index as i64);
+        if record.index == 0 {
+            let run_start_s = rig.now_s() - record.t_s;
+            let origin_s = *self.origin_s.get_or_insert(run_start_s);
+            self.run_offset_s = run_start_s - origin_s;
+        }
+        recorder.set_time(self.run_offset_s + record.t_s, record.index as i64);
+        if let Some(rig_name) = self.starting.take() {
+            recorder.log_event(
+                EventLevel::Info,
+                &format!("run started on the {rig_name} rig"),
+            );
+        }
         let world = rig.world();
         if let Some(world) = &world {
             recorder.log_body_poses(&world.body_poses);
