@@ -869,3 +869,55 @@ fn vfm_sim_camera_logs_frames_detections_and_the_tracked_pose() {
     assert!(!refused.status.success());
     assert!(String::from_utf8_lossy(&refused.stderr).contains("--save"));
 }
+
+/// An experiment's sweep takes the Rerun flags: a recording per point, each with its run's frames;
+/// `--stdout` (one stream) is refused before anything runs.
+#[test]
+fn a_sweep_records_each_point_on_its_own() {
+    let dir = std::env::temp_dir().join(format!("vfm-sweep-rrd-{}", std::process::id()));
+    let rrd = dir.join("sweep.rrd");
+    let out = Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args([
+            "experiment",
+            "frequency",
+            "--model",
+            "reduced",
+            "--freqs",
+            "150,200",
+        ])
+        .args(["--steps", "4", "--out"])
+        .arg(dir.join("out"))
+        .arg("--save")
+        .arg(&rrd)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for point in ["150hz", "200hz"] {
+        let file = dir.join(format!("sweep-{point}.rrd"));
+        let rows = rows_per_entity(&std::fs::read(&file).unwrap()).unwrap();
+        assert!(
+            rows.temporal(paths::THETA_COMMANDED_DEG) > 10,
+            "{point}: {:?}",
+            rows.temporal_rows
+        );
+    }
+    let refused = Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args([
+            "experiment",
+            "frequency",
+            "--model",
+            "reduced",
+            "--freqs",
+            "150",
+        ])
+        .args(["--steps", "4", "--stdout", "--out"])
+        .arg(dir.join("refused"))
+        .output()
+        .unwrap();
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("--save FILE.rrd"));
+}

@@ -16,7 +16,7 @@ use vfm_experiments::calibrate::{
     thesis_targets, with_inclination_grips, FrictionFit, GripFit, InclinationThresholds, Mechanism,
     MechanismFit, OperatingPoint,
 };
-use vfm_experiments::mechanism::{random_step_velocity, StepProtocol};
+use vfm_experiments::mechanism::StepProtocol;
 use vfm_twin::ObjectKind;
 
 use super::rig_args::{AnyRig, PhysicsModel, RigArgs};
@@ -83,6 +83,9 @@ pub struct CalibrateArgs {
     /// (with --frequency-targets) and report.md.
     #[arg(long, default_value = "out/calibration")]
     pub out: PathBuf,
+    /// A Rerun recording of each MuJoCo check run (`--save X.rrd` writes `X-<run>.rrd`).
+    #[command(flatten)]
+    pub rerun: vfm_log::RerunFlags,
 }
 
 #[derive(Debug, Serialize)]
@@ -387,24 +390,31 @@ fn inclination_report(fit: &InclinationFit) -> String {
 /// One random-step run of `object` in MuJoCo (full scene, ground truth) with the parameter file
 /// `params_json`: the MuJoCo check of every fit here. The outer error is the set-up's, the inner the run's
 /// (an object that leaves the grasp may be a result, not a failure).
+/// `label` names its recording where the command's Rerun flags ask for one.
 fn mujoco_random_steps(
     object: ObjectKind,
     freq_hz: f64,
     grip_n: f64,
     params_json: String,
     protocol: &StepProtocol,
+    rerun: (&vfm_log::RerunFlags, &str),
 ) -> anyhow::Result<Result<vfm_experiments::mechanism::VelocityResult, vfm_core::RigError>> {
     let rig_args = RigArgs::for_object(object, PhysicsModel::Mujoco, freq_hz, grip_n, None)?
-        .with_params_json(params_json);
+        .with_params_json(params_json)
+        .recorded(rerun.0, rerun.1)?;
     let settings = rig_args.settings(None)?;
+    let mut recorder = rig_args.recorder()?;
     let mut rig = AnyRig::build(&rig_args)?;
     let protocol = protocol_within_grasp(&rig_args.model_source()?, object, protocol)?;
-    Ok(random_step_velocity(
+    let result = vfm_experiments::mechanism::random_step_velocity_observed(
         rig.as_rig(),
         &protocol,
         &settings,
         None,
-    ))
+        &mut vfm_log::RunLogger::new(&mut recorder),
+    );
+    recorder.flush();
+    Ok(result)
 }
 
 /// The ERM's mass and the plate's stiffness fitted to measured frequency curves on the reduced model,
@@ -450,6 +460,10 @@ fn fit_mechanism_to_curve(
                     grip_n,
                     params.clone(),
                     &confirm,
+                    (
+                        &args.rerun,
+                        &format!("mechanism-{}-{}hz", target.object, target.freq_hz),
+                    ),
                 )? {
                     Ok(v) => Some(v.velocity_mm_s.mean),
                     // too fast for the random walk to stay in the grasp: recorded, not fatal
@@ -680,6 +694,7 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
                         grip_n,
                         params_with_friction(&base, fit.object, mu)?,
                         &confirm,
+                        (&args.rerun, &format!("friction-{}-mu{mu:.4}", fit.object)),
                     )??;
                     net_speeds.push((mu, v.net_velocity_mm_s.mean));
                     bar.inc(1);

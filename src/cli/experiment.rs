@@ -49,6 +49,9 @@ pub struct GoalsArgs {
     pub json: Option<PathBuf>,
     #[command(flatten)]
     pub rig: RigArgs,
+    /// A Rerun recording per point of the sweep (`--save X.rrd` writes `X-<point>.rrd`).
+    #[command(flatten)]
+    pub rerun: vfm_log::RerunFlags,
 }
 
 #[derive(Debug, Args)]
@@ -62,6 +65,9 @@ pub struct PathsArgs {
     pub json: Option<PathBuf>,
     #[command(flatten)]
     pub rig: RigArgs,
+    /// A Rerun recording per point of the sweep (`--save X.rrd` writes `X-<point>.rrd`).
+    #[command(flatten)]
+    pub rerun: vfm_log::RerunFlags,
 }
 
 pub fn run(command: ExperimentCommand) -> anyhow::Result<()> {
@@ -115,14 +121,24 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
     let chains: Vec<anyhow::Result<Vec<GoalTrial>>> = [Strategy::Direct, Strategy::ViaOrigin]
         .par_iter()
         .map(|&strategy| {
-            let mut rig = AnyRig::build(&args.rig)?;
-            Ok(run_goal_trials(
+            let label = match strategy {
+                Strategy::Direct => "direct",
+                Strategy::ViaOrigin => "via-origin",
+            };
+            let rig_args = args.rig.recorded(&args.rerun, label)?;
+            let mut recorder = rig_args.recorder()?;
+            let mut rig = AnyRig::build(&rig_args)?;
+            // One logger: the trials follow each other on the recording's timeline.
+            let trials = run_goal_trials(
                 rig.as_rig(),
                 strategy,
                 &goals,
                 &settings,
+                &mut vfm_log::RunLogger::new(&mut recorder),
                 |_| bar.inc(1),
-            )?)
+            )?;
+            recorder.flush();
+            Ok(trials)
         })
         .collect();
     bar.finish_and_clear();
@@ -264,14 +280,17 @@ fn paths(args: PathsArgs) -> anyhow::Result<()> {
             let rig_args = RigArgs {
                 camera_seed: args.rig.camera_seed + run as u64,
                 ..args.rig.clone()
-            };
+            }
+            .recorded(&args.rerun, &format!("{}-{run}", shapes[shape].name))?;
+            let mut recorder = rig_args.recorder()?;
             let mut rig = AnyRig::build(&rig_args)?;
             let result = track_path(
                 rig.as_rig(),
                 &shapes[shape],
                 &settings,
-                &mut vfm_core::NullObserver,
+                &mut vfm_log::RunLogger::new(&mut recorder).with_path(&shapes[shape].points_m),
             )?;
+            recorder.flush();
             bar.inc(1);
             Ok((
                 shape,

@@ -11,8 +11,7 @@ use serde::Serialize;
 
 use vfm_experiments::goals::random_goals;
 use vfm_experiments::mechanism::{
-    goal_accuracy, random_step_velocity, Motion, StepProtocol, VelocityResult, ROTATES_ABOVE_DEG_S,
-    TRANSLATES_ABOVE_MM_S,
+    goal_accuracy, Motion, StepProtocol, VelocityResult, ROTATES_ABOVE_DEG_S, TRANSLATES_ABOVE_MM_S,
 };
 use vfm_experiments::plot::{plot_categories_with_error_bars, plot_with_error_bars, Series};
 use vfm_experiments::MeanStd;
@@ -59,6 +58,9 @@ pub struct FrequencyArgs {
     pub json: Option<PathBuf>,
     #[command(flatten)]
     pub rig: RigArgs,
+    /// A Rerun recording per point of the sweep (`--save X.rrd` writes `X-<point>.rrd`).
+    #[command(flatten)]
+    pub rerun: vfm_log::RerunFlags,
 }
 
 #[derive(Debug, Args)]
@@ -83,6 +85,9 @@ pub struct InclinationArgs {
     pub json: Option<PathBuf>,
     #[command(flatten)]
     pub rig: RigArgs,
+    /// A Rerun recording per point of the sweep (`--save X.rrd` writes `X-<point>.rrd`).
+    #[command(flatten)]
+    pub rerun: vfm_log::RerunFlags,
 }
 
 #[derive(Debug, Args)]
@@ -101,6 +106,9 @@ pub struct ObjectsArgs {
     pub json: Option<PathBuf>,
     #[command(flatten)]
     pub rig: RigArgs,
+    /// A Rerun recording per point of the sweep (`--save X.rrd` writes `X-<point>.rrd`).
+    #[command(flatten)]
+    pub rerun: vfm_log::RerunFlags,
 }
 
 /// A straight uphill drive's outcome.
@@ -185,12 +193,18 @@ fn run_steps(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<Step
         rig_args.object.parse()?,
         protocol,
     )?;
+    let mut recorder = rig_args.recorder()?;
     let mut rig = AnyRig::build(rig_args)?;
     let downhill = rig.downhill_dir();
-    Ok((
+    let result = vfm_experiments::mechanism::random_step_velocity_observed(
+        rig.as_rig(),
+        protocol,
+        &settings,
         downhill,
-        random_step_velocity(rig.as_rig(), protocol, &settings, downhill),
-    ))
+        &mut vfm_log::RunLogger::new(&mut recorder),
+    );
+    vfm_log::log_run_end(&mut recorder, result.is_ok(), &rig.safety_events());
+    Ok((downhill, result))
 }
 
 fn measure(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<VelocityResult> {
@@ -293,7 +307,8 @@ pub fn frequency(mut args: FrequencyArgs) -> anyhow::Result<()> {
                 let rig = RigArgs {
                     freq_hz: f,
                     ..args.rig.clone()
-                };
+                }
+                .recorded(&args.rerun, &format!("{f}hz"))?;
                 let v = measure(&rig, &protocol)?;
                 bar.inc(1);
                 Ok(FrequencyPoint {
@@ -470,12 +485,15 @@ pub fn inclination(mut args: InclinationArgs) -> anyhow::Result<()> {
         .angles
         .par_iter()
         .map(|&a| {
-            let at = |grip_n: f64| RigArgs {
-                inclination_deg: a,
-                grip_n: Some(grip_n),
-                ..args.rig.clone()
+            let at = |grip_n: f64| {
+                RigArgs {
+                    inclination_deg: a,
+                    grip_n: Some(grip_n),
+                    ..args.rig.clone()
+                }
+                .recorded(&args.rerun, &format!("{a}deg-{grip_n}n"))
             };
-            let low = measure_on_slope(&at(low_grip_n), &protocol)?;
+            let low = measure_on_slope(&at(low_grip_n)?, &protocol)?;
             bar.inc(1);
             let grip_n = if a <= args.switch_deg {
                 low_grip_n
@@ -485,15 +503,15 @@ pub fn inclination(mut args: InclinationArgs) -> anyhow::Result<()> {
             let at_grip = if grip_n == low_grip_n {
                 low.clone()
             } else {
-                measure_on_slope(&at(grip_n), &protocol)?
+                measure_on_slope(&at(grip_n)?, &protocol)?
             };
             bar.inc(1);
-            let uphill_low = measure_uphill(&at(low_grip_n))?;
+            let uphill_low = measure_uphill(&at(low_grip_n)?)?;
             bar.inc(1);
             let uphill = if grip_n == low_grip_n {
                 uphill_low
             } else {
-                measure_uphill(&at(grip_n))?
+                measure_uphill(&at(grip_n)?)?
             };
             bar.inc(1);
             let downhill = low.as_ref().map(|v| v.downhill_mm_s.unwrap_or(0.0));
@@ -747,7 +765,8 @@ pub fn objects(mut args: ObjectsArgs) -> anyhow::Result<()> {
             let rig_args = RigArgs {
                 object: object.to_string(),
                 ..args.rig.clone()
-            };
+            }
+            .recorded(&args.rerun, &object.to_string())?;
             let marker = vfm_twin::scene::marker_offset_m(&rig_args.model_source()?, object)?;
             // The thesis grasped the object and drove its marker (not the COM): grasp it at the marker
             // (the marker at O, the COM `marker` away: the lever gravity and the pad's push act on)

@@ -127,6 +127,9 @@ pub struct RigArgs {
     pub params: Option<std::path::PathBuf>,
     /// The model files and the parameter file in force.
     pub models: vfm_twin::ModelSource,
+    /// Where a run of an experiment on these flags is recorded (one part of the command's Rerun
+    /// flags: `RerunFlags::part`); `None`: not recorded.
+    pub recording: Option<vfm_log::RerunFlags>,
 }
 
 impl Default for RigArgs {
@@ -152,6 +155,7 @@ impl Default for RigArgs {
             camera_seed: 1,
             params: None,
             models: vfm_twin::ModelSource::Embedded,
+            recording: None,
         }
     }
 }
@@ -215,6 +219,7 @@ impl RigFlags {
             params: self.params.clone(),
             models,
             hardware,
+            recording: None,
         })
     }
 }
@@ -403,6 +408,29 @@ impl RigArgs {
             Some(newtons) => Ok(newtons),
             None => Ok(vfm_twin::default_grip_n(models)?),
         }
+    }
+
+    /// These flags recorded as part `label` of `flags` (a sweep's point): see `RerunFlags::part`.
+    pub fn recorded(&self, flags: &vfm_log::RerunFlags, label: &str) -> anyhow::Result<Self> {
+        Ok(Self {
+            recording: flags.part(label)?,
+            ..self.clone()
+        })
+    }
+
+    /// The recorder of a run on these flags: disabled unless [`Self::recorded`] asked for one.
+    pub fn recorder(&self) -> anyhow::Result<vfm_log::Recorder> {
+        let Some(flags) = &self.recording else {
+            return Ok(vfm_log::Recorder::disabled());
+        };
+        let clock = if self.rig == RigKind::Hardware {
+            vfm_log::Clock::Wall
+        } else {
+            vfm_log::Clock::Sim
+        };
+        let layout =
+            vfm_log::Layout::run_loop(self.rig != RigKind::Hardware, self.rig != RigKind::Twin);
+        Ok(vfm_log::Recorder::from_flags(flags, clock, layout)?)
     }
 
     /// A run's error in words a user can act on (the finger's link errors explained, with the port).

@@ -4,7 +4,7 @@ use rand::{Rng, SeedableRng};
 use serde::Serialize;
 
 use vfm_core::control::{GoalController, GOAL_TOLERANCE_M};
-use vfm_core::{run_controller, Rig, RigError, RunSettings};
+use vfm_core::{Rig, RigError, RunSettings};
 
 use crate::MeanStd;
 
@@ -55,6 +55,7 @@ pub fn run_goal_trials(
     strategy: Strategy,
     goals: &[[f64; 2]],
     settings: &RunSettings,
+    observer: &mut dyn vfm_core::RunObserver,
     mut on_trial: impl FnMut(&GoalTrial),
 ) -> Result<Vec<GoalTrial>, RigError> {
     let mut trials = Vec::with_capacity(goals.len());
@@ -63,7 +64,14 @@ pub fn run_goal_trials(
             Strategy::Direct => GoalController::direct(goal, GOAL_TOLERANCE_M),
             Strategy::ViaOrigin => GoalController::via_origin(goal, GOAL_TOLERANCE_M),
         };
-        let report = run_controller(rig, &mut controller, goal, settings, |_| {})?;
+        let report = vfm_core::run_controller_observed(
+            rig,
+            &mut controller,
+            goal,
+            settings,
+            observer,
+            |_| {},
+        )?;
         let trial = GoalTrial {
             trial: i,
             strategy,

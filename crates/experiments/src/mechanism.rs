@@ -107,6 +107,23 @@ pub fn random_step_velocity(
     settings: &RunSettings,
     downhill_dir: Option<[f64; 2]>,
 ) -> Result<VelocityResult, RigError> {
+    random_step_velocity_observed(
+        rig,
+        protocol,
+        settings,
+        downhill_dir,
+        &mut vfm_core::NullObserver,
+    )
+}
+
+/// [`random_step_velocity`], showing every frame to `observer` (a Rerun logger).
+pub fn random_step_velocity_observed(
+    rig: &mut dyn Rig,
+    protocol: &StepProtocol,
+    settings: &RunSettings,
+    downhill_dir: Option<[f64; 2]>,
+    observer: &mut dyn vfm_core::RunObserver,
+) -> Result<VelocityResult, RigError> {
     let mut controller = RandomStepController::new(
         protocol.steps,
         protocol.step_s,
@@ -120,7 +137,14 @@ pub fn random_step_velocity(
         erm_steer_tolerance_deg: None,
         ..settings.clone()
     };
-    let report = run_controller(rig, &mut controller, [0.0, 0.0], &settings, |_| {})?;
+    let report = vfm_core::run_controller_observed(
+        rig,
+        &mut controller,
+        [0.0, 0.0],
+        &settings,
+        observer,
+        |_| {},
+    )?;
     let samples: Vec<(f64, Option<[f64; 2]>)> = report
         .frames
         .iter()

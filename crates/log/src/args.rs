@@ -48,6 +48,49 @@ impl RerunFlags {
             .map(|url| url.as_deref().unwrap_or(DEFAULT_CONNECT_URL))
     }
 
+    /// The flags for one part of a command that makes a recording per part (a sweep's point, a
+    /// strategy, a run): `--save X.rrd` becomes `X-<label>.rrd`; `--spawn` and `--connect` send every
+    /// part to the same viewer. `None` without a Rerun flag.
+    pub fn part(&self, label: &str) -> Result<Option<Self>, super::LogError> {
+        if !self.requested {
+            return Ok(None);
+        }
+        if self.stdout {
+            return Err(super::LogError::InvalidSetting(
+                "--stdout carries one recording, and this command makes one per part: use --save FILE.rrd"
+                    .into(),
+            ));
+        }
+        let label: String = label
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' || c == '.' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        let args: Vec<std::ffi::OsString> = if let Some(save) = &self.save {
+            let stem = save
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let file = save.with_file_name(format!("{stem}-{label}.rrd"));
+            vec!["--save".into(), file.into_os_string()]
+        } else if let Some(url) = &self.connect {
+            match url {
+                Some(url) => vec!["--connect".into(), url.into()],
+                None => vec!["--connect".into()],
+            }
+        } else {
+            vec!["--spawn".into()]
+        };
+        Self::parse_from(args)
+            .map(Some)
+            .map_err(|e| super::LogError::InvalidSetting(e.to_string()))
+    }
+
     /// The wrapped Rerun arguments (used only when [`Self::requested`]).
     pub fn rerun_args(&self) -> &rerun::clap::RerunArgs {
         &self.args
