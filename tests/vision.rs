@@ -903,3 +903,67 @@ fn a_closed_loop_through_the_camera_reaches_a_goal_the_fingers_used_to_hide() {
     );
     assert!(rig.events().is_empty(), "safety events: {:?}", rig.events());
 }
+
+/// The camera in the loop has no hidden frame of lag: in a closed-loop run on the twin, the pose the
+/// loop reads at each record is the truth of that same record (the frame is taken at the control
+/// tick), not of the one before. (A 33.3 ms frame is 1,666.67 physics steps: a frame due between two
+/// steps must still be taken at the tick.)
+#[test]
+fn the_pose_at_each_record_is_that_record_s_truth_not_the_previous_one_s() {
+    use vfm_core::control::{GoalController, GOAL_TOLERANCE_M};
+    let twin = Twin::new(TwinConfig::default()).unwrap();
+    let mut rig = vfm_twin::TwinRig::with_camera(
+        twin,
+        vfm_twin::PoseMode::Camera,
+        30.0,
+        [0.0, 0.0],
+        Degradation::CLEAN,
+        1,
+    )
+    .unwrap();
+    let goal = [12e-3, -8e-3];
+    let report = vfm_core::run_controller(
+        &mut rig,
+        &mut GoalController::direct(goal, GOAL_TOLERANCE_M),
+        goal,
+        &vfm_core::RunSettings::default(),
+        |_| {},
+    )
+    .unwrap();
+    let (mut moving, mut same_better) = (0, 0);
+    let mut same_errors = Vec::new();
+    for pair in report.frames.windows(2) {
+        let (prev, now) = (&pair[0], &pair[1]);
+        let (Some(m), Some(t), Some(t_prev)) = (now.measured_mm, now.true_mm, prev.true_mm) else {
+            continue;
+        };
+        // the record's pose is stamped at its own tick
+        assert!(
+            (now.pose_stamp_s - now.t_s).abs() < 1e-4,
+            "{} vs {}",
+            now.pose_stamp_s,
+            now.t_s
+        );
+        let step = (t[0] - t_prev[0]).hypot(t[1] - t_prev[1]);
+        if step < 0.3 {
+            continue;
+        }
+        moving += 1;
+        let same = (m[0] - t[0]).hypot(m[1] - t[1]);
+        let previous = (m[0] - t_prev[0]).hypot(m[1] - t_prev[1]);
+        same_errors.push(same);
+        if same < previous {
+            same_better += 1;
+        }
+    }
+    assert!(moving >= 10, "only {moving} frames moved");
+    assert!(
+        same_better as f64 >= 0.9 * moving as f64,
+        "the same record's truth is closer in {same_better} of {moving} moving frames"
+    );
+    let mean = same_errors.iter().sum::<f64>() / same_errors.len() as f64;
+    assert!(
+        mean < 0.3,
+        "mean error against the same record's truth {mean:.3} mm"
+    );
+}
