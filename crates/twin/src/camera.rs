@@ -133,10 +133,7 @@ impl TwinCamera {
     pub fn render_if_due(&mut self, twin: &mut Twin) -> Result<Option<(Frame, f64)>, CameraError> {
         let now = twin.sim_time_s();
         let due = self.next_frame_s.unwrap_or(now);
-        // Due from half a physics step before: a 33.3 ms frame is 1,666.67 steps of 20 µs, so the
-        // step nearest a frame time may fall just short of it; the frame is taken there, at the
-        // control tick, not one tick (33 ms) later.
-        if now + 0.5 * twin.timestep_s() < due {
+        if now + 1e-12 < due {
             return Ok(None);
         }
         let frame = self.render(twin)?;
@@ -432,18 +429,6 @@ impl TwinTracking {
         let Some((frame, t)) = self.camera.render_if_due(twin)? else {
             return Ok(None);
         };
-        self.observe(frame, t).map(Some)
-    }
-
-    /// A frame now, whatever the camera's own 30 Hz grid says: for a caller that keeps the schedule
-    /// (the twin's rig, on the run loop's ticks).
-    pub fn capture(&mut self, twin: &mut Twin) -> Result<Observation, CameraError> {
-        let t = twin.sim_time_s();
-        let frame = self.camera.render(twin)?;
-        self.observe(frame, t)
-    }
-
-    fn observe(&mut self, frame: Frame, t: f64) -> Result<Observation, CameraError> {
         self.frames += 1;
         let frame = self.degradation.apply(
             &frame,
@@ -457,7 +442,7 @@ impl TwinTracking {
             .map(vfm_core::MarkerDetection::from)
             .collect();
         self.last_frame = Some(frame);
-        Ok(observation)
+        Ok(Some(observation))
     }
 
     /// The last frame the tracker saw, if any.

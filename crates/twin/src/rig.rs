@@ -26,10 +26,7 @@ pub struct TwinRig {
     twin: Twin,
     mode: PoseMode,
     frame_hz: f64,
-    /// The frames are on a fixed grid from the first one: `frame_origin_s + k / frame_hz`.
     next_frame_s: f64,
-    frame_origin_s: f64,
-    frames_taken: u64,
     latest: PoseReading,
     /// Controlled point on the object, in the object's frame (m): what the pose readings report.
     point_local_m: [f64; 2],
@@ -42,10 +39,6 @@ pub struct TwinRig {
     /// Their means over the last frame interval (N).
     frame_forces: Option<[f64; 3]>,
 }
-
-/// A frame is taken at the step nearest its time: within this many steps of it (a 30 Hz frame is
-/// 1,666.67 steps of 20 µs, so the nearest step lies up to half a step either side).
-const FRAME_DUE_WITHIN_STEPS: f64 = 1.0;
 
 /// Forces are sampled every this many physics steps (50 kHz / 8: 31 samples per 200 Hz period).
 const FORCE_SAMPLE_EVERY_STEPS: u64 = 8;
@@ -83,8 +76,6 @@ impl TwinRig {
             mode,
             frame_hz,
             next_frame_s: now,
-            frame_origin_s: now,
-            frames_taken: 0,
             latest: PoseReading::NotTracked {
                 stamp_s: now,
                 reason: NotTracked::NoFrame,
@@ -124,29 +115,29 @@ impl TwinRig {
             }
             PoseMode::Camera => {
                 let tracking = self.tracking.as_mut().expect("camera mode has a tracker");
-                // The rig keeps the schedule: the camera renders when asked.
-                let observed = tracking
-                    .capture(&mut self.twin)
-                    .map_err(RigError::backend)?;
-                self.latest = match observed {
-                    Observation::Tracked(t) => PoseReading::Tracked {
-                        pose: t.pose_o.point(self.point_local_m),
-                        stamp_s: t.timestamp_s,
-                    },
-                    Observation::NotTracked {
+                let observed = tracking.poll(&mut self.twin).map_err(RigError::backend)?;
+                match observed {
+                    Some(Observation::Tracked(t)) => {
+                        self.latest = PoseReading::Tracked {
+                            pose: t.pose_o.point(self.point_local_m),
+                            stamp_s: t.timestamp_s,
+                        };
+                    }
+                    Some(Observation::NotTracked {
                         timestamp_s,
                         reason,
-                    } => PoseReading::NotTracked {
-                        stamp_s: timestamp_s,
-                        reason,
-                    },
-                };
+                    }) => {
+                        self.latest = PoseReading::NotTracked {
+                            stamp_s: timestamp_s,
+                            reason,
+                        };
+                    }
+                    // not due yet: the last frame stands, with its own (older) time stamp
+                    None => {}
+                }
             }
         }
-        // On the grid, not from this frame's time: a time rounded to a physics step each frame would
-        // drift off the run loop's ticks and a due frame would be read one tick late.
-        self.frames_taken += 1;
-        self.next_frame_s = self.frame_origin_s + self.frames_taken as f64 / self.frame_hz;
+        self.next_frame_s = stamp_s + 1.0 / self.frame_hz;
         Ok(())
     }
 }
@@ -224,8 +215,7 @@ impl Clock for TwinRig {
                 }
             })?;
             (self.force_sums, self.force_samples) = (sums, samples);
-            // Due within a step: the nearest step to a frame time may fall on either side of it.
-            if self.twin.sim_time_s() + FRAME_DUE_WITHIN_STEPS * dt >= self.next_frame_s {
+            if self.twin.sim_time_s() + 0.5 * dt >= self.next_frame_s {
                 self.capture_frame()?;
             }
         }
