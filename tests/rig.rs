@@ -308,6 +308,23 @@ fn track_camera_on_a_rendered_video_of_known_poses_is_within_half_a_millimetre()
     assert!(errors.len() >= 36, "{} of 40 tracked", errors.len());
     let mean = errors.iter().sum::<f64>() / errors.len() as f64;
     assert!(mean < 0.5, "mean position error {mean:.3} mm");
+    // The plane's tilt per frame is the gripper's inclination (0–30° here) within the camera's
+    // resolution: the rig check's inclination step rests on it.
+    let tilt_errors: Vec<f64> = measured
+        .iter()
+        .zip(&truth)
+        .filter(|(m, _)| !m["plane_tilt_deg"].is_empty())
+        .map(|(m, t)| {
+            m["plane_tilt_deg"].parse::<f64>().unwrap()
+                - t["inclination_deg"].parse::<f64>().unwrap()
+        })
+        .collect();
+    assert!(tilt_errors.len() >= 36);
+    let mean_abs = tilt_errors.iter().map(|e| e.abs()).sum::<f64>() / tilt_errors.len() as f64;
+    assert!(
+        mean_abs < 1.5,
+        "plane tilt off the inclination by {mean_abs:.2}° on average"
+    );
 }
 
 /// The printed sheet is at true scale: its resolution is in the file, ArUco finds the reference

@@ -652,7 +652,7 @@ fn warn_on_inclination(
         return Ok(());
     }
     let measured = vfm_vision::checks::tilt_deg(&normals);
-    if (measured - stated_deg.abs()).abs() > INCLINATION_WARN_DEG {
+    if (measured - stated_deg.abs()).abs() > INCLINATION_WARN_DEG + INCLINATION_RESOLUTION_DEG {
         eprintln!(
             "warning: the camera sees the object plane tilted {measured:.1}° but the rig file says \
              inclination_deg = {stated_deg}: set it to what the arm holds"
@@ -664,8 +664,12 @@ fn warn_on_inclination(
 /// Frames the inclination check at a run's start reads.
 const INCLINATION_FRAMES: usize = 15;
 
-/// A stated and a measured inclination further apart than this get a warning (deg).
+/// A stated and a measured inclination further apart than this get a warning (deg)...
 pub const INCLINATION_WARN_DEG: f64 = 2.0;
+/// ...beyond what the camera resolves near level (deg): perspective is weak for a 7 cm board seen
+/// from 0.5 m, and a pose fit to every board corner of a level twin (true tilt 0.04°) read 0.5–2.0°
+/// over 30 frames (clean and webcam frames alike).
+pub const INCLINATION_RESOLUTION_DEG: f64 = 1.5;
 
 /// Ctrl-C stops the run through the loop (which stops the ERM) instead of killing the process.
 pub fn interrupt_flag() -> Arc<AtomicBool> {

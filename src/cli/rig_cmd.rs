@@ -684,11 +684,14 @@ fn check_markers(doctor: &mut Doctor, file: &RigFile, source: &mut VideoSource) 
         let measured = vfm_vision::checks::tilt_deg(&tilts);
         let off = (measured - file.inclination_deg.abs()).abs();
         let detail = format!(
-            "the camera sees the object plane at {measured:.1}° (mean normal of {} frames), the rig file says {}°",
+            "the camera sees the object plane at {measured:.1}° ± {:.1}° (mean normal of {} frames), the rig file says {}°",
+            super::rig_args::INCLINATION_RESOLUTION_DEG,
             tilts.len(),
             file.inclination_deg
         );
-        if off <= super::rig_args::INCLINATION_WARN_DEG {
+        if off
+            <= super::rig_args::INCLINATION_WARN_DEG + super::rig_args::INCLINATION_RESOLUTION_DEG
+        {
             doctor.report("inclination", Ok(detail))
         } else {
             doctor.report(
