@@ -903,3 +903,85 @@ fn a_closed_loop_through_the_camera_reaches_a_goal_the_fingers_used_to_hide() {
     );
     assert!(rig.events().is_empty(), "safety events: {:?}", rig.events());
 }
+
+/// `camera-check --save-raw` leaves everything needed to evaluate it again offline: the raw frames,
+/// the truth, the intrinsics and the layout. The project's own tracker, run on those files alone,
+/// gives every frame's pose and the report's mean error again.
+#[test]
+fn a_camera_check_can_be_re_evaluated_offline_from_its_saved_files() {
+    let dir = temp_path("offline-check");
+    let _ = std::fs::remove_dir_all(&dir);
+    let json = dir.join("report.json");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args([
+            "camera-check",
+            "--frames",
+            "20",
+            "--seed",
+            "3",
+            "--realism",
+            "webcam",
+        ])
+        .arg("--save-raw")
+        .arg(&dir)
+        .arg("--json")
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let intrinsics = vfm_vision::CameraIntrinsics::load(&dir.join("intrinsics.json")).unwrap();
+    let layout = vfm_vision::MarkerLayout::load(&dir.join("markers.json")).unwrap();
+    let mut tracker =
+        vfm_vision::ObjectTracker::new(intrinsics, &layout, "disk", TrackerSettings::default())
+            .unwrap();
+    let floats = |v: &serde_json::Value| -> Vec<f64> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let mut errors = Vec::new();
+    for (i, saved) in report["per_frame"].as_array().unwrap().iter().enumerate() {
+        let frame = vfm_vision::Frame::load(&dir.join(format!("{i:04}.png"))).unwrap();
+        let observation = tracker.observe(&frame, i as f64 / 30.0).unwrap();
+        let ids: Vec<i64> = tracker
+            .last_detections()
+            .iter()
+            .map(|d| i64::from(d.id))
+            .collect();
+        let saved_ids: Vec<i64> = saved["marker_ids"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_i64().unwrap())
+            .collect();
+        assert_eq!(ids, saved_ids, "frame {i}: detected ids");
+        match (observation.tracked(), saved["measured_mm_deg"].is_array()) {
+            (Some(t), true) => {
+                let m = floats(&saved["measured_mm_deg"]);
+                assert!((t.pose_o.x_m * 1e3 - m[0]).abs() < 1e-9, "frame {i}");
+                assert!((t.pose_o.y_m * 1e3 - m[1]).abs() < 1e-9, "frame {i}");
+                let truth = floats(&saved["truth_mm_deg"]);
+                errors.push((t.pose_o.x_m * 1e3 - truth[0]).hypot(t.pose_o.y_m * 1e3 - truth[1]));
+            }
+            (None, false) => {}
+            (offline, _) => panic!(
+                "frame {i}: tracked offline {}, in the report not",
+                offline.is_some()
+            ),
+        }
+    }
+    let mean = errors.iter().sum::<f64>() / errors.len() as f64;
+    let saved_mean = report["position_error_mm"]["mean"].as_f64().unwrap();
+    assert!(
+        (mean - saved_mean).abs() < 1e-9,
+        "offline {mean} against {saved_mean}"
+    );
+}

@@ -56,8 +56,9 @@ pub struct CameraCheckArgs {
     #[arg(long)]
     pub save_frames: Option<PathBuf>,
     /// Write every frame as the tracker saw it (no drawing: ArUco re-detects them) into this
-    /// directory: `%04d.png`, the same frames as `frames.avi` (MJPG, 30 fps), and `truth.csv`
-    /// (MuJoCo's pose of each frame). A camera input for `vfm track-camera` and rig files.
+    /// directory: `%04d.png`, the same frames as `frames.avi` (MJPG, 30 fps), `truth.csv` (MuJoCo's
+    /// pose of each frame), `intrinsics.json` and `markers.json` (the files a rig reads). A camera
+    /// input for `vfm track-camera` and rig files.
     #[arg(long)]
     pub save_raw: Option<PathBuf>,
     /// Write the report here.
@@ -156,10 +157,11 @@ pub fn run(args: CameraCheckArgs) -> anyhow::Result<()> {
             ));
         }
         super::write_atomically(&dir.join("truth.csv"), csv.as_bytes())?;
+        // The files a rig reads, so the frames can be tracked again (`vfm track-camera`).
+        report.intrinsics.save(&dir.join("intrinsics.json"))?;
+        super::write_json_atomically(&dir.join("markers.json"), &report.layout)?;
         println!(
-            "raw frames: {}/%04d.png, {}/frames.avi, truth in {}/truth.csv",
-            dir.display(),
-            dir.display(),
+            "raw frames: {0}/%04d.png and {0}/frames.avi; truth.csv, intrinsics.json and markers.json beside them",
             dir.display()
         );
     }

@@ -58,6 +58,11 @@ pub struct CheckedFrame {
     pub position_error_mm: Option<f64>,
     pub orientation_error_deg: Option<f64>,
     pub not_tracked: Option<NotTracked>,
+    /// Ids of every marker detected in the frame.
+    pub marker_ids: Vec<i32>,
+    /// How many of the board's markers the pose was fitted to, and the fit's residual (mm).
+    pub markers_used: Option<u32>,
+    pub residual_mm: Option<f64>,
 }
 
 /// mean, 95th percentile and maximum.
@@ -93,6 +98,10 @@ impl Stats {
 pub struct CameraCheckReport {
     pub frames: usize,
     pub object: String,
+    /// The camera and the markers the frames were tracked with: the files a rig reads, so that the
+    /// saved raw frames can be tracked again offline (`vfm track-camera`, another detector).
+    pub intrinsics: vfm_vision::CameraIntrinsics,
+    pub layout: vfm_vision::MarkerLayout,
     /// Fraction of all frames that gave a pose (poses are not re-drawn: a frame where the fingers hide
     /// every object marker counts as a miss).
     pub detection_rate: f64,
@@ -202,6 +211,7 @@ pub fn run_camera_check(
 
         let truth = twin.object_pose_o();
         let truth_mm_deg = [truth.x_m * 1e3, truth.y_m * 1e3, truth.yaw_rad.to_degrees()];
+        let marker_ids: Vec<i32> = tracker.last_detections().iter().map(|d| d.id).collect();
         let checked = match &observation {
             Observation::Tracked(t) => {
                 let dx = t.pose_o.x_m - truth.x_m;
@@ -223,6 +233,9 @@ pub fn run_camera_check(
                         wrap_pi(t.pose_o.yaw_rad - truth.yaw_rad).abs().to_degrees(),
                     ),
                     not_tracked: None,
+                    marker_ids,
+                    markers_used: Some(t.markers_used),
+                    residual_mm: Some(t.residual_mm),
                 }
             }
             Observation::NotTracked { reason, .. } => CheckedFrame {
@@ -235,6 +248,9 @@ pub fn run_camera_check(
                 position_error_mm: None,
                 orientation_error_deg: None,
                 not_tracked: Some(reason.clone()),
+                marker_ids,
+                markers_used: None,
+                residual_mm: None,
             },
         };
         let caption = match (&checked.position_error_mm, &checked.not_tracked) {
@@ -270,6 +286,8 @@ pub fn run_camera_check(
     Ok(CameraCheckReport {
         frames: config.frames,
         object,
+        intrinsics: camera.intrinsics().clone(),
+        layout: layout.clone(),
         detection_rate: tracked.len() as f64 / n,
         position_error_mm: Stats::of(&pos),
         orientation_error_deg: Stats::of(&ori),
