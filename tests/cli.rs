@@ -101,8 +101,8 @@ fn goto_reports_the_fields_users_script_against() {
         assert!(json.get(field).is_some(), "missing `{field}`");
     }
     assert_eq!(json["reached"], true);
-    // The ERM stops 2 mm from the goal as measured; through the webcam-like camera the final reading
-    // carries ~0.5 mm of noise on top (this run: 2.29 mm measured, 1.61 mm true).
+    // The ERM stops 2 mm from the goal as measured; through the webcam-like camera the final
+    // reading carries ~0.5 mm of noise on top (this run: 2.29 mm measured, 1.61 mm true).
     assert!(
         json["final_error_mm"].as_f64().unwrap() < 3.0,
         "{}",

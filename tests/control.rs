@@ -183,10 +183,11 @@ fn via_origin_turns_the_object_less_than_going_direct() {
 
 #[test]
 fn the_erm_waits_until_the_shaft_points_where_commanded() {
-    // The goal (O) lies at -153° or +153° from the object and the shaft starts at 0°: vibrating during
-    // the swing would push the object sideways, off the line through its COM, and turn it.
+    // The goal (O) lies at -153° or +153° from the object and the shaft starts at 0°: vibrating
+    // during the swing would push the object sideways, off the line through its COM, and turn it.
     let worst_error_deg = |object_m: [f64; 2], tolerance: Option<f64>| {
-        // The shaft turns at 600°/s towards the command (about the real one's speed); the object stays put.
+        // The shaft turns at 600°/s towards the command (about the real one's speed); the object
+        // stays put.
         let object_start = PlanarPose {
             x_m: object_m[0],
             y_m: object_m[1],

@@ -112,8 +112,9 @@ fn reduced_model_agrees_with_mujoco_within_5_percent() {
     }
 }
 
-/// The same agreement on settled drives (1 s, past the spin-up transient that a 0.4 s run still holds),
-/// across the frequency and the grips from fig. 5.5's higher one (0.17 N) up; the lighter grips are below.
+/// The same agreement on settled drives (1 s, past the spin-up transient that a 0.4 s run still
+/// holds), across the frequency and the grips from fig. 5.5's higher one (0.17 N) up; the lighter
+/// grips are below.
 #[test]
 fn reduced_model_agrees_with_mujoco_within_5_percent_on_settled_drives() {
     for (freq_hz, grip_n) in [(150.0, 0.5), (175.0, 0.17), (175.0, 1.0), (200.0, 0.5)] {
@@ -133,14 +134,15 @@ fn reduced_model_agrees_with_mujoco_within_5_percent_on_settled_drives() {
     }
 }
 
-/// At the light grips the pad leaves the object for half the ERM's cycle and the disk hops between the pad
-/// and the ball: there the ball's mount (the passive fixture on its servo) takes part, and the reduced model,
-/// which carries it, agrees within 5 %. With the ball held rigid it drifted 31 % (225 Hz, 0.1 N) and 47 %
-/// (250 Hz, 0.13 N) too fast.
+/// At the light grips the pad leaves the object for half the ERM's cycle and the disk hops between
+/// the pad and the ball: there the ball's mount (the passive fixture on its servo) takes part, and
+/// the reduced model, which carries it, agrees within 5 %. With the ball held rigid it drifted 31 %
+/// (225 Hz, 0.1 N) and 47 % (250 Hz, 0.13 N) too fast.
 #[test]
 fn reduced_model_agrees_with_mujoco_within_5_percent_at_light_grips_where_the_object_hops() {
     for (freq_hz, grip_n) in [(200.0, 0.05), (225.0, 0.1), (250.0, 0.13)] {
-        // started 15 mm back: at 30 mm/s the disk would leave the grasp within the run from the centre
+        // started 15 mm back: at 30 mm/s the disk would leave the grasp within the run from the
+        // centre
         let config = TwinConfig {
             object_start_m: [-0.015, 0.0],
             ..finger(grip_n)
@@ -223,7 +225,8 @@ fn calibration_recovers_a_known_friction_from_speeds_it_generated() {
 
 #[test]
 fn the_search_in_mujoco_finds_the_friction_from_a_wrong_start_or_says_it_is_out_of_reach() {
-    // A speed that falls with friction, as MuJoCo's does above its low-friction peak: 9.7 mm/s at μ = 0.241.
+    // A speed that falls with friction, as MuJoCo's does above its low-friction peak: 9.7 mm/s at μ
+    // = 0.241.
     let speed = |mu: f64| Ok::<f64, std::convert::Infallible>(20.0 * (-3.0 * mu).exp());
     for start in [0.6, 0.1] {
         let (best, probes) = refine_friction_in_mujoco(9.7, start, 0.05, 7, speed).unwrap();
@@ -238,7 +241,8 @@ fn the_search_in_mujoco_finds_the_friction_from_a_wrong_start_or_says_it_is_out_
         );
         assert!(probes.len() <= 7);
     }
-    // A speed the friction does not move (the twin's ruler): the search gives up at the range's end.
+    // A speed the friction does not move (the twin's ruler): the search gives up at the range's
+    // end.
     let (best, probes) = refine_friction_in_mujoco(1.95, 0.3, 0.05, 7, |_| {
         Ok::<f64, std::convert::Infallible>(17.0)
     })
@@ -276,8 +280,9 @@ fn uphill_drive_climbs_a_gentle_slope_and_loses_to_gravity_on_a_steep_one_with_a
 }
 
 /// A synthetic slope where static friction decides (μ 0.3 on a 15 g disk lying on the pad): the
-/// search finds both edges of the window of grips that slide between 25° and 30° (0.073 and 0.116 N),
-/// from the range's ends and from a start on either side, and says so when no grip gives both angles.
+/// search finds both edges of the window of grips that slide between 25° and 30° (0.073 and 0.116
+/// N), from the range's ends and from a start on either side, and says so when no grip gives both
+/// angles.
 #[test]
 fn the_grip_search_finds_the_grip_that_slides_between_the_two_angles() {
     let (weight, mu) = (0.0148 * 9.81, 0.3);
@@ -322,9 +327,10 @@ fn the_grip_search_finds_the_grip_that_slides_between_the_two_angles() {
     );
 }
 
-/// Where the disk hops, whether it climbs is not monotonic in the grip: at 30° MuJoCo's disk climbed at
-/// 0.049 N, lost at 0.051 and 0.052 N and climbed again at 0.055 N. The bisection's edges then come out
-/// inverted, and the search scans above them for a grip that climbs at 25° and loses at 30°.
+/// Where the disk hops, whether it climbs is not monotonic in the grip: at 30° MuJoCo's disk
+/// climbed at 0.049 N, lost at 0.051 and 0.052 N and climbed again at 0.055 N. The bisection's
+/// edges then come out inverted, and the search scans above them for a grip that climbs at 25° and
+/// loses at 30°.
 #[test]
 fn the_grip_search_finds_a_window_where_the_climb_is_not_monotonic_in_the_grip() {
     let climbs = |grip: f64, angle_deg: f64| {
@@ -335,7 +341,8 @@ fn the_grip_search_finds_a_window_where_the_climb_is_not_monotonic_in_the_grip()
         };
         Ok::<bool, std::convert::Infallible>(up)
     };
-    // started where the reduced model put it, the bisection at 30° lands on the lone climbing grip below the window
+    // started where the reduced model put it, the bisection at 30° lands on the lone climbing grip
+    // below the window
     let fit = fit_threshold_grip(25.0, 30.0, Some(0.035), 0.03, 12, climbs).unwrap();
     let (lower, upper) = (fit.window_n.0.unwrap(), fit.window_n.1.unwrap());
     assert!(lower > upper, "the edges come out inverted here: {fit:?}");
@@ -357,9 +364,9 @@ fn the_grip_search_finds_a_window_where_the_climb_is_not_monotonic_in_the_grip()
     );
 }
 
-/// `vfm calibrate` fits the fig. 5.5 grips (reduced model here: `--no-confirm`), and the inclination
-/// sweep run with the file it writes shows the thesis' thresholds: the low grip slides above 25°,
-/// the higher grip drives the disk to 60° and not above.
+/// `vfm calibrate` fits the fig. 5.5 grips (reduced model here: `--no-confirm`), and the
+/// inclination sweep run with the file it writes shows the thesis' thresholds: the low grip slides
+/// above 25°, the higher grip drives the disk to 60° and not above.
 #[test]
 fn calibrated_grips_put_the_inclination_thresholds_where_the_thesis_saw_them() {
     let out = std::env::temp_dir().join(format!("vfm-cal-incl-{}", std::process::id()));
@@ -372,7 +379,8 @@ id_card,12.95
 ",
     )
     .unwrap();
-    // Starting from a given file (`--params`): its mechanism is kept, a broken one refused up front.
+    // Starting from a given file (`--params`): its mechanism is kept, a broken one refused up
+    // front.
     let mut start: serde_json::Value =
         serde_json::from_str(include_str!("../models/vfm/params.json")).unwrap();
     start["mechanism"]["grip_preload_n"]["value"] = 0.55.into();
@@ -482,8 +490,8 @@ id_card,12.95
 }
 
 /// At a touch of grip on a steep slope gravity carries the disk out of the grasp: the sweep records
-/// that as sliding (no velocity, `slid_out_at_low_grip`), not as a failed experiment, and the higher
-/// grip still drives it up.
+/// that as sliding (no velocity, `slid_out_at_low_grip`), not as a failed experiment, and the
+/// higher grip still drives it up.
 #[test]
 fn inclination_sweep_records_an_object_sliding_out_of_the_grasp_as_sliding() {
     let out = std::env::temp_dir().join(format!("vfm-incl-slide-{}", std::process::id()));
@@ -584,8 +592,9 @@ fn objects_experiment_rejects_an_unknown_object() {
     assert!(stderr.contains("unknown object `spoon`"), "{stderr}");
 }
 
-/// The clamp's dent (params.json `objects.cardboard`): grasped at its marker, the cardboard's contact
-/// point does not translate under random steps, while a smooth rigid card does; the JSON says so.
+/// The clamp's dent (params.json `objects.cardboard`): grasped at its marker, the cardboard's
+/// contact point does not translate under random steps, while a smooth rigid card does; the JSON
+/// says so.
 #[test]
 fn objects_experiment_cardboard_does_not_translate_but_the_id_card_does() {
     let out = std::env::temp_dir().join(format!("vfm-exp-objects-{}", std::process::id()));
@@ -652,12 +661,12 @@ fn objects_experiment_cardboard_does_not_translate_but_the_id_card_does() {
     std::fs::remove_dir_all(out).ok();
 }
 
-/// The dent holds the cardboard's contact point but lets it turn: tilted 30° with its COM 22 mm to the
-/// side of the contact, gravity's lever swings it about the contact, short of hanging straight downhill
-/// (static torsional friction), with the ERM on or off, while the contact point stays where it was;
-/// level, with the drive along that lever, it does not turn at all; level, with the COM to the side of
-/// the drive, the drive's torque about the contact turns it there (Table 5.3: "only rotating about the
-/// contact point").
+/// The dent holds the cardboard's contact point but lets it turn: tilted 30° with its COM 22 mm to
+/// the side of the contact, gravity's lever swings it about the contact, short of hanging straight
+/// downhill (static torsional friction), with the ERM on or off, while the contact point stays
+/// where it was; level, with the drive along that lever, it does not turn at all; level, with the
+/// COM to the side of the drive, the drive's torque about the contact turns it there (Table 5.3:
+/// "only rotating about the contact point").
 #[test]
 fn cardboard_turns_about_its_dent_under_gravity_without_translating() {
     use vfm_twin::Twin;
@@ -688,7 +697,8 @@ fn cardboard_turns_about_its_dent_under_gravity_without_translating() {
     let (shaken, shaken_moved_mm) = turn(30.0, true);
     let (still, still_moved_mm) = turn(30.0, false);
     let (level, _) = turn(0.0, true);
-    // downhill is +y in frame O: the COM swings from +x towards +y (yaw +90° is hanging straight down)
+    // downhill is +y in frame O: the COM swings from +x towards +y (yaw +90° is hanging straight
+    // down)
     for (yaw, erm) in [(shaken, "on"), (still, "off")] {
         assert!(
             yaw > 30.0 && yaw < 85.0,
@@ -703,7 +713,8 @@ fn cardboard_turns_about_its_dent_under_gravity_without_translating() {
         level.abs() < 0.5,
         "level, drive along the lever: turned {level:.2}°"
     );
-    // level, COM 20 mm to the side of the drive along x: the drive's torque about the contact turns it
+    // level, COM 20 mm to the side of the drive along x: the drive's torque about the contact turns
+    // it
     let config = TwinConfig {
         scene: SceneKind::Finger,
         object: ObjectKind::Cardboard,
@@ -787,8 +798,8 @@ fn experiments_and_calibration_refuse_settings_they_would_ignore_or_that_measure
     std::fs::remove_file(targets).ok();
 }
 
-/// A target no friction reaches (the twin's ruler) leaves the starting friction in the calibrated file,
-/// saying so, instead of the search's last probe; a reached one is written.
+/// A target no friction reaches (the twin's ruler) leaves the starting friction in the calibrated
+/// file, saying so, instead of the search's last probe; a reached one is written.
 #[test]
 fn calibrated_file_keeps_the_starting_friction_where_the_target_is_out_of_reach() {
     use vfm_experiments::calibrate::{calibrated_params, FrictionFit, FrictionProbe};
@@ -841,8 +852,8 @@ fn calibrated_file_keeps_the_starting_friction_where_the_target_is_out_of_reach(
     assert_eq!(written["objects"]["utility_knife"]["tangential"], 1.129);
 }
 
-/// A small turn of the shaft does not change what the drive does: at 250 Hz the reduced model's drift
-/// is as fast after a 2° turn as before it (a switching rule that looked only at the relative
+/// A small turn of the shaft does not change what the drive does: at 250 Hz the reduced model's
+/// drift is as fast after a 2° turn as before it (a switching rule that looked only at the relative
 /// velocity along ξ let such a turn tip it from 58 into a slower regime at 18.5 mm/s).
 #[test]
 fn reduced_model_keeps_its_drift_through_a_small_turn_of_the_shaft() {
@@ -867,11 +878,12 @@ fn reduced_model_keeps_its_drift_through_a_small_turn_of_the_shaft() {
     );
 }
 
-/// The thesis' protocol itself: over fig. 5.4's 200 random steps (finger scene, ground truth) the reduced
-/// model's mean speed is within 5 % of MuJoCo's at 150, 200 and 250 Hz, turns of the shaft included. At
-/// 150 Hz it read −9 % until the reduced model had the sleeve's shear along η turning with the shaft (the
-/// mode a turn rings, through the Coriolis force of the vibrating pad and eccentric mass); at 250 Hz
-/// MuJoCo's 20 µs step runs the drift ~3 % fast (straight, 0.5 N: 59.8 mm/s against 58.0 at 5 µs).
+/// The thesis' protocol itself: over fig. 5.4's 200 random steps (finger scene, ground truth) the
+/// reduced model's mean speed is within 5 % of MuJoCo's at 150, 200 and 250 Hz, turns of the shaft
+/// included. At 150 Hz it read −9 % until the reduced model had the sleeve's shear along η turning
+/// with the shaft (the mode a turn rings, through the Coriolis force of the vibrating pad and
+/// eccentric mass); at 250 Hz MuJoCo's 20 µs step runs the drift ~3 % fast (straight, 0.5 N: 59.8
+/// mm/s against 58.0 at 5 µs).
 #[test]
 fn reduced_model_agrees_with_mujoco_on_the_random_steps() {
     use vfm_core::{RunSettings, SafeRig};
@@ -917,10 +929,11 @@ fn reduced_model_agrees_with_mujoco_on_the_random_steps() {
     }
 }
 
-/// A frequency curve measured on a rig whose ERM and plate are unknown (here: `vfm experiment frequency`
-/// on the reduced model with a known 0.39 g ERM on a 1.63e4 N/m plate, its points.csv as it stands)
-/// gives them back to `vfm calibrate --frequency-targets`, which starts from the shipped 0.3 g and
-/// 2e4 N/m; the file it writes carries them, saying where they came from, and fits the frictions on them.
+/// A frequency curve measured on a rig whose ERM and plate are unknown (here: `vfm experiment
+/// frequency` on the reduced model with a known 0.39 g ERM on a 1.63e4 N/m plate, its points.csv as
+/// it stands) gives them back to `vfm calibrate --frequency-targets`, which starts from the shipped
+/// 0.3 g and 2e4 N/m; the file it writes carries them, saying where they came from, and fits the
+/// frictions on them.
 #[test]
 fn calibration_recovers_the_erm_and_the_plate_from_a_frequency_curve_it_generated() {
     let out = std::env::temp_dir().join(format!("vfm-cal-mech-{}", std::process::id()));
@@ -1028,7 +1041,8 @@ fn calibration_recovers_the_erm_and_the_plate_from_a_frequency_curve_it_generate
         .contains("## Fig. 5.4: the ERM and the bending plate"));
 }
 
-/// Frequency curves that cannot be fitted are refused, naming the file and line, before anything is written.
+/// Frequency curves that cannot be fitted are refused, naming the file and line, before anything is
+/// written.
 #[test]
 fn calibration_refuses_frequency_curves_it_cannot_fit() {
     let out = std::env::temp_dir().join(format!("vfm-cal-mech-bad-{}", std::process::id()));
@@ -1148,9 +1162,9 @@ fn frequency_points_name_their_object_for_the_calibration() {
     );
 }
 
-/// Thesis eq. 4.7 in the reduced model: the pad drives the object at the contact, so an object whose
-/// COM sits to the side of the drive turns, the same way as MuJoCo's and by about as much; driven
-/// through its COM it does not turn.
+/// Thesis eq. 4.7 in the reduced model: the pad drives the object at the contact, so an object
+/// whose COM sits to the side of the drive turns, the same way as MuJoCo's and by about as much;
+/// driven through its COM it does not turn.
 #[test]
 fn reduced_model_turns_an_object_driven_off_its_com() {
     let run = DriftRun {
@@ -1183,9 +1197,9 @@ fn reduced_model_turns_an_object_driven_off_its_com() {
     );
 }
 
-/// Table 5.3's cardboard in the reduced model: the clamp's dent locks the contact (μ 5), and the drive's
-/// torque through the lever to the COM rectifies through the torsional stick-slip, so the board turns
-/// about the contact point and does not translate, as the thesis saw.
+/// Table 5.3's cardboard in the reduced model: the clamp's dent locks the contact (μ 5), and the
+/// drive's torque through the lever to the COM rectifies through the torsional stick-slip, so the
+/// board turns about the contact point and does not translate, as the thesis saw.
 #[test]
 fn reduced_model_turns_the_dented_cardboard_about_its_contact() {
     let run = DriftRun {
@@ -1216,10 +1230,10 @@ fn reduced_model_turns_the_dented_cardboard_about_its_contact() {
     );
 }
 
-/// Where the fit cannot reach a target the report names the physics the twin lacks, with its numbers
-/// (the issue: "not a tuned-away number"): the ruler's speed is set by the pad-and-object resonance on
-/// the plate, not by friction, and the thesis' plates slow as M⁻²; a paper sheet that holds is a
-/// rigid stand-in for a flexible sheet. An object that was matched gets no such note.
+/// Where the fit cannot reach a target the report names the physics the twin lacks, with its
+/// numbers (the issue: "not a tuned-away number"): the ruler's speed is set by the pad-and-object
+/// resonance on the plate, not by friction, and the thesis' plates slow as M⁻²; a paper sheet that
+/// holds is a rigid stand-in for a flexible sheet. An object that was matched gets no such note.
 #[test]
 fn calibration_report_names_the_missing_physics_of_the_targets_it_misses() {
     use vfm_experiments::calibrate::{
@@ -1274,8 +1288,9 @@ fn calibration_report_names_the_missing_physics_of_the_targets_it_misses() {
         notes[1]
     );
 
-    // Too slow at every friction, speeds either side of the target, a thick object that holds, and a
-    // fit on the reduced model alone: each gets a note that says which, and none claims what it did not measure.
+    // Too slow at every friction, speeds either side of the target, a thick object that holds, and
+    // a fit on the reduced model alone: each gets a note that says which, and none claims what it
+    // did not measure.
     let mut reduced_only = fit(ObjectKind::Ruler, 1.95, 18.8, 12.0);
     (
         reduced_only.mujoco_mm_s,

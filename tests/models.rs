@@ -194,7 +194,8 @@ fn objects_carry_the_thesis_mass_and_thickness() {
     }
 }
 
-/// Every scene and object steps 1 s under random actuator commands with no MuJoCo warning and no NaN.
+/// Every scene and object steps 1 s under random actuator commands with no MuJoCo warning and no
+/// NaN.
 #[test]
 fn every_scene_steps_one_second_under_random_control_without_warnings() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(42);
@@ -216,7 +217,8 @@ fn every_scene_steps_one_second_under_random_control_without_warnings() {
             let ranges: Vec<[f64; 2]> = twin.model().actuator_ctrlrange().to_vec();
             let limited: Vec<bool> = twin.model().actuator_ctrllimited().to_vec();
             for _ in 0..20 {
-                // new random commands every 50 ms: within ctrlrange where one is set, near home otherwise
+                // new random commands every 50 ms: within ctrlrange where one is set, near home
+                // otherwise
                 for (i, ctrl) in twin.data_mut().ctrl_mut().iter_mut().enumerate() {
                     *ctrl = if limited[i] {
                         rng.gen_range(ranges[i][0]..=ranges[i][1])
@@ -227,7 +229,8 @@ fn every_scene_steps_one_second_under_random_control_without_warnings() {
                 let steps = twin.steps_for(0.05);
                 match twin.step_n(steps) {
                     Ok(()) => {}
-                    // Random grip and steering can push the object out of the grasp: physics, not a fault.
+                    // Random grip and steering can push the object out of the grasp: physics, not a
+                    // fault.
                     Err(TwinError::ObjectLost { .. }) => break,
                     Err(e) => panic!("{scene:?}/{object}: {e}"),
                 }
@@ -309,7 +312,8 @@ fn older_params_files_are_refused() {
     );
 }
 
-/// The values the MJCF carried before they moved to params.json (models/CHANGELOG.md, params.json v2).
+/// The values the MJCF carried before they moved to params.json (models/CHANGELOG.md, params.json
+/// v2).
 #[test]
 fn shipped_params_file_carries_the_mjcf_era_mechanism_into_the_model() {
     let file = ParamsFile::embedded();
@@ -370,9 +374,9 @@ fn shipped_params_file_carries_the_mjcf_era_mechanism_into_the_model() {
     assert_eq!(TwinConfig::default().grip, Grip::Force { newtons: 0.5 });
 }
 
-/// The ERM's force is m l ω²: doubling the eccentric mass in the file must raise the swing of the pad's
-/// normal force accordingly. The pad still leaves the object each cycle (the force peaks are impacts,
-/// not a sine), so the swing is not exactly proportional: x2.2 at 1.5 N of grip.
+/// The ERM's force is m l ω²: doubling the eccentric mass in the file must raise the swing of the
+/// pad's normal force accordingly. The pad still leaves the object each cycle (the force peaks are
+/// impacts, not a sine), so the swing is not exactly proportional: x2.2 at 1.5 N of grip.
 #[test]
 fn doubling_the_erm_mass_in_the_params_file_raises_the_pad_force_swing() {
     let swing = |source: ModelSource| {

@@ -1,5 +1,6 @@
-//! Rerun recordings decoded without a viewer: the entity paths and row counts a short twin run and a run-loop
-//! frame sequence produce, the same paths for both rigs where the data is the same, and "no flag = no logging".
+//! Rerun recordings decoded without a viewer: the entity paths and row counts a short twin run and
+//! a run-loop frame sequence produce, the same paths for both rigs where the data is the same, and
+//! "no flag = no logging".
 
 use std::process::Command;
 
@@ -38,8 +39,9 @@ fn twin_drift_records_scene_bodies_poses_control_and_decimated_signals() {
     assert_eq!(recorder.failures(), 0);
     assert_eq!(summary.trajectory.len(), 101);
 
-    // 101 samples 1 ms apart, from the first: 100 Hz -> 11 rows, 200 Hz -> 21, 30 Hz -> 4 (0, 34, 67, 100 ms).
-    // Bodies at 30 Hz, poses at 100 Hz, signals at 200 Hz, control at 30 Hz (`TwinLogRates::default()`).
+    // 101 samples 1 ms apart, from the first: 100 Hz -> 11 rows, 200 Hz -> 21, 30 Hz -> 4 (0, 34,
+    // 67, 100 ms). Bodies at 30 Hz, poses at 100 Hz, signals at 200 Hz, control at 30 Hz
+    // (`TwinLogRates::default()`).
     let model = load_scene(&ModelSource::Embedded, SceneKind::Full, ObjectKind::Disk)
         .unwrap()
         .model;
@@ -119,8 +121,8 @@ fn twin_drift_records_scene_bodies_poses_control_and_decimated_signals() {
     );
 }
 
-/// One rig's frames as the run loop logs them (module docs of `vfm_log`): the twin has ground truth and body
-/// state; the hardware has neither but has the serial link.
+/// One rig's frames as the run loop logs them (module docs of `vfm_log`): the twin has ground truth
+/// and body state; the hardware has neither but has the serial link.
 #[derive(Clone, Copy, PartialEq)]
 enum Rig {
     Twin,
@@ -382,7 +384,8 @@ fn vfm_sim_save_writes_a_recording_the_tests_can_read() {
     );
     assert!(rows.blueprint_rows > 0);
 
-    // `--stdout`: the recording is all of stdout (the summary moves to stderr), ready for `| rerun -`.
+    // `--stdout`: the recording is all of stdout (the summary moves to stderr), ready for `| rerun
+    // -`.
     let out = Command::new(env!("CARGO_BIN_EXE_vfm"))
         .args([
             "sim",
@@ -503,8 +506,8 @@ fn the_run_loop_logs_the_same_streams_on_the_twin_and_through_the_serial_finger(
     let _ = twin_frames;
 }
 
-/// What a simulated world knows and no real rig measures: its bodies, ground truth, the grip (frame O's
-/// axes are drawn on every rig; only a world moves them).
+/// What a simulated world knows and no real rig measures: its bodies, ground truth, the grip (frame
+/// O's axes are drawn on every rig; only a world moves them).
 fn world_only(path: &str) -> bool {
     (path.starts_with("world/")
         && !path.starts_with(paths::FRAME_O)
@@ -524,10 +527,11 @@ fn logged_paths(rows: &RowCounts) -> std::collections::BTreeSet<String> {
         .collect()
 }
 
-/// Issue 16: every rig feeds the observer the same per-frame record. The twin (camera in the loop), the
-/// virtual finger (serial path, the twin as its world) and the hardware rig (serial finger + a camera
-/// reading an image sequence rendered by the twin) log the same entity paths, apart from what only a
-/// simulated world knows (bodies, truth) and what only a serial link has (its counters).
+/// Issue 16: every rig feeds the observer the same per-frame record. The twin (camera in the loop),
+/// the virtual finger (serial path, the twin as its world) and the hardware rig (serial finger + a
+/// camera reading an image sequence rendered by the twin) log the same entity paths, apart from
+/// what only a simulated world knows (bodies, truth) and what only a serial link has (its
+/// counters).
 #[test]
 fn the_twin_the_virtual_finger_and_the_hardware_rig_log_the_same_record() {
     use vfm_core::control::{GoalController, GOAL_TOLERANCE_M};
@@ -582,8 +586,9 @@ fn the_twin_the_virtual_finger_and_the_hardware_rig_log_the_same_record() {
         SafeRig::new(VirtualFingerRig::spawn(camera_world(), Default::default()).unwrap());
     let (virtual_report, virtual_rows) = record(&mut virtual_rig, Clock::Wall);
 
-    // The hardware rig: a real serial finger (the firmware logic on a pty, no world behind it) and a
-    // camera reading frames the twin rendered of the disk at rest, with the twin's intrinsics and layout.
+    // The hardware rig: a real serial finger (the firmware logic on a pty, no world behind it) and
+    // a camera reading frames the twin rendered of the disk at rest, with the twin's intrinsics and
+    // layout.
     let dir = std::env::temp_dir().join(format!("vfm-hw-frames-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut twin = Twin::new(TwinConfig::default()).unwrap();
@@ -837,8 +842,8 @@ fn connect_to_no_viewer_fails_within_seconds() {
     );
 }
 
-/// `vfm sim --camera` logs the overhead camera at its 30 Hz: the frame, the detected markers and the
-/// tracker's pose, with the camera view in the blueprint.
+/// `vfm sim --camera` logs the overhead camera at its 30 Hz: the frame, the detected markers and
+/// the tracker's pose, with the camera view in the blueprint.
 #[test]
 fn vfm_sim_camera_logs_frames_detections_and_the_tracked_pose() {
     let path = std::env::temp_dir().join(format!("vfm-sim-camera-{}.rrd", std::process::id()));

@@ -199,7 +199,8 @@ fn rig_init_virtual_finger_rig_check_and_goto_through_the_serial_path() {
     assert_eq!(goto["reached"], true, "{goto}");
     let error = goto["final_error_mm"].as_f64().unwrap();
     assert!(error < 2.0, "final error {error} mm");
-    // Every frame carries the finger's telemetry and the link's counters (the same record as the twin's).
+    // Every frame carries the finger's telemetry and the link's counters (the same record as the
+    // twin's).
     let frame = &goto["run"]["frames"][0];
     assert!(
         frame["link"].is_object() && frame["steer_measured_deg"].is_number(),

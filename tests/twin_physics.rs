@@ -92,10 +92,11 @@ fn steering_angle_sets_the_drift_direction_within_10_degrees() {
 fn the_disk_turns_only_when_the_pad_force_misses_its_centre_of_mass() {
     // Force through the COM (COM at O): no torque, no rotation.
     let centred = drift(full_scene(0.5, 0.0), 200.0, Spin::Ccw, 0.0, RUN_S);
-    // COM 10 mm to the side of O: the pad's force along +x acts at O, lever arm (O - COM) = (0, ∓10 mm),
-    // torque (O - COM) x f = ±10 mm * f about z (eq. 4.7's lever arm): the disk turns one way or the other.
-    // Which way: the pad's tip holds the spin while the surfaces stick, so the slip phases, whose impulse
-    // points back (−x), turn it: clockwise with the COM at +y, as the reduced model's exact Coulomb does.
+    // COM 10 mm to the side of O: the pad's force along +x acts at O, lever arm (O - COM) = (0, ∓10
+    // mm), torque (O - COM) x f = ±10 mm * f about z (eq. 4.7's lever arm): the disk turns one way
+    // or the other. Which way: the pad's tip holds the spin while the surfaces stick, so the slip
+    // phases, whose impulse points back (−x), turn it: clockwise with the COM at +y, as the reduced
+    // model's exact Coulomb does.
     let turn_with_com_at = |y_mm: f64| {
         let mut config = full_scene(0.5, 0.0);
         config.object_start_m = [0.0, y_mm * 1e-3];
@@ -184,9 +185,9 @@ fn a_diverging_simulation_stops_with_a_clear_error() {
     }
 }
 
-/// The finger drives the disk as fast on the arm as on a fixed mount: the Gen3 and the 2F-85 around it
-/// are not springs that soak up the ERM's vibration (the 2F-85's linkage equalities once were: the full
-/// scene drifted 5-6 % slower, models/CHANGELOG.md 2026-12-17).
+/// The finger drives the disk as fast on the arm as on a fixed mount: the Gen3 and the 2F-85 around
+/// it are not springs that soak up the ERM's vibration (the 2F-85's linkage equalities once were:
+/// the full scene drifted 5-6 % slower, models/CHANGELOG.md 2026-12-17).
 #[test]
 fn the_arm_and_gripper_do_not_soak_up_the_drive() {
     use vfm_twin::{Grip, SceneKind, TwinConfig};

@@ -1,6 +1,6 @@
-//! The camera pipeline: rendered frames of the twin through the ArUco tracker against MuJoCo's ground
-//! truth, explicit not-tracked results, the intrinsics file, bad input, calibration, the 30 Hz clock,
-//! the realism knobs and the video-file input.
+//! The camera pipeline: rendered frames of the twin through the ArUco tracker against MuJoCo's
+//! ground truth, explicit not-tracked results, the intrinsics file, bad input, calibration, the 30
+//! Hz clock, the realism knobs and the video-file input.
 
 use rand::{Rng, SeedableRng};
 
@@ -50,7 +50,8 @@ fn temp_path(name: &str) -> std::path::PathBuf {
     std::env::temp_dir().join(format!("vfm-vision-{}-{name}", std::process::id()))
 }
 
-/// Poses (x, y, yaw) with the reference and at least one object marker in clear view at `inclination_deg`, drawn from a fixed seed.
+/// Poses (x, y, yaw) with the reference and at least one object marker in clear view at
+/// `inclination_deg`, drawn from a fixed seed.
 fn visible_poses(rig: &mut Rig, inclination_deg: f64, n: usize, seed: u64) -> Vec<(f64, f64, f64)> {
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     let mut poses = Vec::new();
@@ -101,7 +102,8 @@ fn detected_pose_matches_ground_truth_level_and_inclined() {
                 marker_mm < 1.0,
                 "{inclination_deg}° pose {i}: marker point off by {marker_mm:.3} mm"
             );
-            // any point of the object follows from its pose: the first seen marker's centre, from the object's origin
+            // any point of the object follows from its pose: the first seen marker's centre, from
+            // the object's origin
             let first = rig
                 .tracker
                 .board()
@@ -126,8 +128,8 @@ fn detected_pose_matches_ground_truth_level_and_inclined() {
 #[test]
 fn the_fingers_hide_some_board_markers_and_the_others_track() {
     let mut rig = rig();
-    // The disk's id-10 marker (33 mm from its centre) sits right under the passive fingertip, and the
-    // old single marker's place (24 mm) too: the rest of the board still gives the pose.
+    // The disk's id-10 marker (33 mm from its centre) sits right under the passive fingertip, and
+    // the old single marker's place (24 mm) too: the rest of the board still gives the pose.
     for (x, y, yaw) in [
         (0.0, 0.0, std::f64::consts::PI),
         (0.0, -0.024, std::f64::consts::FRAC_PI_2),
@@ -289,7 +291,8 @@ fn marker_ids_and_sizes_come_from_the_model() {
         .markers
         .iter()
         .all(|m| m.size_mm == 12.0 && (m.offset_m[0].hypot(m.offset_m[1]) - 0.033).abs() < 1e-6));
-    // the flag sits beside the fingertip, flush with the roller-ball housing, 3.6 mm over the disk's top
+    // the flag sits beside the fingertip, flush with the roller-ball housing, 3.6 mm over the
+    // disk's top
     assert!(
         (layout.reference.position_o_m[1] + 0.030).abs() < 1e-3,
         "{:?}",
@@ -332,7 +335,8 @@ fn every_object_carries_its_board_and_layout_files_round_trip() {
     all_ids.sort_unstable();
     all_ids.dedup();
     assert_eq!(all_ids.len(), n, "an id is used twice");
-    // version 2 round trip; a version-1 file (one marker per object) still reads, as a one-marker board
+    // version 2 round trip; a version-1 file (one marker per object) still reads, as a one-marker
+    // board
     let twin = Twin::new(TwinConfig {
         scene: SceneKind::Finger,
         ..TwinConfig::default()
@@ -649,8 +653,9 @@ fn camera_check_writes_the_report_fields() {
     );
 }
 
-/// On the rig: `VFM_CAMERA=0 VFM_INTRINSICS=intrinsics.json VFM_MARKERS=markers.json [VFM_OBJECT=disk]
-/// cargo test --release -- --ignored real_camera` tracks 30 frames of the real webcam.
+/// On the rig: `VFM_CAMERA=0 VFM_INTRINSICS=intrinsics.json VFM_MARKERS=markers.json
+/// [VFM_OBJECT=disk] cargo test --release -- --ignored real_camera` tracks 30 frames of the real
+/// webcam.
 #[test]
 #[ignore = "needs a webcam: set VFM_CAMERA, VFM_INTRINSICS and VFM_MARKERS"]
 fn real_camera_frames_are_tracked() {

@@ -1,6 +1,7 @@
 //! Drift speed against object mass on the reduced model, for a grid of bending-plate stiffness, ERM
-//! strength and grip: where the thesis' Table 5.3 (ID card 3.77 g fastest, ruler 10.43 g slow) could
-//! come from. `cargo run --release -p vfm-research --example mass_sweep -- K_N_M ERM_KG GRIP_N MU`
+//! strength and grip: where the thesis' Table 5.3 (ID card 3.77 g fastest, ruler 10.43 g slow)
+//! could come from. `cargo run --release -p vfm-research --example mass_sweep -- K_N_M ERM_KG
+//! GRIP_N MU`
 use vfm_core::Spin;
 use vfm_twin::reduced::{ReducedModel, ReducedParams};
 use vfm_twin::{ModelSource, ObjectKind};

@@ -1,5 +1,6 @@
-//! Ground-truth occlusion map of the object's top face seen from the overhead camera (design aid for
-//! the marker boards): `cargo run --release -p vfm-research --example occlusion_map -- [inclination_deg]`.
+//! Ground-truth occlusion map of the object's top face seen from the overhead camera (design aid
+//! for the marker boards): `cargo run --release -p vfm-research --example occlusion_map --
+//! [inclination_deg]`.
 use nalgebra::{Matrix3, Vector3};
 use vfm_twin::camera::{pose_kinematically, TwinCamera};
 use vfm_twin::{ObjectKind, Twin, TwinConfig};

@@ -1,8 +1,10 @@
-//! The reduced model against MuJoCo's finger scene on fig. 5.4's random-step protocol: mean speed and
+//! The reduced model against MuJoCo's finger scene on fig. 5.4's random-step protocol: mean speed
+//! and
 //! |yaw rate| per frequency, for one object.
-//! `cargo run --release -p vfm-research --example random_step_agreement -- [OBJECT] [STEPS] [FREQS...]`
-//! (`VFM_PARAMS=FILE` runs both on another parameter file, `VFM_GRIP_N=1.0` at another grip,
-//! `VFM_CAMERA_HZ=29` at another frame rate, `VFM_MODELS=DIR` on a models/ copy, e.g. another timestep)
+//! `cargo run --release -p vfm-research --example random_step_agreement -- [OBJECT] [STEPS]
+//! [FREQS...]` (`VFM_PARAMS=FILE` runs both on another parameter file, `VFM_GRIP_N=1.0` at another
+//! grip, `VFM_CAMERA_HZ=29` at another frame rate, `VFM_MODELS=DIR` on a models/ copy, e.g. another
+//! timestep)
 use vfm_core::{RunSettings, SafeRig};
 use vfm_experiments::mechanism::{random_step_velocity, StepProtocol};
 use vfm_twin::reduced::{ReducedModel, ReducedParams};

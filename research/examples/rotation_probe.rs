@@ -1,5 +1,5 @@
-//! Where does the object turn in the full scene? Frame O's own yaw against the object's, during a radial drive.
-//! `cargo run --release -p vfm-research --example rotation_probe`
+//! Where does the object turn in the full scene? Frame O's own yaw against the object's, during a
+//! radial drive. `cargo run --release -p vfm-research --example rotation_probe`
 use vfm_core::Spin;
 use vfm_twin::{ObjectKind, SceneKind, Twin, TwinConfig};
 

@@ -1,7 +1,8 @@
-//! The disk driven straight uphill for 0.4 s, MuJoCo's finger scene against the reduced model, over a
-//! grid of inclinations and grips, with the share of physics steps in which the pad touches the object
-//! in each (after a 0.1 s spin-up): where and why the two disagree at light grips.
-//! `cargo run --release -p vfm-research --example slope_agreement -- [ANGLES_DEG,..] [GRIPS_N,..] [PARAMS_JSON]`
+//! The disk driven straight uphill for 0.4 s, MuJoCo's finger scene against the reduced model, over
+//! a grid of inclinations and grips, with the share of physics steps in which the pad touches the
+//! object in each (after a 0.1 s spin-up): where and why the two disagree at light grips. `cargo
+//! run --release -p vfm-research --example slope_agreement -- [ANGLES_DEG,..] [GRIPS_N,..]
+//! [PARAMS_JSON]`
 use vfm_core::Spin;
 use vfm_experiments::drift::{run_drift_observed, run_drift_reduced, DriftObserver, DriftRun};
 use vfm_twin::reduced::{ReducedModel, ReducedParams};

@@ -1,6 +1,6 @@
-//! The random steps one by one, MuJoCo's finger scene beside the reduced model (disk, 0.5 N, 150 Hz, the
-//! same seed): each step's θ, the shaft's turn into it, where it started and how far the disk moved in it.
-//! `cargo run --release -p vfm-research --example step_compare`
+//! The random steps one by one, MuJoCo's finger scene beside the reduced model (disk, 0.5 N, 150
+//! Hz, the same seed): each step's θ, the shaft's turn into it, where it started and how far the
+//! disk moved in it. `cargo run --release -p vfm-research --example step_compare`
 #![allow(clippy::type_complexity)] // a probe: its tuples are read once, where they are made
 use vfm_core::control::RandomStepController;
 use vfm_core::{run_controller, Rig, RunSettings, SafeRig};

@@ -1,5 +1,5 @@
-//! Per-frame speed against frames since each random step's θ command, MuJoCo's finger scene beside the
-//! reduced model: where in a step the two estimators part. `-- FREQ_HZ STEPS`
+//! Per-frame speed against frames since each random step's θ command, MuJoCo's finger scene beside
+//! the reduced model: where in a step the two estimators part. `-- FREQ_HZ STEPS`
 use vfm_core::control::RandomStepController;
 use vfm_core::{run_controller, Rig, RunSettings, SafeRig};
 use vfm_experiments::velocity::backward_difference_velocities;

@@ -1,6 +1,6 @@
-//! Straight drives (θ fixed, level) on MuJoCo's finger scene against the reduced model, per frequency:
-//! where along the frequency axis the two part. `cargo run --release -p vfm-research --example straight_drive_agreement --
-//! OBJECT GRIP_N STEER_DEG FREQS...`
+//! Straight drives (θ fixed, level) on MuJoCo's finger scene against the reduced model, per
+//! frequency: where along the frequency axis the two part. `cargo run --release -p vfm-research
+//! --example straight_drive_agreement -- OBJECT GRIP_N STEER_DEG FREQS...`
 use vfm_core::Spin;
 use vfm_experiments::drift::{run_drift, run_drift_reduced, DriftRun, DriftSummary};
 use vfm_experiments::velocity::backward_difference_velocities;

@@ -1,5 +1,5 @@
-//! `vfm bench`: steps per second of the twin's stepping loop against raw `mj_step` on the same model and
-//! state, for the finger-only and the full scene. Reports ratios measured in one run.
+//! `vfm bench`: steps per second of the twin's stepping loop against raw `mj_step` on the same
+//! model and state, for the finger-only and the full scene. Reports ratios measured in one run.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -12,7 +12,8 @@ use vfm_twin::{SceneKind, Twin, TwinConfig};
 
 #[derive(Debug, Args)]
 pub struct BenchArgs {
-    /// Simulated seconds per measurement (at most 1.5: the ERM drives the disk out of the grasp beyond).
+    /// Simulated seconds per measurement (at most 1.5: the ERM drives the disk out of the grasp
+    /// beyond).
     #[arg(long, default_value_t = 0.5)]
     pub duration_s: f64,
     /// Measurements per loop (the fastest counts: least disturbed by the rest of the machine).
@@ -20,8 +21,9 @@ pub struct BenchArgs {
     pub repeats: usize,
     #[arg(long)]
     pub json: Option<PathBuf>,
-    /// Measure Rerun logging's cost instead: full-scene drift runs without and with logging (to a temporary .rrd)
-    /// of 30 Hz 640x480 images, 1 kHz scalars and the twin's streams (bodies 30 Hz, poses 100 Hz).
+    /// Measure Rerun logging's cost instead: full-scene drift runs without and with logging (to a
+    /// temporary .rrd) of 30 Hz 640x480 images, 1 kHz scalars and the twin's streams (bodies 30 Hz,
+    /// poses 100 Hz).
     #[arg(long)]
     pub rerun: bool,
 }
@@ -59,7 +61,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         twin.step_n(twin.steps_for(0.05))?; // past the spin-up transient
         let steps = twin.steps_for(args.duration_s);
         let (mut best_loop, mut best_raw) = (f64::INFINITY, f64::INFINITY);
-        // Alternate which loop goes first, keep the fastest of each: the least disturbed by the machine.
+        // Alternate which loop goes first, keep the fastest of each: the least disturbed by the
+        // machine.
         for round in 0..args.repeats.max(1) * 2 {
             // Reverse the spin every round so the disk drifts back and forth inside the grasp.
             twin.set_erm(200.0, if round % 2 == 0 { Spin::Ccw } else { Spin::Cw });

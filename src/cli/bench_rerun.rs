@@ -1,6 +1,7 @@
-//! `vfm bench --rerun`: what Rerun logging costs a twin run. Full-scene drift runs alternate without and with
-//! logging (30 Hz 640x480 synthetic images, 1 kHz scalars, the twin's default rates otherwise, to a temporary `.rrd`); the
-//! ratio of the fastest of each is reported, measured in one run.
+//! `vfm bench --rerun`: what Rerun logging costs a twin run. Full-scene drift runs alternate
+//! without and with logging (30 Hz 640x480 synthetic images, 1 kHz scalars, the twin's default
+//! rates otherwise, to a temporary `.rrd`); the ratio of the fastest of each is reported, measured
+//! in one run.
 
 use std::time::Instant;
 
@@ -23,20 +24,23 @@ const HEIGHT: u32 = 480;
 #[derive(Debug, Serialize)]
 struct RerunBench {
     sim_time_s: f64,
-    /// Wall time of the drift phase (after gripping, to the flushed end), fastest of the repeats (s).
+    /// Wall time of the drift phase (after gripping, to the flushed end), fastest of the repeats
+    /// (s).
     plain_wall_s: f64,
     logged_wall_s: f64,
     /// Logged over plain, minus one (0.05 = 5 % slower).
     overhead: f64,
-    /// The same without the images: the cost of the twin's own streams (bodies, poses, control, 1 kHz scalars).
+    /// The same without the images: the cost of the twin's own streams (bodies, poses, control, 1
+    /// kHz scalars).
     logged_no_images_wall_s: f64,
     overhead_no_images: f64,
-    /// CPU time of the whole process (all threads, Rerun's included) over the same phase, fastest repeat (s).
+    /// CPU time of the whole process (all threads, Rerun's included) over the same phase, fastest
+    /// repeat (s).
     plain_cpu_s: f64,
     logged_cpu_s: f64,
     cpu_overhead: f64,
-    /// CPU time of the simulating thread alone (s): the cost on the twin loop's critical path; the rest of
-    /// `logged_cpu_s` ran on Rerun's own threads (batcher, encoder, file writer).
+    /// CPU time of the simulating thread alone (s): the cost on the twin loop's critical path; the
+    /// rest of `logged_cpu_s` ran on Rerun's own threads (batcher, encoder, file writer).
     plain_thread_cpu_s: f64,
     logged_thread_cpu_s: f64,
     thread_cpu_overhead: f64,
@@ -58,7 +62,8 @@ struct Bench<'a> {
     thread_cpu_s: f64,
 }
 
-/// CPU time (user + system, all threads) of this process so far (s), from `/proc/self/stat`; 0 where unavailable.
+/// CPU time (user + system, all threads) of this process so far (s), from `/proc/self/stat`; 0
+/// where unavailable.
 fn process_cpu_s() -> f64 {
     cpu_s_from("/proc/self/stat")
 }
@@ -83,7 +88,8 @@ fn cpu_s_from(path: &str) -> f64 {
             .and_then(|v| v.parse::<f64>().ok())
             .unwrap_or(0.0)
     };
-    // utime and stime are fields 14 and 15 of the line: 12 and 13 after the name (index 11 and 12 here).
+    // utime and stime are fields 14 and 15 of the line: 12 and 13 after the name (index 11 and 12
+    // here).
     (ticks(11) + ticks(12)) / CLOCK_TICKS_PER_S
 }
 

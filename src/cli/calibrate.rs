@@ -1,5 +1,5 @@
-//! `vfm calibrate`: fit each object's pad friction to target speeds on the reduced model, confirm the
-//! fit in MuJoCo, write a new parameter file and a report of the residuals.
+//! `vfm calibrate`: fit each object's pad friction to target speeds on the reduced model, confirm
+//! the fit in MuJoCo, write a new parameter file and a report of the residuals.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -27,17 +27,18 @@ pub struct CalibrateArgs {
     #[arg(long)]
     pub targets: Option<PathBuf>,
     /// CSV of fig. 5.4 curves measured on the real rig: columns `freq_hz`, `velocity_mm_s` (or the
-    /// `velocity_mean_mm_s` of `vfm experiment frequency`'s points.csv) and optionally `object` (else
-    /// the disk). Fits the ERM's eccentric mass and the bending plate's stiffness first (the thesis
-    /// gives fig. 5.4 only as a figure: without this they keep the file's values). Repeat it for
-    /// curves of several objects (two of different mass separate the ERM from the plate best).
+    /// `velocity_mean_mm_s` of `vfm experiment frequency`'s points.csv) and optionally `object`
+    /// (else the disk). Fits the ERM's eccentric mass and the bending plate's stiffness first (the
+    /// thesis gives fig. 5.4 only as a figure: without this they keep the file's values). Repeat it
+    /// for curves of several objects (two of different mass separate the ERM from the plate best).
     #[arg(long)]
     pub frequency_targets: Vec<PathBuf>,
-    /// ERM frequency (Hz) the --targets speeds were measured at (the frequency curves carry their own).
+    /// ERM frequency (Hz) the --targets speeds were measured at (the frequency curves carry their
+    /// own).
     #[arg(long, default_value_t = 200.0)]
     pub freq_hz: f64,
-    /// Grip f_b (N) the targets were measured at, the frequency curves' too (their files do not record
-    /// it) [default: the parameter file's mechanism.grip_preload_n, 0.5 N shipped].
+    /// Grip f_b (N) the targets were measured at, the frequency curves' too (their files do not
+    /// record it) [default: the parameter file's mechanism.grip_preload_n, 0.5 N shipped].
     #[arg(long)]
     pub grip_n: Option<f64>,
     /// Random steps per evaluation on the reduced model (friction and frequency curves alike).
@@ -46,8 +47,8 @@ pub struct CalibrateArgs {
     /// Random steps per evaluation in MuJoCo (the friction's search, the frequency curves' check).
     #[arg(long, default_value_t = 30)]
     pub confirm_steps: usize,
-    /// MuJoCo evaluations per object when searching the friction from the reduced model's fit (1: confirm
-    /// only), and per edge of each grip's window in the fig. 5.5 search.
+    /// MuJoCo evaluations per object when searching the friction from the reduced model's fit (1:
+    /// confirm only), and per edge of each grip's window in the fig. 5.5 search.
     #[arg(long, default_value_t = 7)]
     pub mujoco_evaluations: usize,
     /// Stop the MuJoCo search within this fraction of the target.
@@ -58,8 +59,8 @@ pub struct CalibrateArgs {
     pub no_confirm: bool,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Fig. 5.5's thresholds the two grips are fitted to (deg): the low grip lets the disk slide above
-    /// the first, the higher grip loses continuous motion above the second.
+    /// Fig. 5.5's thresholds the two grips are fitted to (deg): the low grip lets the disk slide
+    /// above the first, the higher grip loses continuous motion above the second.
     #[arg(long, default_value_t = InclinationThresholds::THESIS.slide_above_deg)]
     pub slide_above_deg: f64,
     #[arg(long, default_value_t = InclinationThresholds::THESIS.stop_above_deg)]
@@ -67,20 +68,20 @@ pub struct CalibrateArgs {
     /// "Above" a threshold is tested this far above it (deg).
     #[arg(long, default_value_t = InclinationThresholds::THESIS.margin_deg)]
     pub threshold_margin_deg: f64,
-    /// Uphill drives per edge of each grip's window on the reduced model (two edges per grip, plus two
-    /// checks; MuJoCo's search gets `--mujoco-evaluations`). At least 2.
+    /// Uphill drives per edge of each grip's window on the reduced model (two edges per grip, plus
+    /// two checks; MuJoCo's search gets `--mujoco-evaluations`). At least 2.
     #[arg(long, default_value_t = 14)]
     pub grip_evaluations: usize,
     /// Skip the fig. 5.5 grip fit (friction only).
     #[arg(long)]
     pub no_inclination: bool,
-    /// Parameter file to start from (its mechanism is kept, the values fitted replaced: the frictions,
-    /// the fig. 5.5 grips, and with --frequency-targets the ERM's mass and the plate's stiffness) instead
-    /// of the embedded models/vfm/params.json.
+    /// Parameter file to start from (its mechanism is kept, the values fitted replaced: the
+    /// frictions, the fig. 5.5 grips, and with --frequency-targets the ERM's mass and the plate's
+    /// stiffness) instead of the embedded models/vfm/params.json.
     #[arg(long)]
     pub params: Option<PathBuf>,
-    /// Directory for params.json (the calibrated file), residuals.json/csv, grips.csv, frequency.csv
-    /// (with --frequency-targets) and report.md.
+    /// Directory for params.json (the calibrated file), residuals.json/csv, grips.csv,
+    /// frequency.csv (with --frequency-targets) and report.md.
     #[arg(long, default_value = "out/calibration")]
     pub out: PathBuf,
     /// A Rerun recording of each MuJoCo check run (`--save X.rrd` writes `X-<run>.rrd`).
@@ -107,8 +108,8 @@ struct InclinationFit {
     /// MuJoCo's searches (the values written), when confirmed.
     low: Option<GripFit>,
     high: Option<GripFit>,
-    /// MuJoCo at twice the fitted high grip, above the stop threshold: true means the loss is the grip
-    /// giving way to gravity (more grip climbs), not the ERM's drive as in the thesis.
+    /// MuJoCo at twice the fitted high grip, above the stop threshold: true means the loss is the
+    /// grip giving way to gravity (more grip climbs), not the ERM's drive as in the thesis.
     doubled_high_grip_climbs: Option<bool>,
 }
 
@@ -209,7 +210,8 @@ fn fit_inclination(
     } else {
         2 * (2 * args.mujoco_evaluations.max(1) + 2) + 1
     };
-    // (the bar's length leaves out the scan above inverted edges, up to 2 × SCAN_GRIPS drives, rarely run)
+    // (the bar's length leaves out the scan above inverted edges, up to 2 × SCAN_GRIPS drives,
+    // rarely run)
     let bar = super::progress_bar(
         (2 * (2 * args.grip_evaluations + 2) + mujoco_drives) as u64,
         "fitting the fig. 5.5 grips",
@@ -388,9 +390,9 @@ fn inclination_report(fit: &InclinationFit) -> String {
 }
 
 /// One random-step run of `object` in MuJoCo (full scene, ground truth) with the parameter file
-/// `params_json`: the MuJoCo check of every fit here. The outer error is the set-up's, the inner the run's
-/// (an object that leaves the grasp may be a result, not a failure).
-/// `label` names its recording where the command's Rerun flags ask for one.
+/// `params_json`: the MuJoCo check of every fit here. The outer error is the set-up's, the inner
+/// the run's (an object that leaves the grasp may be a result, not a failure). `label` names its
+/// recording where the command's Rerun flags ask for one.
 fn mujoco_random_steps(
     object: ObjectKind,
     freq_hz: f64,
@@ -417,8 +419,9 @@ fn mujoco_random_steps(
     Ok(result)
 }
 
-/// The ERM's mass and the plate's stiffness fitted to measured frequency curves on the reduced model,
-/// then MuJoCo's speeds at the values found (full scene, as `vfm experiment frequency` runs).
+/// The ERM's mass and the plate's stiffness fitted to measured frequency curves on the reduced
+/// model, then MuJoCo's speeds at the values found (full scene, as `vfm experiment frequency`
+/// runs).
 fn fit_mechanism_to_curve(
     args: &CalibrateArgs,
     base: &str,
@@ -481,7 +484,8 @@ fn fit_mechanism_to_curve(
 }
 
 fn frequency_csv(fit: &MechanismFit) -> String {
-    // mujoco_mm_s empty: not confirmed (`--no-confirm`), or the object left the grasp (the last column)
+    // mujoco_mm_s empty: not confirmed (`--no-confirm`), or the object left the grasp (the last
+    // column)
     let mut csv =
         String::from("object,freq_hz,target_mm_s,reduced_mm_s,mujoco_mm_s,mujoco_left_grasp\n");
     for (i, t) in fit.targets.iter().enumerate() {
@@ -623,8 +627,8 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
             format!("the frequency curves in {}", files.join(", ")),
         ))
     };
-    // A file that does not parse, or settings and thresholds that make no sense, are refused before any
-    // fitting starts (and before anything is written).
+    // A file that does not parse, or settings and thresholds that make no sense, are refused before
+    // any fitting starts (and before anything is written).
     vfm_twin::ParamsFile::load(&source)?;
     check_settings(&args)?;
     let thresholds = if args.no_inclination {
@@ -685,7 +689,8 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         let searches: Vec<anyhow::Result<_>> = fits
             .par_iter()
             .map(|fit| {
-                // (μ, net speed per step) of every probe: whether the object translates at the friction chosen
+                // (μ, net speed per step) of every probe: whether the object translates at the
+                // friction chosen
                 let mut net_speeds: Vec<(f64, f64)> = Vec::new();
                 let speed_at = |mu: f64| -> anyhow::Result<f64> {
                     let v = mujoco_random_steps(

@@ -1,5 +1,5 @@
-//! `vfm calibrate-camera`: intrinsics of a real camera from views of a printed chessboard, written as
-//! the intrinsics file the tracker reads.
+//! `vfm calibrate-camera`: intrinsics of a real camera from views of a printed chessboard, written
+//! as the intrinsics file the tracker reads.
 
 use std::path::PathBuf;
 
@@ -11,7 +11,8 @@ use vfm_vision::{CameraIntrinsics, VideoInput, VideoSource};
 
 #[derive(Debug, Args)]
 pub struct CalibrateCameraArgs {
-    /// Camera index (e.g. 0 for /dev/video0), a video file, or an image sequence such as `views/%03d.png`.
+    /// Camera index (e.g. 0 for /dev/video0), a video file, or an image sequence such as
+    /// `views/%03d.png`.
     #[arg(long, conflicts_with = "synthetic")]
     pub input: Option<String>,
     /// Calibrate on generated views of the board seen by an ideal 640x480 camera (fovy 43 deg)

@@ -1,6 +1,6 @@
 //! `vfm experiment frequency|inclination|objects`: fig. 5.4, fig. 5.5 and Table 5.3 on the twin
-//! (`--model mujoco`, the reference) or the reduced-order model (`--model reduced`); CSV + JSON + PNG
-//! plot + a Markdown report beside the thesis' numbers.
+//! (`--model mujoco`, the reference) or the reduced-order model (`--model reduced`); CSV + JSON +
+//! PNG plot + a Markdown report beside the thesis' numbers.
 
 use std::fmt::Write as _;
 use std::path::{Path as FsPath, PathBuf};
@@ -68,13 +68,16 @@ pub struct InclinationArgs {
     /// Inclinations to sweep (deg).
     #[arg(long, value_delimiter = ',', default_values_t = [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0])]
     pub angles: Vec<f64>,
-    /// The thesis' low grip (0-25°) (N) [default: the parameter file's mechanism.inclination_low_grip_n].
+    /// The thesis' low grip (0-25°) (N) [default: the parameter file's
+    /// mechanism.inclination_low_grip_n].
     #[arg(long)]
     pub low_grip_n: Option<f64>,
-    /// The higher grip the thesis used above the switch (N) [default: mechanism.inclination_high_grip_n].
+    /// The higher grip the thesis used above the switch (N) [default:
+    /// mechanism.inclination_high_grip_n].
     #[arg(long)]
     pub high_grip_n: Option<f64>,
-    /// Where the protocol changes to the higher grip (deg; the thesis: 25°, `vfm calibrate --slide-above-deg`).
+    /// Where the protocol changes to the higher grip (deg; the thesis: 25°, `vfm calibrate
+    /// --slide-above-deg`).
     #[arg(long, default_value_t = 25.0)]
     pub switch_deg: f64,
     #[command(flatten)]
@@ -114,7 +117,8 @@ pub struct ObjectsArgs {
 /// A straight uphill drive's outcome.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) enum Uphill {
-    /// Mean speed up the slope (mm/s; negative: carried down); None if not tracked at both ends or level.
+    /// Mean speed up the slope (mm/s; negative: carried down); None if not tracked at both ends or
+    /// level.
     Speed(Option<f64>),
     /// Gravity carried the object out of the grasp (the twin stops the run there).
     SlidOut,
@@ -154,8 +158,8 @@ fn slid_out(error: &anyhow::Error, downhill: Option<[f64; 2]>) -> bool {
     }
 }
 
-/// Straight uphill drive ([`vfm_experiments::mechanism::uphill_velocity_mm_s`], [`UPHILL_DRIVE_S`]) on a
-/// fresh rig built from `rig_args`.
+/// Straight uphill drive ([`vfm_experiments::mechanism::uphill_velocity_mm_s`], [`UPHILL_DRIVE_S`])
+/// on a fresh rig built from `rig_args`.
 pub(super) fn measure_uphill(rig_args: &RigArgs) -> anyhow::Result<Uphill> {
     let settings = rig_args.settings(None)?;
     let mut rig = AnyRig::build(rig_args)?;
@@ -179,11 +183,13 @@ pub(super) fn measure_uphill(rig_args: &RigArgs) -> anyhow::Result<Uphill> {
 
 /// How long the uphill drive runs (s): 15 camera frames, several mm at the twin's speeds.
 pub(super) const UPHILL_DRIVE_S: f64 = 0.5;
-/// Uphill speed above which the object counts as driven against gravity (mm/s): "continuous motion".
+/// Uphill speed above which the object counts as driven against gravity (mm/s): "continuous
+/// motion".
 const CONTINUOUS_MOTION_MM_S: f64 = 1.0;
 
-/// Random steps on a fresh rig: gravity's in-plane direction (None when level) and the result.
-/// The downhill direction (where the rig knows it) and the run's outcome, kept apart from set-up errors.
+/// Random steps on a fresh rig: gravity's in-plane direction (None when level) and the result. The
+/// downhill direction (where the rig knows it) and the run's outcome, kept apart from set-up
+/// errors.
 type StepsOutcome = (Option<[f64; 2]>, Result<VelocityResult, vfm_core::RigError>);
 
 fn run_steps(rig_args: &RigArgs, protocol: &StepProtocol) -> anyhow::Result<StepsOutcome> {
@@ -266,8 +272,8 @@ fn refuse_overridden(
     Ok(())
 }
 
-/// The sweep's points in parallel on the twin; one at a time on the real finger, which has one serial
-/// port and one object.
+/// The sweep's points in parallel on the twin; one at a time on the real finger, which has one
+/// serial port and one object.
 fn sweep_pool(rig: &RigArgs) -> anyhow::Result<rayon::ThreadPool> {
     let threads = if rig.rig == RigKind::Hardware { 1 } else { 0 };
     Ok(rayon::ThreadPoolBuilder::new()
@@ -275,8 +281,8 @@ fn sweep_pool(rig: &RigArgs) -> anyhow::Result<rayon::ThreadPool> {
         .build()?)
 }
 
-/// The inclination and the objects are changed by the arm and the scene in the twin (also behind the
-/// virtual finger), by hand on the real rig.
+/// The inclination and the objects are changed by the arm and the scene in the twin (also behind
+/// the virtual finger), by hand on the real rig.
 fn not_on_hardware(command: &str, rig: &RigArgs, by_hand: &str) -> anyhow::Result<()> {
     anyhow::ensure!(
         rig.rig != RigKind::Hardware,
@@ -332,7 +338,8 @@ pub fn frequency(mut args: FrequencyArgs) -> anyhow::Result<()> {
         grip_n: args.rig.grip_preload_n()?,
         protocol,
     };
-    // the object named per row (as the files name it): `vfm calibrate --frequency-targets` reads this file as it stands
+    // the object named per row (as the files name it): `vfm calibrate --frequency-targets` reads
+    // this file as it stands
     let object_name = args.rig.object.parse::<vfm_twin::ObjectKind>()?.to_string();
     let mut csv = String::from("object,freq_hz,velocity_mean_mm_s,velocity_std_mm_s,frames\n");
     let mut table = String::new();
@@ -393,7 +400,8 @@ struct InclinationPoint {
     inclination_deg: f64,
     grip_n: f64,
     velocity_mm_s: MeanStd,
-    /// Mean downhill velocity while vibrating at the low grip (mm/s); null if it slid out of the grasp.
+    /// Mean downhill velocity while vibrating at the low grip (mm/s); null if it slid out of the
+    /// grasp.
     downhill_at_low_grip_mm_s: Option<f64>,
     slides_at_low_grip: bool,
     /// Gravity carried the object out of the grasp at the low grip (random steps or uphill drive),
@@ -518,7 +526,8 @@ pub fn inclination(mut args: InclinationArgs) -> anyhow::Result<()> {
             let level = a.abs() < 1e-9;
             let slid_out_at_low_grip = low.is_none() || uphill_low == Uphill::SlidOut;
             // Level, there is no uphill: the object moves continuously when it translates, its net
-            // movement per step above the per-frame estimator's floor (as `vfm experiment objects` asks).
+            // movement per step above the per-frame estimator's floor (as `vfm experiment objects`
+            // asks).
             let continuous_motion = match &at_grip {
                 Some(v) if level => v.net_velocity_mm_s.mean > TRANSLATES_ABOVE_MM_S,
                 Some(_) => uphill.climbs(),
@@ -708,8 +717,9 @@ struct ObjectResult {
 const NOT_TRANSLATING_GOAL_TIMEOUT_S: f64 = 3.0;
 
 /// Grasp at the marker only where it lies within this fraction of the grasp reach from the COM
-/// (cardboard: 22 of 36 mm). Only the cardboard is: the ID card grasped at its marker slid out of the
-/// grasp within 3 s of random steps, and the other objects' friction was calibrated grasped at the COM.
+/// (cardboard: 22 of 36 mm). Only the cardboard is: the ID card grasped at its marker slid out of
+/// the grasp within 3 s of random steps, and the other objects' friction was calibrated grasped at
+/// the COM.
 const MARKER_GRASP_WITHIN: f64 = 0.65;
 
 #[derive(Debug, Serialize)]
@@ -768,11 +778,11 @@ pub fn objects(mut args: ObjectsArgs) -> anyhow::Result<()> {
             }
             .recorded(&args.rerun, &object.to_string())?;
             let marker = vfm_twin::scene::marker_offset_m(&rig_args.model_source()?, object)?;
-            // The thesis grasped the object and drove its marker (not the COM): grasp it at the marker
-            // (the marker at O, the COM `marker` away: the lever gravity and the pad's push act on)
-            // and track that point, so the speed is the contact point's and the yaw is about it.
-            // Where the marker is too far out (a narrow object: the random steps would carry the COM past
-            // the pad's edge), it is grasped at the COM as before.
+            // The thesis grasped the object and drove its marker (not the COM): grasp it at the
+            // marker (the marker at O, the COM `marker` away: the lever gravity and the pad's push
+            // act on) and track that point, so the speed is the contact point's and the yaw is
+            // about it. Where the marker is too far out (a narrow object: the random steps would
+            // carry the COM past the pad's edge), it is grasped at the COM as before.
             let reach = vfm_twin::scene::grasp_reach_m(&rig_args.model_source()?, object)?;
             let marker = if object == ObjectKind::Cardboard
                 && marker[0].hypot(marker[1]) <= MARKER_GRASP_WITHIN * reach
@@ -793,8 +803,9 @@ pub fn objects(mut args: ObjectsArgs) -> anyhow::Result<()> {
                 .collect();
             let v = measure(&grasp, &protocol)?;
             let motion = v.motion();
-            // Accuracy: drive the marker point, as the thesis did, to the goals in a row. An object whose
-            // grasped point does not translate cannot reach them: a short timeout instead of the full one.
+            // Accuracy: drive the marker point, as the thesis did, to the goals in a row. An object
+            // whose grasped point does not translate cannot reach them: a short timeout instead of
+            // the full one.
             let point_args = if motion == Motion::Translates {
                 grasp
             } else {

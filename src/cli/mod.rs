@@ -44,14 +44,18 @@ pub enum Command {
     Goto(control::GotoArgs),
     /// Track a path by follow-the-carrot.
     Track(control::TrackArgs),
-    /// Fit the unstated twin parameters to measured data: pad friction per object (Table 5.3 speeds), fig. 5.5's two grips, and with --frequency-targets the ERM and the bending plate (fig. 5.4 curves).
+    /// Fit the unstated twin parameters to measured data: pad friction per object (Table 5.3
+    /// speeds), fig. 5.5's two grips, and with --frequency-targets the ERM and the bending plate
+    /// (fig. 5.4 curves).
     Calibrate(calibrate::CalibrateArgs),
     /// The thesis' experiments.
     #[command(subcommand)]
     Experiment(experiment::ExperimentCommand),
-    /// Render the twin's overhead camera at random object poses, track the markers, compare with MuJoCo.
+    /// Render the twin's overhead camera at random object poses, track the markers, compare with
+    /// MuJoCo.
     CameraCheck(camera_check::CameraCheckArgs),
-    /// Compute a real camera's intrinsics from views of a printed chessboard and write the intrinsics file.
+    /// Compute a real camera's intrinsics from views of a printed chessboard and write the
+    /// intrinsics file.
     CalibrateCamera(calibrate_camera::CalibrateCameraArgs),
     /// Write the ArUco marker labels (PNG) the models and the printed rig use.
     MakeMarkers(make_markers::MakeMarkersArgs),

@@ -31,7 +31,8 @@ pub enum RigKind {
 pub enum PhysicsModel {
     /// The MuJoCo twin (the reference).
     Mujoco,
-    /// The reduced-order model: same protocols, >100x faster; exact Coulomb friction, the object's yaw included.
+    /// The reduced-order model: same protocols, >100x faster; exact Coulomb friction, the object's
+    /// yaw included.
     Reduced,
 }
 
@@ -41,8 +42,8 @@ pub struct RigFlags {
     /// Physics of the twin rig.
     #[arg(long, value_enum, default_value_t = PhysicsModel::Mujoco)]
     pub model: PhysicsModel,
-    /// Which rig to drive: `twin`, `virtual-finger` (the serial path against the firmware logic on a
-    /// pty, the twin as the world) or a rig file (`rig/rig.toml`: the real finger and webcam;
+    /// Which rig to drive: `twin`, `virtual-finger` (the serial path against the firmware logic on
+    /// a pty, the twin as the world) or a rig file (`rig/rig.toml`: the real finger and webcam;
     /// `vfm rig init` writes one).
     #[arg(
         long,
@@ -50,13 +51,15 @@ pub struct RigFlags {
         value_name = "twin|virtual-finger|FILE.toml"
     )]
     pub rig: String,
-    /// Pose source of the twin: `camera` = rendered frames through the ArUco tracker (as on the rig),
-    /// `truth` = MuJoCo's ground truth at the frame times (separates control from vision error).
+    /// Pose source of the twin: `camera` = rendered frames through the ArUco tracker (as on the
+    /// rig), `truth` = MuJoCo's ground truth at the frame times (separates control from vision
+    /// error).
     #[arg(long, value_enum, default_value_t = PoseMode::Camera)]
     pub pose: PoseMode,
-    /// Realism of the twin's camera frames (`webcam`: noise, blur, exposure and JPEG like a webcam's)
-    /// [default: webcam; clean for `vfm experiment frequency|inclination|objects`, whose velocity
-    /// estimate the webcam frames' jitter would swamp, see docs/user-guide.md, "Camera in the loop"].
+    /// Realism of the twin's camera frames (`webcam`: noise, blur, exposure and JPEG like a
+    /// webcam's) [default: webcam; clean for `vfm experiment frequency|inclination|objects`, whose
+    /// velocity estimate the webcam frames' jitter would swamp, see docs/user-guide.md, "Camera in
+    /// the loop"].
     #[arg(long, value_enum)]
     pub realism: Option<super::camera_check::Realism>,
     /// The grasped object [default: the rig file's, else disk].
@@ -69,7 +72,8 @@ pub struct RigFlags {
     /// mechanism.grip_preload_n, 0.5 N shipped].
     #[arg(long)]
     pub grip_n: Option<f64>,
-    /// Gripper inclination (deg): set through the arm on the twin; the rig file's on hardware [default: 0].
+    /// Gripper inclination (deg): set through the arm on the twin; the rig file's on hardware
+    /// [default: 0].
     #[arg(long, allow_negative_numbers = true)]
     pub inclination_deg: Option<f64>,
     /// ERM frequency while driving (Hz).
@@ -96,7 +100,8 @@ pub struct RigFlags {
     /// Seed of the twin camera's sensor noise (repeated runs differ by it).
     #[arg(long, default_value_t = 1)]
     pub camera_seed: u64,
-    /// Twin parameter file to use instead of the embedded models/vfm/params.json (e.g. `vfm calibrate`'s).
+    /// Twin parameter file to use instead of the embedded models/vfm/params.json (e.g. `vfm
+    /// calibrate`'s).
     #[arg(long)]
     pub params: Option<std::path::PathBuf>,
 }
@@ -262,8 +267,9 @@ impl RigArgs {
         self.realism.unwrap_or(super::camera_check::Realism::Webcam)
     }
 
-    /// These flags with clean camera frames unless a realism was given: for velocity estimates, which
-    /// difference positions frame to frame (the webcam preset's ~0.3 mm jitter reads ~28 mm/s).
+    /// These flags with clean camera frames unless a realism was given: for velocity estimates,
+    /// which difference positions frame to frame (the webcam preset's ~0.3 mm jitter reads ~28
+    /// mm/s).
     pub fn clean_frames_unless_given(&self) -> Self {
         Self {
             realism: Some(self.realism.unwrap_or(super::camera_check::Realism::Clean)),
@@ -282,7 +288,8 @@ impl RigArgs {
                 Some(file) => format!("hardware ({})", file.path.display()),
                 None => lower(&self.rig),
             },
-            // the virtual finger's world is always the MuJoCo twin (--model applies to the twin rig only)
+            // the virtual finger's world is always the MuJoCo twin (--model applies to the twin rig
+            // only)
             model: match self.rig {
                 RigKind::Hardware => "real rig".into(),
                 RigKind::VirtualFinger => lower(&PhysicsModel::Mujoco),
@@ -366,7 +373,8 @@ impl RigArgs {
         })
     }
 
-    /// These flags with a parameter file's text in place of the one in force (a calibration's trial).
+    /// These flags with a parameter file's text in place of the one in force (a calibration's
+    /// trial).
     pub fn with_params_json(&self, params_json: String) -> Self {
         Self {
             models: vfm_twin::ModelSource::WithParams {
@@ -433,7 +441,8 @@ impl RigArgs {
         Ok(vfm_log::Recorder::from_flags(flags, clock, layout)?)
     }
 
-    /// A run's error in words a user can act on (the finger's link errors explained, with the port).
+    /// A run's error in words a user can act on (the finger's link errors explained, with the
+    /// port).
     pub fn explain(&self, error: vfm_core::RigError) -> anyhow::Error {
         match &self.hardware {
             Some(file) if error.backend_error::<vfm_link::LinkError>().is_some() => {
@@ -675,7 +684,8 @@ pub const INCLINATION_RESOLUTION_DEG: f64 = 1.5;
 pub fn interrupt_flag() -> Arc<AtomicBool> {
     let flag = Arc::new(AtomicBool::new(false));
     let handler_flag = flag.clone();
-    // A second handler cannot be installed (tests run several commands in one process): ignore that.
+    // A second handler cannot be installed (tests run several commands in one process): ignore
+    // that.
     let _ =
         ctrlc::set_handler(move || handler_flag.store(true, std::sync::atomic::Ordering::SeqCst));
     flag

@@ -332,7 +332,8 @@ fn check_firmware(doctor: &mut Doctor, link: &mut Link) -> bool {
         ),
     };
     if ok {
-        // A host-silence fault left by an earlier host: clear it (the ERM is off), as connecting does.
+        // A host-silence fault left by an earlier host: clear it (the ERM is off), as connecting
+        // does.
         if let Ok(t) = link.read_telemetry() {
             if t.faults.host_silence {
                 let _ = link.clear_fault();

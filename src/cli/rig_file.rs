@@ -1,6 +1,6 @@
 //! The real rig, described once: a TOML file naming the finger's serial port, the camera, its
-//! intrinsics, the marker layout, the object, the grip and the gripper's inclination. `--rig FILE.toml`
-//! is the one flag that switches a command from the twin to the hardware.
+//! intrinsics, the marker layout, the object, the grip and the gripper's inclination. `--rig
+//! FILE.toml` is the one flag that switches a command from the twin to the hardware.
 //!
 //! Every problem in the file is found before anything is opened or moved, and all of them are
 //! reported in one message (field, what is wrong, how to fix it): a user fixes the file once.

@@ -22,14 +22,16 @@ pub struct SimArgs {
     /// Steering angle θ in frame O (deg).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub steer_deg: f64,
-    /// Grip preload f_b set directly (N) [default: the parameter file's mechanism.grip_preload_n, 0.5 N shipped].
+    /// Grip preload f_b set directly (N) [default: the parameter file's mechanism.grip_preload_n,
+    /// 0.5 N shipped].
     #[arg(
         long,
         conflicts_with = "gripper_command",
         allow_negative_numbers = true
     )]
     pub grip_n: Option<f64>,
-    /// Grip by the 2F-85 position command instead (0 open .. 255 closed; the disk is touched near 199).
+    /// Grip by the 2F-85 position command instead (0 open .. 255 closed; the disk is touched near
+    /// 199).
     #[arg(long)]
     pub gripper_command: Option<u8>,
     /// Tilt of the object plane from level (deg), commanded through the arm.

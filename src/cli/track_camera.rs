@@ -1,6 +1,6 @@
 //! `vfm track-camera`: the camera pipeline alone, no finger: a webcam, a video file or an image
-//! sequence through the rig file's intrinsics and marker layout, the object's pose per frame (or why
-//! it was not tracked) to CSV and JSON, and to Rerun.
+//! sequence through the rig file's intrinsics and marker layout, the object's pose per frame (or
+//! why it was not tracked) to CSV and JSON, and to Rerun.
 
 use std::path::PathBuf;
 use std::sync::atomic::Ordering;
@@ -50,8 +50,9 @@ struct TrackedFrame {
     yaw_deg: Option<f64>,
     markers_used: Option<u32>,
     residual_mm: Option<f64>,
-    /// The object plane's tilt from the camera's axis (deg), from one pose fit to every corner of the
-    /// board's markers (two or more seen): the gripper's inclination with the camera looking down.
+    /// The object plane's tilt from the camera's axis (deg), from one pose fit to every corner of
+    /// the board's markers (two or more seen): the gripper's inclination with the camera looking
+    /// down.
     plane_tilt_deg: Option<f64>,
     /// Ids of every marker detected in the frame.
     marker_ids: Vec<i32>,

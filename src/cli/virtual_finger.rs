@@ -118,7 +118,8 @@ pub fn run(args: VirtualFingerArgs) -> anyhow::Result<()> {
             let mut next_rate_note_s = 5.0;
             while !done() {
                 // The world follows the firmware's simulated plant, 1 ms at a time, never ahead of
-                // the finger's real-time clock (a slower machine runs the world slower than real time).
+                // the finger's real-time clock (a slower machine runs the world slower than real
+                // time).
                 let plant = device.plant();
                 rig.steer(f64::from(plant.shaft_angle_deg).to_radians())?;
                 let hz = f64::from(plant.erm_hz);

@@ -1,7 +1,8 @@
 //! What can go wrong on a rig, in terms every backend shares.
 
-/// A rig's failure. Backends keep their own typed errors inside [`RigError::Backend`]; the one outcome
-/// protocols look for (the object left the grasp) has its own variant, so nobody downcasts for it.
+/// A rig's failure. Backends keep their own typed errors inside [`RigError::Backend`]; the one
+/// outcome protocols look for (the object left the grasp) has its own variant, so nobody downcasts
+/// for it.
 #[derive(Debug, thiserror::Error)]
 pub enum RigError {
     #[error("the object slid out of the grasp at t = {time_s:.3} s (centre at ({x_mm:.1}, {y_mm:.1}) mm from O: the pad is past its edge)")]

@@ -1,6 +1,6 @@
 //! A fake rig for tests and examples: an ideal stick-slip plant (the object slides along θ at a set
-//! speed while the ERM runs), a shaft that turns at a finite rate, and a camera that can be noisy or
-//! freeze. It runs on simulated time and needs no backend.
+//! speed while the ERM runs), a shaft that turns at a finite rate, and a camera that can be noisy
+//! or freeze. It runs on simulated time and needs no backend.
 
 use crate::{
     Clock, Finger, FingerTelemetry, PlanarPose, PoseReading, PoseSource, Rig, RigError, Spin,
@@ -11,7 +11,8 @@ use crate::{
 pub struct FakeRigSettings {
     /// The object's start pose in frame O.
     pub object_start: PlanarPose,
-    /// How fast the object slides along θ (Ccw) or θ + 180° (Cw) while the ERM runs (m/s); 0: it stays put.
+    /// How fast the object slides along θ (Ccw) or θ + 180° (Cw) while the ERM runs (m/s); 0: it
+    /// stays put.
     pub drift_speed_m_s: f64,
     /// How fast the shaft turns towards the command (rad/s); `None`: at once.
     pub shaft_rate_rad_s: Option<f64>,
@@ -74,7 +75,8 @@ impl FakeRig {
         self.erm.is_some()
     }
 
-    /// The largest angle between the shaft and its command at any moment the ERM was switched on (deg).
+    /// The largest angle between the shaft and its command at any moment the ERM was switched on
+    /// (deg).
     pub fn worst_erm_on_steer_error_deg(&self) -> f64 {
         self.worst_erm_on_steer_error_deg
     }

@@ -4,8 +4,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::RigError;
 
-/// ERM spin direction: counter-clockwise or clockwise seen from the rotor's +η end. In the twin `Ccw`
-/// drives the object along +θ and `Cw` along θ + 180° (the sign comes from the pad suspension's phase lag).
+/// ERM spin direction: counter-clockwise or clockwise seen from the rotor's +η end. In the twin
+/// `Ccw` drives the object along +θ and `Cw` along θ + 180° (the sign comes from the pad
+/// suspension's phase lag).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "snake_case")]

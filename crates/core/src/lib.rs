@@ -1,7 +1,8 @@
-//! The VFM's interface layer: the capability traits every rig implements (a finger, a pose source, a
-//! clock), the value types they exchange, the safety wrapper, the one run loop with its observer, the
-//! pure controllers, and fakes for tests. It knows no backend: no MuJoCo, OpenCV, Rerun or serial
-//! port is in its dependency tree, so a backend can never leak into a controller or the loop.
+//! The VFM's interface layer: the capability traits every rig implements (a finger, a pose source,
+//! a clock), the value types they exchange, the safety wrapper, the one run loop with its observer,
+//! the pure controllers, and fakes for tests. It knows no backend: no MuJoCo, OpenCV, Rerun or
+//! serial port is in its dependency tree, so a backend can never leak into a controller or the
+//! loop.
 
 pub mod control;
 mod error;

@@ -11,8 +11,8 @@ pub struct PlanarPose {
 }
 
 impl PlanarPose {
-    /// Where a point fixed on the object (given in the object's frame, m) is, in frame O; the yaw is
-    /// the object's.
+    /// Where a point fixed on the object (given in the object's frame, m) is, in frame O; the yaw
+    /// is the object's.
     pub fn point(&self, local_m: [f64; 2]) -> PlanarPose {
         let (s, c) = self.yaw_rad.sin_cos();
         let [x, y] = local_m;
@@ -35,8 +35,8 @@ pub fn wrap_pi(a: f64) -> f64 {
     }
 }
 
-/// A rigid pose: `rotation` maps the frame's coordinates to its parent's (its columns are the frame's
-/// axes), `translation_m` is the frame's origin in the parent.
+/// A rigid pose: `rotation` maps the frame's coordinates to its parent's (its columns are the
+/// frame's axes), `translation_m` is the frame's origin in the parent.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Pose3 {
     pub translation_m: [f64; 3],

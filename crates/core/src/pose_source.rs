@@ -1,4 +1,5 @@
-//! Where object poses come from (a rendered camera, a webcam, ground truth), and why a frame gave none.
+//! Where object poses come from (a rendered camera, a webcam, ground truth), and why a frame gave
+//! none.
 
 use serde::{Deserialize, Serialize};
 
@@ -16,8 +17,8 @@ pub enum NotTracked {
     CameraFailed { detail: String },
     /// No marker of the dictionary in the image.
     NoMarker,
-    /// None of the object's markers is in view (occluded, out of frame); ids that were seen are listed
-    /// (a marker with another id is ignored, never taken for the object).
+    /// None of the object's markers is in view (occluded, out of frame); ids that were seen are
+    /// listed (a marker with another id is ignored, never taken for the object).
     ObjectMarkerMissing { seen_ids: Vec<i32> },
     /// The reference marker (frame O) is not in view.
     ReferenceMissing { seen_ids: Vec<i32> },
@@ -25,8 +26,8 @@ pub enum NotTracked {
     DuplicateMarker { id: i32 },
     /// No object marker's pose solutions agree with the reference's on the plane: a pose flip.
     PoseFlip { normal_disagreement_deg: f64 },
-    /// No plane and pose explain the reference and any object marker well: a misdetected corner, a bent
-    /// or partly hidden marker (a marker that disagrees with the others is dropped first).
+    /// No plane and pose explain the reference and any object marker well: a misdetected corner, a
+    /// bent or partly hidden marker (a marker that disagrees with the others is dropped first).
     BadFit { residual_mm: f64 },
 }
 
@@ -107,7 +108,8 @@ pub struct MarkerDetection {
     pub corners_px: [[f32; 2]; 4],
 }
 
-/// The frame behind the latest reading, as the pose source saw it: for viewers, borrowed, never copied.
+/// The frame behind the latest reading, as the pose source saw it: for viewers, borrowed, never
+/// copied.
 #[derive(Debug, Clone, Copy)]
 pub struct CameraShot<'a> {
     pub width: u32,

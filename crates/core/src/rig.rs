@@ -15,7 +15,8 @@ pub struct WorldView {
     pub frame_o_world: Pose3,
     /// The pose of every moving body of [`Rig::scene`], relative to its parent, in body order.
     pub body_poses: Vec<Pose3>,
-    /// f_b, the grip preload: the ball's normal force on the object at rest (N), where the world computes it.
+    /// f_b, the grip preload: the ball's normal force on the object at rest (N), where the world
+    /// computes it.
     pub grip_force_n: Option<f64>,
     /// The ball's and the pad's normal forces on the object and the sleeve's spring force (N), each
     /// the mean since the previous camera frame (they vibrate at the ERM's frequency).

@@ -1,6 +1,7 @@
 //! The one run loop: at every camera frame, read the pose, step the controller, command the finger.
-//! The clock is the rig's, so the twin (simulated time) and the hardware (wall time) run the same code.
-//! What the loop saw and did goes to a [`RunObserver`] (the Rerun logger is one): the loop never logs.
+//! The clock is the rig's, so the twin (simulated time) and the hardware (wall time) run the same
+//! code. What the loop saw and did goes to a [`RunObserver`] (the Rerun logger is one): the loop
+//! never logs.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -20,16 +21,19 @@ pub struct RunSettings {
     pub spin: Spin,
     /// Give up after this long (s).
     pub timeout_s: f64,
-    /// After the controller finishes, wait this long with the ERM off before the final measurement (s).
+    /// After the controller finishes, wait this long with the ERM off before the final measurement
+    /// (s).
     pub settle_s: f64,
     /// The start and the final pose are each the mean of this many camera frames of the object at
-    /// rest (ERM off): one frame's noise (webcam: ~0.5°) is as large as a via-origin move's rotation.
+    /// rest (ERM off): one frame's noise (webcam: ~0.5°) is as large as a via-origin move's
+    /// rotation.
     pub rest_frames: usize,
     /// Set by a Ctrl-C handler: the loop stops the ERM and returns `Interrupted`.
     pub interrupt: Option<Arc<AtomicBool>>,
     /// The ERM waits while the shaft is further than this from the commanded θ (deg; None: it runs
-    /// at once). Vibrating while the shaft swings drives the object sideways, off the line through its
-    /// COM, and turns it: most of the orientation change of a via-origin move came from those swings.
+    /// at once). Vibrating while the shaft swings drives the object sideways, off the line through
+    /// its COM, and turns it: most of the orientation change of a via-origin move came from those
+    /// swings.
     pub erm_steer_tolerance_deg: Option<f64>,
 }
 
@@ -52,7 +56,8 @@ impl Default for RunSettings {
 pub struct FrameRecord {
     /// Control frame number, from 0.
     pub index: u64,
-    /// Time since the run's start (s); the start is the first control frame (after the rest frames).
+    /// Time since the run's start (s); the start is the first control frame (after the rest
+    /// frames).
     pub t_s: f64,
     /// Controlled point and object yaw as measured by the pose source (None: not tracked).
     pub measured_mm: Option<[f64; 2]>,
@@ -265,8 +270,8 @@ pub fn run_controller_observed(
         t += period_s;
         let now = rig.now_s();
         if now > t {
-            // This frame's work ran past the next frame's time (only a wall clock does that):
-            // count it and start the schedule again from now rather than running frames back to back.
+            // This frame's work ran past the next frame's time (only a wall clock does that): count
+            // it and start the schedule again from now rather than running frames back to back.
             late_frames += 1;
             t = now;
         }

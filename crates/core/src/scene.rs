@@ -1,5 +1,5 @@
-//! The rig's 3-D geometry as plain data, for viewers: bodies in a kinematic tree, each with its shapes.
-//! A backend that has a model (the twin) fills it in; the viewer never sees the backend.
+//! The rig's 3-D geometry as plain data, for viewers: bodies in a kinematic tree, each with its
+//! shapes. A backend that has a model (the twin) fills it in; the viewer never sees the backend.
 
 use serde::{Deserialize, Serialize};
 
@@ -40,8 +40,8 @@ pub struct SceneBody {
     pub name: String,
     /// Index of the parent body in [`SceneGeometry::bodies`] (`None`: the world).
     pub parent: Option<usize>,
-    /// Whether it moves relative to its parent (it has joints or is mocap); [`crate::WorldView::body_poses`]
-    /// has one pose per moving body, in body order.
+    /// Whether it moves relative to its parent (it has joints or is mocap);
+    /// [`crate::WorldView::body_poses`] has one pose per moving body, in body order.
     pub moving: bool,
     /// Its pose relative to its parent at rest (what a fixed body keeps).
     pub offset: Pose3,

@@ -102,8 +102,8 @@ pub struct CameraCheckReport {
     /// saved raw frames can be tracked again offline (`vfm track-camera`, another detector).
     pub intrinsics: vfm_vision::CameraIntrinsics,
     pub layout: vfm_vision::MarkerLayout,
-    /// Fraction of all frames that gave a pose (poses are not re-drawn: a frame where the fingers hide
-    /// every object marker counts as a miss).
+    /// Fraction of all frames that gave a pose (poses are not re-drawn: a frame where the fingers
+    /// hide every object marker counts as a miss).
     pub detection_rate: f64,
     /// Object centre (x, y) error in frame O.
     pub position_error_mm: Stats,
@@ -114,7 +114,8 @@ pub struct CameraCheckReport {
     /// Mean per frame: the whole tracker (grey conversion, detection, both markers' poses, the
     /// plane fit, frame O).
     pub detect_ms: f64,
-    /// Mean per frame: our detector wrapper alone (`MarkerDetector::detect_gray`) on the grey frame.
+    /// Mean per frame: our detector wrapper alone (`MarkerDetector::detect_gray`) on the grey
+    /// frame.
     pub wrapper_detect_ms: f64,
     /// Mean per frame: OpenCV's bare `detectMarkers` on the same grey frames (the baseline).
     pub opencv_detect_ms: f64,
@@ -138,7 +139,8 @@ pub struct CameraCheckReport {
     /// Fraction of frames tracked among those where by ground truth the reference and an object
     /// marker were in full view.
     pub detection_rate_visible: f64,
-    /// Mean number of object markers in full view per frame (ground truth), and used by the tracker.
+    /// Mean number of object markers in full view per frame (ground truth), and used by the
+    /// tracker.
     pub mean_visible_object_markers: f64,
     pub mean_markers_used: f64,
     /// Frames not tracked, with the reason.

@@ -67,7 +67,8 @@ pub struct DriftSummary {
     pub drift_direction_deg: f64,
     /// Change of the object's yaw over the run (deg).
     pub rotation_deg: f64,
-    /// Grip preload f_b: the sleeve's spring force at rest, after gripping, before the ERM starts (N).
+    /// Grip preload f_b: the sleeve's spring force at rest, after gripping, before the ERM starts
+    /// (N).
     pub grip_n: f64,
     /// The sleeve's spring force averaged over the run (N): f_b as the vibration leaves it.
     pub mean_sleeve_force_n: f64,
@@ -115,11 +116,13 @@ fn fitted_velocity(trajectory: &[TrajectorySample], duration_s: f64) -> (f64, [f
     (fit_from_s, [vx, vy])
 }
 
-/// Watches a drift run without changing it (logging, live plots). Every method has a do-nothing default.
+/// Watches a drift run without changing it (logging, live plots). Every method has a do-nothing
+/// default.
 pub trait DriftObserver {
     /// After the twin is built and gripped, just before the ERM is started.
     fn on_start(&mut self, _twin: &Twin, _run: &DriftRun) {}
-    /// True to be called after every physics step (it costs a call per step; keep [`Self::on_step`] cheap).
+    /// True to be called after every physics step (it costs a call per step; keep [`Self::on_step`]
+    /// cheap).
     fn wants_every_step(&self) -> bool {
         false
     }
@@ -127,8 +130,8 @@ pub trait DriftObserver {
     fn on_step(&mut self, _twin: &Twin) {}
     /// After every trajectory sample (`sample_hz`), including the first one at the start.
     fn on_sample(&mut self, _twin: &Twin) {}
-    /// After [`Self::on_sample`], with the twin to render from (rendering syncs the renderer's scene
-    /// from the state; the state itself is left as it is).
+    /// After [`Self::on_sample`], with the twin to render from (rendering syncs the renderer's
+    /// scene from the state; the state itself is left as it is).
     fn on_sample_render(&mut self, _twin: &mut Twin) {}
     /// After the run, with its summary.
     fn on_end(&mut self, _twin: &Twin, _summary: &DriftSummary) {}
@@ -149,7 +152,8 @@ pub fn run_drift(
     run_drift_observed(config, run, on_progress, &mut NoObserver)
 }
 
-/// [`run_drift`] with an observer that sees the twin at every sample (and every step if it asks to).
+/// [`run_drift`] with an observer that sees the twin at every sample (and every step if it asks
+/// to).
 pub fn run_drift_observed(
     mut config: TwinConfig,
     run: DriftRun,

@@ -1,5 +1,6 @@
-//! [`TwinLogger`]: logs an open-loop twin run (`vfm sim`) through the [`Recorder`]'s rig-agnostic calls, decimating
-//! physics-rate signals; also the worked example of what a run loop calls on the twin.
+//! [`TwinLogger`]: logs an open-loop twin run (`vfm sim`) through the [`Recorder`]'s rig-agnostic
+//! calls, decimating physics-rate signals; also the worked example of what a run loop calls on the
+//! twin.
 
 use vfm_core::PlanarPose;
 use vfm_log::{
@@ -22,8 +23,9 @@ pub struct TwinLogRates {
     pub control_hz: f64,
     /// Cut-off of the low-pass on the pad's contact normal force and the sleeve force.
     pub force_cutoff_hz: f64,
-    /// Rate at which the forces are fed to their low-pass (Hz, at most the physics rate): reading MuJoCo's contact
-    /// forces at every 20 µs step is a needless cost; 10 kHz still averages ~80 samples per time constant.
+    /// Rate at which the forces are fed to their low-pass (Hz, at most the physics rate): reading
+    /// MuJoCo's contact forces at every 20 µs step is a needless cost; 10 kHz still averages ~80
+    /// samples per time constant.
     pub force_sample_hz: f64,
     /// Cut-off of the low-pass on the object velocity (differenced at every sample).
     pub velocity_cutoff_hz: f64,
@@ -32,13 +34,15 @@ pub struct TwinLogRates {
 impl Default for TwinLogRates {
     fn default() -> Self {
         Self {
-            // The arm and gripper barely move in a drift run and the pad's and rotor's motion is far beyond what a
-            // recording can show: the run loop's 30 Hz is enough, and bodies are most of the rows.
+            // The arm and gripper barely move in a drift run and the pad's and rotor's motion is
+            // far beyond what a recording can show: the run loop's 30 Hz is enough, and bodies are
+            // most of the rows.
             bodies_hz: 30.0,
             poses_hz: 100.0,
             signals_hz: MAX_SCALAR_RATE_HZ,
             control_hz: 30.0,
-            // Well below the 150-250 Hz ERM so the force shows the grip's slow changes, not the vibration.
+            // Well below the 150-250 Hz ERM so the force shows the grip's slow changes, not the
+            // vibration.
             force_cutoff_hz: 20.0,
             force_sample_hz: 10_000.0,
             velocity_cutoff_hz: 10.0,
@@ -67,8 +71,9 @@ impl TwinLogRates {
     }
 }
 
-/// A [`DriftObserver`] that logs the run: scene, body transforms, frame O, the true object pose, the θ arrow and
-/// trail, and the time series. Disabled recorder: it asks for no per-step calls and costs nothing.
+/// A [`DriftObserver`] that logs the run: scene, body transforms, frame O, the true object pose,
+/// the θ arrow and trail, and the time series. Disabled recorder: it asks for no per-step calls and
+/// costs nothing.
 pub struct TwinLogger<'a> {
     recorder: &'a mut Recorder,
     rates: TwinLogRates,
@@ -87,7 +92,8 @@ pub struct TwinLogger<'a> {
     force_every_steps: usize,
     steps: usize,
     frame: i64,
-    /// With [`TwinLogger::with_camera`]: the overhead camera at its 30 Hz through the ArUco tracker.
+    /// With [`TwinLogger::with_camera`]: the overhead camera at its 30 Hz through the ArUco
+    /// tracker.
     camera_wanted: bool,
     camera: Option<vfm_twin::camera::TwinTracking>,
 }
@@ -148,8 +154,8 @@ impl DriftObserver for TwinLogger<'_> {
             .round()
             .max(1.0) as usize;
         self.recorder.set_time(twin.sim_time_s(), 0);
-        // The camera only with its frames: a pinhole without an image blanked every time series plot of the
-        // 0.36 web viewer's page.
+        // The camera only with its frames: a pinhole without an image blanked every time series
+        // plot of the 0.36 web viewer's page.
         if self.camera_wanted {
             match vfm_twin::camera::TwinTracking::new(twin, vfm_vision::Degradation::CLEAN, 1) {
                 Ok(tracking) => self.camera = Some(tracking),

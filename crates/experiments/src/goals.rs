@@ -8,10 +8,10 @@ use vfm_core::{Rig, RigError, RunSettings};
 
 use crate::MeanStd;
 
-/// Goals are drawn uniformly in a disk of this radius around O (m) unless told otherwise: the thesis
-/// does not state its workspace; from 20 mm the pad stays on the disk's contact face from any goal to
-/// any other. (A wider one does not help the via-origin comparison: at 25 mm the paths are longer and
-/// the twin's direction skew turns the object more on the way through O.)
+/// Goals are drawn uniformly in a disk of this radius around O (m) unless told otherwise: the
+/// thesis does not state its workspace; from 20 mm the pad stays on the disk's contact face from
+/// any goal to any other. (A wider one does not help the via-origin comparison: at 25 mm the paths
+/// are longer and the twin's direction skew turns the object more on the way through O.)
 pub const DEFAULT_GOAL_RADIUS_M: f64 = 0.020;
 
 /// The thesis' strategies.

@@ -1,7 +1,7 @@
 //! The thesis' protocols (§5.3) on top of the rig traits and the controllers, with no second code
 //! path: closed-loop goals and paths, the mechanism experiments (frequency, objects, inclination),
-//! the open-loop drift runs behind `vfm sim`, the camera check on rendered frames, calibration of the
-//! twin against the thesis' numbers, and the statistics and plots they report.
+//! the open-loop drift runs behind `vfm sim`, the camera check on rendered frames, calibration of
+//! the twin against the thesis' numbers, and the statistics and plots they report.
 
 pub mod calibrate;
 pub mod camera_check;

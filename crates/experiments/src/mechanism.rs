@@ -1,6 +1,7 @@
-//! The thesis' mechanism analysis (§5.3.1, §5.3.3): mean object velocity over random steering steps,
-//! estimated from the tracked position by second-order backward differences, against ERM frequency
-//! (fig. 5.4), gripper inclination (fig. 5.5) and object (Table 5.3); and goal accuracy per object.
+//! The thesis' mechanism analysis (§5.3.1, §5.3.3): mean object velocity over random steering
+//! steps, estimated from the tracked position by second-order backward differences, against ERM
+//! frequency (fig. 5.4), gripper inclination (fig. 5.5) and object (Table 5.3); and goal accuracy
+//! per object.
 
 use serde::Serialize;
 
@@ -37,7 +38,8 @@ impl Default for StepProtocol {
 /// Velocity over a random-step run.
 #[derive(Debug, Clone, Serialize)]
 pub struct VelocityResult {
-    /// Speed of the object per camera frame while driven (mm/s), past each step's steering transient.
+    /// Speed of the object per camera frame while driven (mm/s), past each step's steering
+    /// transient.
     pub velocity_mm_s: MeanStd,
     /// Mean velocity along the in-plane gravity (mm/s, + = downhill), when a direction is given.
     pub downhill_mm_s: Option<f64>,
@@ -130,8 +132,8 @@ pub fn random_step_velocity_observed(
         protocol.recentre_m,
         protocol.seed,
     );
-    // The thesis vibrated through its random steps without pausing for the shaft; a 0.2 s step would
-    // be mostly spent waiting for a large swing, so the ERM does not wait here.
+    // The thesis vibrated through its random steps without pausing for the shaft; a 0.2 s step
+    // would be mostly spent waiting for a large swing, so the ERM does not wait here.
     let settings = RunSettings {
         timeout_s: protocol.steps as f64 * protocol.step_s * 2.0 + 1.0,
         erm_steer_tolerance_deg: None,
@@ -232,12 +234,12 @@ pub fn random_step_velocity_observed(
     })
 }
 
-/// Driving straight uphill at an inclination (fig. 5.5's "continuous motion"), through the run loop:
-/// θ up the slope, the ERM on (once the shaft points there) until `drive_s` after its spin-up. Returns
-/// the mean velocity along the uphill direction (mm/s, + = up; negative: gravity carries the object
-/// down despite the ERM) from the first frame 0.1 s after the ERM started to the last one it ran in.
-/// `downhill_dir` is the unit in-plane direction of gravity's pull (frame O). None if the object was
-/// not tracked at both ends.
+/// Driving straight uphill at an inclination (fig. 5.5's "continuous motion"), through the run
+/// loop: θ up the slope, the ERM on (once the shaft points there) until `drive_s` after its
+/// spin-up. Returns the mean velocity along the uphill direction (mm/s, + = up; negative: gravity
+/// carries the object down despite the ERM) from the first frame 0.1 s after the ERM started to the
+/// last one it ran in. `downhill_dir` is the unit in-plane direction of gravity's pull (frame O).
+/// None if the object was not tracked at both ends.
 pub fn uphill_velocity_mm_s(
     rig: &mut dyn Rig,
     downhill_dir: [f64; 2],

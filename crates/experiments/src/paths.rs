@@ -32,8 +32,8 @@ pub struct TrackResult {
     pub report: RunReport,
 }
 
-/// Moves onto the path's first point, then tracks it: the RMSE measures the tracking, not the approach.
-/// `observer` sees both runs (a viewer shows `path.points_m` from the caller).
+/// Moves onto the path's first point, then tracks it: the RMSE measures the tracking, not the
+/// approach. `observer` sees both runs (a viewer shows `path.points_m` from the caller).
 pub fn track_path(
     rig: &mut dyn Rig,
     path: &Path,

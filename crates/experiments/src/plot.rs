@@ -81,7 +81,8 @@ fn plot(
         .fold(0.0f64, f64::max)
         * 1.1
         + 1e-9;
-    // Speeds are >= 0 and their bars stop at 0; a signed value (an uphill drive that loses) extends the axis down.
+    // Speeds are >= 0 and their bars stop at 0; a signed value (an uphill drive that loses) extends
+    // the axis down.
     let low_end = |p: &(f64, f64, f64)| {
         if p.1 >= 0.0 {
             (p.1 - p.2).max(0.0)

@@ -1,4 +1,5 @@
-//! The thesis' velocity estimator (§5.3.1): second-order backward differences of the tracked position.
+//! The thesis' velocity estimator (§5.3.1): second-order backward differences of the tracked
+//! position.
 
 /// BDF2 velocity at each sample from the third on: v_k = (3 p_k − 4 p_{k−1} + p_{k−2}) / (2 Δt).
 /// `samples` are (t, [x, y]) at a constant rate; gaps (not tracked) restart the estimator.

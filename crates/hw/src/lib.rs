@@ -1,7 +1,7 @@
 //! The real finger over serial (`firmware/proto` through `vfm-link`), the hardware rig (wall clock,
 //! any pose source: the webcam pipeline), and the virtual-finger rig: the firmware's logic behind a
-//! pty drives any simulated world's actuators (the twin's, in tests), so the serial path is exercised
-//! end to end with no hardware.
+//! pty drives any simulated world's actuators (the twin's, in tests), so the serial path is
+//! exercised end to end with no hardware.
 
 use std::time::{Duration, Instant};
 
@@ -40,7 +40,8 @@ pub struct SerialFinger {
 }
 
 impl SerialFinger {
-    /// Opens the port, checks the protocol version (ping) and homes the shaft on its optical switch.
+    /// Opens the port, checks the protocol version (ping) and homes the shaft on its optical
+    /// switch.
     pub fn connect(port: &str, config: LinkConfig) -> Result<Self, RigError> {
         let link = Link::open(port, config).map_err(link_error)?;
         Self::start(link)
@@ -274,7 +275,8 @@ pub struct VirtualFingerRig<W: Rig> {
 }
 
 impl<W: Rig> VirtualFingerRig<W> {
-    /// Spawns the virtual finger, connects through the real link (ping, home) and pairs it with `world`.
+    /// Spawns the virtual finger, connects through the real link (ping, home) and pairs it with
+    /// `world`.
     pub fn spawn(world: W, link_config: LinkConfig) -> Result<Self, RigError> {
         let mut device =
             virtual_finger::spawn(VirtualFingerConfig::default()).map_err(link_error)?;
@@ -302,8 +304,8 @@ impl<W: Rig> VirtualFingerRig<W> {
         }
     }
 
-    /// The physical state follows the firmware's plant; with the finger gone (unplugged, powered off)
-    /// nothing drives the ERM.
+    /// The physical state follows the firmware's plant; with the finger gone (unplugged, powered
+    /// off) nothing drives the ERM.
     fn sync_actuators(&mut self) -> Result<(), RigError> {
         match &self.device {
             Some(device) => {

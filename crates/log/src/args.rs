@@ -1,8 +1,8 @@
-//! The standard Rerun flags (`--spawn`, `--save FILE.rrd`, `--connect [URL]`, `--stdout`) for every command that
-//! runs something, with "no flag = no logging".
+//! The standard Rerun flags (`--spawn`, `--save FILE.rrd`, `--connect [URL]`, `--stdout`) for every
+//! command that runs something, with "no flag = no logging".
 //!
-//! `rerun::clap::RerunArgs` defaults to spawning a viewer; this wrapper adds the same flags but remembers whether
-//! the user gave any of them, so a plain `vfm sim` logs nothing and pays nothing.
+//! `rerun::clap::RerunArgs` defaults to spawning a viewer; this wrapper adds the same flags but
+//! remembers whether the user gave any of them, so a plain `vfm sim` logs nothing and pays nothing.
 
 use clap::parser::ValueSource;
 use clap::{ArgMatches, Args, Command, FromArgMatches};
@@ -31,7 +31,8 @@ impl RerunFlags {
         self.requested
     }
 
-    /// True with `--stdout`: the recording is written to stdout, so the command must print nothing else there.
+    /// True with `--stdout`: the recording is written to stdout, so the command must print nothing
+    /// else there.
     pub fn to_stdout(&self) -> bool {
         self.stdout
     }
@@ -49,8 +50,8 @@ impl RerunFlags {
     }
 
     /// The flags for one part of a command that makes a recording per part (a sweep's point, a
-    /// strategy, a run): `--save X.rrd` becomes `X-<label>.rrd`; `--spawn` and `--connect` send every
-    /// part to the same viewer. `None` without a Rerun flag.
+    /// strategy, a run): `--save X.rrd` becomes `X-<label>.rrd`; `--spawn` and `--connect` send
+    /// every part to the same viewer. `None` without a Rerun flag.
     pub fn part(&self, label: &str) -> Result<Option<Self>, super::LogError> {
         if !self.requested {
             return Ok(None);
@@ -96,7 +97,8 @@ impl RerunFlags {
         &self.args
     }
 
-    /// Flags as if parsed from `args` (e.g. `["--save", "x.rrd"]`): for tests and programs without a CLI.
+    /// Flags as if parsed from `args` (e.g. `["--save", "x.rrd"]`): for tests and programs without
+    /// a CLI.
     pub fn parse_from<I, T>(args: I) -> Result<Self, clap::Error>
     where
         I: IntoIterator<Item = T>,
@@ -167,8 +169,9 @@ impl Args for RerunFlags {
     }
 }
 
-/// `RerunArgs` carries `#[clap(author, version, about)]`, which would replace the host command's help texts with
-/// Rerun's: keep the host's about texts, and its lack of a version or author (subcommands have none).
+/// `RerunArgs` carries `#[clap(author, version, about)]`, which would replace the host command's
+/// help texts with Rerun's: keep the host's about texts, and its lack of a version or author
+/// (subcommands have none).
 fn keep_command_texts(command: Command, augment: fn(Command) -> Command) -> Command {
     let about = command.get_about().cloned();
     let long_about = command.get_long_about().cloned();

@@ -1,5 +1,5 @@
-//! The default viewer layout: the 3-D scene, the object plane, the camera, the time series and the event log, so
-//! that a first opening of a recording is useful.
+//! The default viewer layout: the 3-D scene, the object plane, the camera, the time series and the
+//! event log, so that a first opening of a recording is useful.
 
 use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{
@@ -95,16 +95,17 @@ impl Layout {
     }
 }
 
-/// Left: the rig in 3-D above a close-up of the object plane (frame O). Right: the camera image with its
-/// marker overlays, a grid of time series, the event log. Views without data in this layout are left
-/// out. The 3-D view opens looking at the grasp; the time panel follows the clock's timeline; the
-/// blueprint and selection panels start collapsed.
+/// Left: the rig in 3-D above a close-up of the object plane (frame O). Right: the camera image
+/// with its marker overlays, a grid of time series, the event log. Views without data in this
+/// layout are left out. The 3-D view opens looking at the grasp; the time panel follows the clock's
+/// timeline; the blueprint and selection panels start collapsed.
 pub fn default_blueprint(clock: Clock, layout: Layout) -> Blueprint {
     blueprint(clock, layout, None)
 }
 
-/// Where the 3-D views look, from the rig's scene: the entity subtrees of the grasp (the gripper with
-/// both fingers, the object) and of the object plane's close-up (the object, the pad, the ball).
+/// Where the 3-D views look, from the rig's scene: the entity subtrees of the grasp (the gripper
+/// with both fingers, the object) and of the object plane's close-up (the object, the pad, the
+/// ball).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Focus {
     pub grasp: Vec<String>,

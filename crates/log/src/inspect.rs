@@ -47,9 +47,10 @@ impl RowCounts {
     }
 }
 
-/// Decodes `.rrd` bytes (a file, or a memory sink's `drain_as_bytes()`) and sums the rows per entity path of the
-/// recording; the blueprint's entities (`/viewport`, `/view/...`, `/container/...`) are left out. Paths are
-/// written without the leading `/` (`world/frame_o`), as they are logged.
+/// Decodes `.rrd` bytes (a file, or a memory sink's `drain_as_bytes()`) and sums the rows per
+/// entity path of the recording; the blueprint's entities (`/viewport`, `/view/...`,
+/// `/container/...`) are left out. Paths are written without the leading `/` (`world/frame_o`), as
+/// they are logged.
 pub fn rows_per_entity(rrd: &[u8]) -> Result<RowCounts, LogError> {
     let decoder =
         DecoderApp::decode_eager(std::io::BufReader::new(rrd)).map_err(|e| LogError::Decode {

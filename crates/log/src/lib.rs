@@ -1,24 +1,30 @@
-//! Rerun logging for every rig: one [`Recorder`], the same calls and entity paths for the twin and the
-//! hardware. It knows no backend: geometry, poses and frames arrive as `vfm-core` values.
+//! Rerun logging for every rig: one [`Recorder`], the same calls and entity paths for the twin and
+//! the hardware. It knows no backend: geometry, poses and frames arrive as `vfm-core` values.
 //!
-//! Everything a person needs to debug a run visually goes through here; no other module talks to Rerun.
-//! A [`Recorder`] made from no flags is disabled: every call returns at once (no allocation, no I/O).
+//! Everything a person needs to debug a run visually goes through here; no other module talks to
+//! Rerun. A [`Recorder`] made from no flags is disabled: every call returns at once (no allocation,
+//! no I/O).
 //!
 //! # What a run loop calls
-//! The command flattens [`RerunFlags`] into its arguments (`#[command(flatten)] rerun: RerunFlags`), makes
-//! the recorder with `Recorder::from_flags(&args.rerun, Clock::Sim /* twin */ or Clock::Wall /* hardware */,
-//! Layout::run_loop(world, link))?`, and hands `vfm_core::run_controller_observed` a [`RunLogger`] over it. The logger
-//! is a `vfm_core::RunObserver`: at the start it logs the rig's geometry (`Rig::scene`, where the rig has a
-//! model of itself) with [`Recorder::log_scene_static`]; at every control frame (30 Hz), from the loop's
-//! `FrameRecord` and what the rig offers through the core traits:
+//! The command flattens [`RerunFlags`] into its arguments (`#[command(flatten)] rerun:
+//! RerunFlags`), makes the recorder with `Recorder::from_flags(&args.rerun, Clock::Sim /* twin */
+//! or Clock::Wall /* hardware */, Layout::run_loop(world, link))?`, and hands
+//! `vfm_core::run_controller_observed` a [`RunLogger`] over it. The logger is a
+//! `vfm_core::RunObserver`: at the start it logs the rig's geometry (`Rig::scene`, where the rig
+//! has a model of itself) with [`Recorder::log_scene_static`]; at every control frame (30 Hz), from
+//! the loop's `FrameRecord` and what the rig offers through the core traits:
 //! 1. [`Recorder::set_time`]`(t_s, frame)`: sim time, or seconds since the run started on hardware
 //!    ([`Clock::Wall`] turns it into a wall-clock timeline);
-//! 2. where the rig simulates a world (`Rig::world`): [`Recorder::log_body_poses`] and [`Recorder::log_frame_o`];
-//! 3. [`Recorder::log_object_pose`]`(truth, estimate)`: truth where known, the estimate `None` while not tracked;
-//! 4. where the pose source has a camera (`PoseSource::camera_shot`): [`Recorder::log_camera`] with the frame,
+//! 2. where the rig simulates a world (`Rig::world`): [`Recorder::log_body_poses`] and
+//!    [`Recorder::log_frame_o`];
+//! 3. [`Recorder::log_object_pose`]`(truth, estimate)`: truth where known, the estimate `None`
+//!    while not tracked;
+//! 4. where the pose source has a camera (`PoseSource::camera_shot`): [`Recorder::log_camera`] with
+//!    the frame,
 //!    intrinsics, the tracker's own detections and the camera pose;
 //! 5. [`Recorder::log_control`] with the controller's goal, path, carrot, θ and ERM command;
-//! 6. [`Recorder::log_signals`]: commanded and measured θ and ERM, the grip where known ([`Signals`]: unset
+//! 6. [`Recorder::log_signals`]: commanded and measured θ and ERM, the grip where known
+//!    ([`Signals`]: unset
 //!    fields are not logged; samples are buffered and sent as columns every 50 ms of run time);
 //! 7. where the finger has a link: [`Recorder::log_link_stats`] with its counters;
 //! 8. [`Recorder::log_event`] when tracking is lost or regained.
@@ -26,14 +32,14 @@
 //! At the end, [`log_run_end`] adds the safety wrapper's events and the outcome, and flushes.
 //! `tests/recording.rs` checks that every rig logs the same record.
 //!
-//! Physics-rate signals (the pad's contact force at 50 kHz) go through a [`LowPass`] every step and a
-//! [`Decimator`] to at most [`MAX_SCALAR_RATE_HZ`] before [`Recorder::log_signals`] (the open-loop
-//! `vfm sim` logger in `vfm-experiments` shows how).
+//! Physics-rate signals (the pad's contact force at 50 kHz) go through a [`LowPass`] every step and
+//! a [`Decimator`] to at most [`MAX_SCALAR_RATE_HZ`] before [`Recorder::log_signals`] (the
+//! open-loop `vfm sim` logger in `vfm-experiments` shows how).
 //!
 //! # Entity tree
-//! See [`paths`]. `world` is `RIGHT_HAND_Z_UP`; the model's bodies nest as in MuJoCo's kinematic tree
-//! (`world/arm_mount/base_link/shoulder_link/...`), each with its transform relative to its parent and its
-//! geoms under `<body>/geoms/<geom>` (static).
+//! See [`paths`]. `world` is `RIGHT_HAND_Z_UP`; the model's bodies nest as in MuJoCo's kinematic
+//! tree (`world/arm_mount/base_link/shoulder_link/...`), each with its transform relative to its
+//! parent and its geoms under `<body>/geoms/<geom>` (static).
 
 mod args;
 mod blueprint;
@@ -52,7 +58,8 @@ pub use scene::{body_entity_paths, geom_entity_paths, moving_body_paths};
 pub use signal::{Decimator, LowPass};
 pub use vfm_core::{LinkCounters, MarkerDetection, Pose3};
 
-/// Highest rate (Hz) at which any time series is logged: more is not something a person can look at.
+/// Highest rate (Hz) at which any time series is logged: more is not something a person can look
+/// at.
 pub const MAX_SCALAR_RATE_HZ: f64 = 200.0;
 
 /// What can go wrong setting up a recording or reading one back.
@@ -70,7 +77,8 @@ pub enum LogError {
 pub mod paths {
     /// Root of the 3-D scene (`RIGHT_HAND_Z_UP`); the model's body tree hangs below it.
     pub const WORLD: &str = "world";
-    /// Frame O in world, with its axes; the object poses and the control overlay are children, in O's coordinates.
+    /// Frame O in world, with its axes; the object poses and the control overlay are children, in
+    /// O's coordinates.
     pub const FRAME_O: &str = "world/frame_o";
     /// Ground-truth object pose (twin only).
     pub const OBJECT_TRUTH: &str = "world/frame_o/object/truth";
@@ -89,7 +97,8 @@ pub mod paths {
     pub const CAMERA_IMAGE: &str = "world/camera/image";
     /// Detected marker outlines and ids, drawn over the image.
     pub const MARKERS: &str = "world/camera/image/markers";
-    /// Text events (homing, goal reached, tracking lost, faults, ERM stopped by the safety wrapper).
+    /// Text events (homing, goal reached, tracking lost, faults, ERM stopped by the safety
+    /// wrapper).
     pub const EVENTS: &str = "events";
 
     /// Root of the time series; one entity per signal, grouped one plot per folder.
@@ -103,8 +112,8 @@ pub mod paths {
     pub const ERM_SPIN: &str = "plots/erm/spin";
     /// f_b, the grip preload: the ball's normal force on the object at rest (ERM off).
     pub const GRIP_FORCE_N: &str = "plots/force/grip_n";
-    /// The ball's normal force on the object while it runs (averaged: mean over each control frame, or
-    /// low-passed at physics rate).
+    /// The ball's normal force on the object while it runs (averaged: mean over each control frame,
+    /// or low-passed at physics rate).
     pub const BALL_NORMAL_N: &str = "plots/force/ball_normal_n";
     /// The pad's normal force on the object (averaged, as the ball's).
     pub const PAD_NORMAL_N: &str = "plots/force/pad_normal_n";

@@ -35,8 +35,9 @@ fn jpeg(rgb: &[u8], width: u32, height: u32) -> Result<Vec<u8>, image::ImageErro
 const LABEL_SIDE_M: f32 = 6e-3;
 /// Axis length of the object pose markers (m).
 const OBJECT_AXES_M: f32 = 0.02;
-/// Time series are buffered and sent as columns once they span this much of the run's time (s): one message per
-/// signal instead of one row per sample (a row costs microseconds), and a live viewer lags by no more than this.
+/// Time series are buffered and sent as columns once they span this much of the run's time (s): one
+/// message per signal instead of one row per sample (a row costs microseconds), and a live viewer
+/// lags by no more than this.
 const SCALAR_BATCH_S: f64 = 0.05;
 
 /// Samples of one time series not yet sent.
@@ -73,7 +74,8 @@ pub struct ControlView<'a> {
     pub carrot_m: Option<[f64; 2]>,
     /// The planned path (empty: none).
     pub path_m: &'a [[f64; 2]],
-    /// The point being steered (the object's COM or a point on it): the θ arrow starts here and it leaves the trail.
+    /// The point being steered (the object's COM or a point on it): the θ arrow starts here and it
+    /// leaves the trail.
     pub controlled_point_m: Option<[f64; 2]>,
     /// Commanded steering angle θ.
     pub steer_rad: f64,
@@ -107,8 +109,9 @@ pub struct Signals {
 pub struct CameraView<'a> {
     pub width: u32,
     pub height: u32,
-    /// Row-major RGB8 pixels (`width * height * 3` bytes). `None` logs only the pinhole and the detections; do
-    /// that only next to frames: in the 0.36 web viewer a pinhole that never had an image blanked the page's plots.
+    /// Row-major RGB8 pixels (`width * height * 3` bytes). `None` logs only the pinhole and the
+    /// detections; do that only next to frames: in the 0.36 web viewer a pinhole that never had an
+    /// image blanked the page's plots.
     pub rgb8: Option<&'a [u8]>,
     /// Intrinsics (pixels).
     pub fx: f64,
@@ -131,8 +134,8 @@ pub enum EventLevel {
 /// How long `--connect` waits for a viewer to accept the connection.
 const CONNECT_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(3);
 
-/// `--connect URL` with no viewer there would buffer in memory and block at the end of the run: find
-/// out first, within [`CONNECT_TIMEOUT`].
+/// `--connect URL` with no viewer there would buffer in memory and block at the end of the run:
+/// find out first, within [`CONNECT_TIMEOUT`].
 fn check_viewer_listens(url: &str) -> Result<(), LogError> {
     use std::net::ToSocketAddrs;
     let fail = |why: String| LogError::Start {
@@ -228,7 +231,8 @@ impl Recorder {
         if !flags.requested() {
             return Ok(Self::disabled());
         }
-        // `--save out/run.rrd` in a fresh checkout: make the folder, as every other output file does.
+        // `--save out/run.rrd` in a fresh checkout: make the folder, as every other output file
+        // does.
         if let Some(parent) = flags
             .save_path()
             .and_then(|p| p.parent())
@@ -252,7 +256,8 @@ impl Recorder {
         Ok(recorder)
     }
 
-    /// Wraps a stream made elsewhere and logs the static conventions (`world` up axis, series names).
+    /// Wraps a stream made elsewhere and logs the static conventions (`world` up axis, series
+    /// names).
     pub fn from_stream(stream: RecordingStream, clock: Clock) -> Self {
         let wall_start_s = SystemTime::now()
             .duration_since(UNIX_EPOCH)
@@ -265,7 +270,8 @@ impl Recorder {
         recorder
     }
 
-    /// A recorder into memory with the default blueprint; drain the storage for `.rrd` bytes (tests, tools).
+    /// A recorder into memory with the default blueprint; drain the storage for `.rrd` bytes
+    /// (tests, tools).
     pub fn memory(
         clock: Clock,
         layout: Layout,
@@ -290,7 +296,8 @@ impl Recorder {
         self.failures
     }
 
-    /// Sets the time of everything logged next: `time_s` on the [`Clock`]'s timeline and `frame` on `frame`.
+    /// Sets the time of everything logged next: `time_s` on the [`Clock`]'s timeline and `frame` on
+    /// `frame`.
     pub fn set_time(&mut self, time_s: f64, frame: i64) {
         let Some(rec) = &self.stream else { return };
         self.now = (time_s, frame);
@@ -302,8 +309,8 @@ impl Recorder {
         rec.set_time_sequence("frame", frame);
     }
 
-    /// Sends the buffered time series and flushes to the sink (call before reading a memory sink, or at the end of
-    /// a run; dropping the recorder does it too).
+    /// Sends the buffered time series and flushes to the sink (call before reading a memory sink,
+    /// or at the end of a run; dropping the recorder does it too).
     pub fn flush(&mut self) {
         self.send_scalars();
         if let Some(rec) = &self.stream {
@@ -371,8 +378,8 @@ impl Recorder {
         self.record(rec.log(paths::FRAME_O, &super::scene::transform(&pose)));
     }
 
-    /// The object's pose in frame O: ground truth (twin; `None` on hardware) and the camera's estimate (`None`
-    /// while not tracked: the estimate is cleared so a lost track is visible).
+    /// The object's pose in frame O: ground truth (twin; `None` on hardware) and the camera's
+    /// estimate (`None` while not tracked: the estimate is cleared so a lost track is visible).
     pub fn log_object_pose(&mut self, truth: Option<PlanarPose>, estimate: Option<PlanarPose>) {
         let Some(rec) = self.stream.clone() else {
             return;
@@ -407,7 +414,8 @@ impl Recorder {
         }
     }
 
-    /// The controller's goal, via point, carrot, path, the commanded θ as an arrow and the controlled point's trail.
+    /// The controller's goal, via point, carrot, path, the commanded θ as an arrow and the
+    /// controlled point's trail.
     pub fn log_control(&mut self, control: &ControlView<'_>) {
         let Some(rec) = self.stream.clone() else {
             return;
@@ -570,7 +578,8 @@ impl Recorder {
         self.send_scalars_if_due();
     }
 
-    /// One camera frame: pose + pinhole, the image, and the detected markers (outline + id) over it.
+    /// One camera frame: pose + pinhole, the image, and the detected markers (outline + id) over
+    /// it.
     pub fn log_camera(&mut self, camera: &CameraView<'_>) {
         let Some(rec) = self.stream.clone() else {
             return;
@@ -635,7 +644,8 @@ impl Recorder {
         self.record(rec.log(paths::MARKERS, &markers));
     }
 
-    /// A line in the event log (homing, goal reached, tracking lost, faults, ERM stopped by the safety wrapper).
+    /// A line in the event log (homing, goal reached, tracking lost, faults, ERM stopped by the
+    /// safety wrapper).
     pub fn log_event(&mut self, level: EventLevel, text: &str) {
         let Some(rec) = self.stream.clone() else {
             return;
@@ -659,8 +669,8 @@ fn on_plane(p: [f64; 2]) -> [f32; 3] {
     [p[0] as f32, p[1] as f32, 0.0]
 }
 
-/// A pose's axes and centre in frame O, its label `label_side_m` off the centre along the object's y
-/// (truth and estimate sit on top of each other: their labels go to opposite sides).
+/// A pose's axes and centre in frame O, its label `label_side_m` off the centre along the object's
+/// y (truth and estimate sit on top of each other: their labels go to opposite sides).
 fn log_planar_pose(
     rec: &RecordingStream,
     path: &str,

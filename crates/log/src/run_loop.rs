@@ -62,7 +62,8 @@ pub struct RunLogger<'a> {
     /// The rig's clock at the first run's first frame: later runs (a path's approach and the path,
     /// a demo's goal and its path) go on the timeline where they happened, after it.
     origin_s: Option<f64>,
-    /// This run's start on the recording's timeline (0 for the first run: its times are the JSON's).
+    /// This run's start on the recording's timeline (0 for the first run: its times are the
+    /// JSON's).
     run_offset_s: f64,
     /// The rig that started the current run, announced at its first frame.
     starting: Option<&'static str>,

@@ -1,6 +1,6 @@
-//! A rig's 3-D geometry (`vfm_core::SceneGeometry`) as Rerun entities: one entity per body, nested as
-//! the kinematic tree, with its geoms as Rerun primitives (static), and the moving bodies' transforms
-//! over time. It knows no simulator: the twin fills in the geometry, this draws it.
+//! A rig's 3-D geometry (`vfm_core::SceneGeometry`) as Rerun entities: one entity per body, nested
+//! as the kinematic tree, with its geoms as Rerun primitives (static), and the moving bodies'
+//! transforms over time. It knows no simulator: the twin fills in the geometry, this draws it.
 
 use vfm_core::{GeomShape, Pose3, SceneGeometry};
 
@@ -22,8 +22,8 @@ pub fn body_entity_paths(scene: &SceneGeometry) -> Vec<String> {
     out
 }
 
-/// Entity paths of the bodies that move relative to their parent, in body order: one temporal row each
-/// per [`Recorder::log_body_poses`]. The other bodies get one static transform.
+/// Entity paths of the bodies that move relative to their parent, in body order: one temporal row
+/// each per [`Recorder::log_body_poses`]. The other bodies get one static transform.
 pub fn moving_body_paths(scene: &SceneGeometry) -> Vec<String> {
     let all = body_entity_paths(scene);
     scene.moving_bodies().map(|b| all[b].clone()).collect()
@@ -51,8 +51,8 @@ pub fn geom_entity_paths(scene: &SceneGeometry) -> Vec<String> {
 const GRASP_ROOTS: [&str; 2] = ["gripper_base", "object"];
 const PLANE_ROOTS: [&str; 3] = ["object", "vfm_pad", "passive_mount"];
 
-/// Where the 3-D views look in this scene. Without a gripper (the finger-only scene) the whole rig is
-/// the grasp: every top-level body, not the floor.
+/// Where the 3-D views look in this scene. Without a gripper (the finger-only scene) the whole rig
+/// is the grasp: every top-level body, not the floor.
 pub fn focus_of(scene: &SceneGeometry) -> super::blueprint::Focus {
     let all = body_entity_paths(scene);
     let find = |names: &[&str]| -> Vec<String> {
@@ -89,8 +89,8 @@ pub(crate) fn transform(pose: &Pose3) -> rerun::Transform3D {
 
 impl Recorder {
     /// The rig's geometry, once per recording: every body's entity (fixed bodies get their static
-    /// transform), and under each body its geoms as boxes, spheres, ellipsoids, capsules, cylinders and
-    /// planes (static). Remembers the moving bodies for [`Recorder::log_body_poses`].
+    /// transform), and under each body its geoms as boxes, spheres, ellipsoids, capsules, cylinders
+    /// and planes (static). Remembers the moving bodies for [`Recorder::log_body_poses`].
     pub fn log_scene_static(&mut self, scene: &SceneGeometry) {
         let all = body_entity_paths(scene);
         let moving: Vec<rerun::EntityPath> = scene
@@ -183,8 +183,9 @@ impl Recorder {
         }
     }
 
-    /// The transforms of the bodies that move, each relative to its parent body (so the tree composes
-    /// them), in the order of the scene given to [`Recorder::log_scene_static`]. One row per moving body.
+    /// The transforms of the bodies that move, each relative to its parent body (so the tree
+    /// composes them), in the order of the scene given to [`Recorder::log_scene_static`]. One row
+    /// per moving body.
     pub fn log_body_poses(&mut self, poses: &[Pose3]) {
         let Some(rec) = self.stream().cloned() else {
             return;

@@ -1,10 +1,10 @@
-//! Signal conditioning before logging: a first-order low-pass for chattering contact forces and a decimator that
-//! turns physics-rate signals into a rate a person can look at.
+//! Signal conditioning before logging: a first-order low-pass for chattering contact forces and a
+//! decimator that turns physics-rate signals into a rate a person can look at.
 
 /// First-order low-pass `y += α (x − y)` with `α = dt / (τ + dt)`, `τ = 1 / (2π f_c)`.
 ///
-/// MuJoCo's instantaneous pad normal force is zero in most steps during slip and spikes in the others
-/// (feasibility §3); feed it every physics step and log the output.
+/// MuJoCo's instantaneous pad normal force is zero in most steps during slip and spikes in the
+/// others (feasibility §3); feed it every physics step and log the output.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LowPass {
     time_constant_s: f64,
@@ -40,7 +40,8 @@ impl LowPass {
     }
 }
 
-/// Says when a signal sampled at any rate is due to be logged at `rate_hz` (on its own clock, in seconds).
+/// Says when a signal sampled at any rate is due to be logged at `rate_hz` (on its own clock, in
+/// seconds).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Decimator {
     period_s: f64,

@@ -1,5 +1,5 @@
-//! The Gen3 arm: its chain from the URDF (the one source of truth), forward kinematics for the hardware
-//! path, and the joint poses that hold the gripper level or inclined.
+//! The Gen3 arm: its chain from the URDF (the one source of truth), forward kinematics for the
+//! hardware path, and the joint poses that hold the gripper level or inclined.
 
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
@@ -117,8 +117,8 @@ impl ArmChain {
 /// (thesis' 0° inclination). Found with `ArmChain::flange_pose` (test `home_pose_is_level`).
 pub const LEVEL_POSE_RAD: [f64; 7] = [0.0, 0.8533, 0.0, 2.4844, 0.0, -1.766_903_673, 0.0];
 
-/// Joint 7 turns the gripper about its approach axis, which is horizontal in the level pose: turning it
-/// by A tilts the object plane by A about that horizontal axis.
+/// Joint 7 turns the gripper about its approach axis, which is horizontal in the level pose:
+/// turning it by A tilts the object plane by A about that horizontal axis.
 pub fn inclined_pose_rad(inclination_deg: f64) -> [f64; 7] {
     let mut q = LEVEL_POSE_RAD;
     q[6] += inclination_deg.to_radians();

@@ -1,8 +1,8 @@
 //! The twin's overhead webcam: off-screen frames of the MuJoCo scene (mujoco-rs `renderer`, an EGL
 //! pbuffer; Mesa's llvmpipe where there is no GPU and no display), its intrinsics from the MuJoCo
 //! camera, the marker layout read from the model, a 30 Hz frame clock in simulated time, and the
-//! kinematic posing and ground-truth visibility that `vfm camera-check` needs. The tracking itself is
-//! `vfm_vision`, the same code that reads the real webcam.
+//! kinematic posing and ground-truth visibility that `vfm camera-check` needs. The tracking itself
+//! is `vfm_vision`, the same code that reads the real webcam.
 
 use mujoco_rs::prelude::*;
 use mujoco_rs::renderer::MjRenderer;
@@ -112,7 +112,8 @@ impl TwinCamera {
         &self.intrinsics
     }
 
-    /// Renders the twin's current state (its kinematics must be up to date: after a step or `forward`).
+    /// Renders the twin's current state (its kinematics must be up to date: after a step or
+    /// `forward`).
     pub fn render(&mut self, twin: &mut Twin) -> Result<Frame, CameraError> {
         self.renderer
             .sync_data(twin.data_mut())
@@ -144,7 +145,8 @@ impl TwinCamera {
         Ok(Some((frame, now)))
     }
 
-    /// World pose of the camera: position and rotation with OpenCV's axes (x right, y down, z forward).
+    /// World pose of the camera: position and rotation with OpenCV's axes (x right, y down, z
+    /// forward).
     pub fn pose_world(&self, twin: &Twin) -> (Vector3<f64>, Matrix3<f64>) {
         let p = twin.data().cam_xpos()[self.camera_id];
         let m = Matrix3::from_row_slice(&twin.data().cam_xmat()[self.camera_id]);
@@ -313,9 +315,10 @@ pub fn visible_object_markers(twin: &mut Twin, camera: &TwinCamera) -> Result<us
 }
 
 /// Ground-truth visibility of a marker label geom from the camera: rays from the camera to the
-/// label's centre, corners and edge midpoints (quiet zone included) must first hit the label, rays to
-/// a ring 12 % outside it must hit nothing in front of the label's plane but the body carrying it (no
-/// occluder's edge next to the marker), and all must fall inside the image. Visible geom groups 0-2 only.
+/// label's centre, corners and edge midpoints (quiet zone included) must first hit the label, rays
+/// to a ring 12 % outside it must hit nothing in front of the label's plane but the body carrying
+/// it (no occluder's edge next to the marker), and all must fall inside the image. Visible geom
+/// groups 0-2 only.
 pub fn marker_visible(
     twin: &mut Twin,
     camera: &TwinCamera,
@@ -424,7 +427,8 @@ impl TwinTracking {
         })
     }
 
-    /// Call after every stepping chunk: an observation when a 30 Hz frame was due, `None` otherwise.
+    /// Call after every stepping chunk: an observation when a 30 Hz frame was due, `None`
+    /// otherwise.
     pub fn poll(&mut self, twin: &mut Twin) -> Result<Option<Observation>, CameraError> {
         let Some((frame, t)) = self.camera.render_if_due(twin)? else {
             return Ok(None);

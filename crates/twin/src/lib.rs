@@ -47,7 +47,8 @@ pub enum TwinError {
 }
 
 impl From<TwinError> for vfm_core::RigError {
-    /// The object leaving the grasp is an outcome protocols look for; everything else stays typed inside.
+    /// The object leaving the grasp is an outcome protocols look for; everything else stays typed
+    /// inside.
     fn from(error: TwinError) -> Self {
         match error {
             TwinError::ObjectLost { time_s, x_mm, y_mm } => {

@@ -20,7 +20,8 @@ pub const PASSIVE_OPENING: &str = "passive_opening";
 pub const STEER_MOTOR_JOINT: &str = "vfm_steer_motor";
 pub const STEER_SHAFT_JOINT: &str = "vfm_steer";
 pub const STEER_ACTUATOR: &str = "vfm_steer_motor";
-/// The sleeve tip's twist joint, held at -θ: the sleeve sits on the base, the shaft turns inside it.
+/// The sleeve tip's twist joint, held at -θ: the sleeve sits on the base, the shaft turns inside
+/// it.
 pub const SLEEVE_TWIST_JOINT: &str = "vfm_sleeve_twist";
 pub const ERM_JOINT: &str = "vfm_erm";
 pub const ERM_ACTUATOR: &str = "vfm_erm";
@@ -40,11 +41,11 @@ pub const PAD_GEOM: &str = "vfm_pad_contact";
 pub const BALL_GEOM: &str = "passive_ball";
 pub const OBJECT_COLLISION_GEOM: &str = "object_collision";
 pub const OVERHEAD_CAMERA: &str = "overhead";
-/// The reference marker's site on the passive fingertip (frame O for the camera); its `user` data is
-/// "ArUco id, printed size mm", like the object marker's.
+/// The reference marker's site on the passive fingertip (frame O for the camera); its `user` data
+/// is "ArUco id, printed size mm", like the object marker's.
 pub const REFERENCE_MARKER_SITE: &str = "reference_marker";
-/// The object's marker board: sites `object_marker_<k>` (user "ArUco id, printed size mm") and their
-/// textured label geoms of the same name (for occlusion checks by ray casting), k = 0, 1, ...
+/// The object's marker board: sites `object_marker_<k>` (user "ArUco id, printed size mm") and
+/// their textured label geoms of the same name (for occlusion checks by ray casting), k = 0, 1, ...
 pub const OBJECT_MARKER_PREFIX: &str = "object_marker_";
 /// The first marker of every object's board (site and label geom).
 pub const OBJECT_MARKER_GEOM: &str = "object_marker_0";

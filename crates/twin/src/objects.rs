@@ -1,5 +1,5 @@
-//! The thesis' objects (the PLA disk of §5.3 and the six everyday objects of Table 5.3) and their contact
-//! contact parameters from `models/vfm/params.json` (`super::params`).
+//! The thesis' objects (the PLA disk of §5.3 and the six everyday objects of Table 5.3) and their
+//! contact contact parameters from `models/vfm/params.json` (`super::params`).
 
 use std::fmt;
 use std::str::FromStr;
@@ -107,12 +107,13 @@ pub struct ObjectParams {
 }
 
 impl ObjectParams {
-    /// The explicit contact pairs: stiff pad contact with torsional friction (condim 4: without it the
-    /// object pivots on an incline), frictionless roller ball (condim 1).
+    /// The explicit contact pairs: stiff pad contact with torsional friction (condim 4: without it
+    /// the object pivots on an incline), frictionless roller ball (condim 1).
     pub fn contacts_xml(&self) -> String {
         let mu = self.contact.tangential;
         let torsion = self.contact.torsional_m;
-        // solref 1e-4 s and solimp 0.99: MuJoCo's default softness (0.02 s) gives x3-x10 wrong drift speeds.
+        // solref 1e-4 s and solimp 0.99: MuJoCo's default softness (0.02 s) gives x3-x10 wrong
+        // drift speeds.
         format!(
             r#"<mujoco>
   <contact>

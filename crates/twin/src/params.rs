@@ -1,7 +1,7 @@
-//! `models/vfm/params.json`: the twin's parameters the thesis does not state, each with its unit and
-//! where it came from. The file is the single source of truth: `objects` becomes the generated contact
-//! pairs, `mechanism` is written into the compiled model by [`MechanismParams::apply`] and gives the
-//! default grip preload.
+//! `models/vfm/params.json`: the twin's parameters the thesis does not state, each with its unit
+//! and where it came from. The file is the single source of truth: `objects` becomes the generated
+//! contact pairs, `mechanism` is written into the compiled model by [`MechanismParams::apply`] and
+//! gives the default grip preload.
 
 use std::collections::BTreeMap;
 
@@ -13,7 +13,8 @@ use super::objects::{ContactParams, ObjectKind};
 use super::scene::ModelSource;
 use super::TwinError;
 
-/// Supported version of `models/vfm/params.json` (2: the `mechanism` section; 3: the fig. 5.5 grips).
+/// Supported version of `models/vfm/params.json` (2: the `mechanism` section; 3: the fig. 5.5
+/// grips).
 pub const PARAMS_VERSION: u32 = 3;
 
 /// `models/vfm/params.json`.
@@ -122,7 +123,8 @@ impl MechanismParams {
         let plate_dof = model.jnt_dofadr()[plate] as usize;
         let shear_dof = model.jnt_dofadr()[shear] as usize;
 
-        // The MJCF's inertial pos gives the mass's direction from the axis (ξ at zero phase); the file its distance.
+        // The MJCF's inertial pos gives the mass's direction from the axis (ξ at zero phase); the
+        // file its distance.
         let ipos = model.body_ipos()[rotor];
         let norm = (ipos[0] * ipos[0] + ipos[1] * ipos[1] + ipos[2] * ipos[2]).sqrt();
         let direction = if norm > 0.0 {
@@ -138,18 +140,19 @@ impl MechanismParams {
         model.jnt_stiffness_mut()[shear] = self.sleeve_shear_stiffness_n_m.value;
         model.dof_damping_mut()[shear_dof] = self.sleeve_shear_damping_n_s_m.value;
 
-        // The sleeve spring is an affine actuator: force = k ctrl - k ζ - c ζ' (ctrl = the spring's rest offset).
+        // The sleeve spring is an affine actuator: force = k ctrl - k ζ - c ζ' (ctrl = the spring's
+        // rest offset).
         let k = self.sleeve_normal_stiffness_n_m.value;
-        // SAFETY: only the gain's numbers change; the actuator keeps its fixed gain type, and nothing
-        // sized or indexed by these parameters exists.
+        // SAFETY: only the gain's numbers change; the actuator keeps its fixed gain type, and
+        // nothing sized or indexed by these parameters exists.
         unsafe { model.actuator_gainprm_mut()[sleeve][0] = k };
         let bias = &mut model.actuator_biasprm_mut()[sleeve];
         bias[0] = 0.0;
         bias[1] = -k;
         bias[2] = -self.sleeve_normal_damping_n_s_m.value;
 
-        // Masses and centres of mass feed the constants MuJoCo derives at compile time (subtree masses,
-        // the constraint solver's inverse weights): derive them again.
+        // Masses and centres of mass feed the constants MuJoCo derives at compile time (subtree
+        // masses, the constraint solver's inverse weights): derive them again.
         let mut data = MjData::new(&mut *model);
         data.set_const();
         Ok(())

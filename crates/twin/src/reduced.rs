@@ -1,14 +1,14 @@
-//! The reduced-order model of the mechanism (thesis §4.1.2 plus the pad's mass and suspension, which
-//! the drift needs): the pad on its bending-plate spring along ξ and the sleeve's shear along η (both
-//! turning with the shaft), the object in the plane, exact
-//! Coulomb stick-slip (one friction impulse per step, stick or slip), gravity projected on the object
-//! plane, the object's yaw (driven at the contact, off its COM: thesis eq. 4.7) with the pad's
-//! torsional friction in one elliptic cone with the sliding friction (eq. 4.8, as MuJoCo's condim-4
-//! contact), the shaft turning as the twin's servo turns it, and the normal direction as
-//! the pad on its sleeve spring and the object between the pad and the ball (the ball on its mount's
-//! servo), with unilateral contacts
-//! as stiff as the twin's (a rigid preloaded normal misses the pad's lift-off, which carries the drift). Its parameters are read from the compiled MuJoCo model, so the two
-//! backends cannot drift apart; it runs hundreds of times faster than MuJoCo for fits and sweeps.
+//! The reduced-order model of the mechanism (thesis §4.1.2 plus the pad's mass and suspension,
+//! which the drift needs): the pad on its bending-plate spring along ξ and the sleeve's shear along
+//! η (both turning with the shaft), the object in the plane, exact Coulomb stick-slip (one friction
+//! impulse per step, stick or slip), gravity projected on the object plane, the object's yaw
+//! (driven at the contact, off its COM: thesis eq. 4.7) with the pad's torsional friction in one
+//! elliptic cone with the sliding friction (eq. 4.8, as MuJoCo's condim-4 contact), the shaft
+//! turning as the twin's servo turns it, and the normal direction as the pad on its sleeve spring
+//! and the object between the pad and the ball (the ball on its mount's servo), with unilateral
+//! contacts as stiff as the twin's (a rigid preloaded normal misses the pad's lift-off, which
+//! carries the drift). Its parameters are read from the compiled MuJoCo model, so the two backends
+//! cannot drift apart; it runs hundreds of times faster than MuJoCo for fits and sweeps.
 
 use mujoco_rs::prelude::*;
 use serde::Serialize;
@@ -30,39 +30,40 @@ pub struct ReducedParams {
     /// Bending-plate stiffness (N/m) and damping (N s/m) along ξ.
     pub plate_stiffness_n_m: f64,
     pub plate_damping_n_s_m: f64,
-    /// The sleeve's shear stiffness (N/m) and damping (N s/m) along η, across the plate: with an object
-    /// stuck to the pad it is a second lightly damped mode in the plane, the old drive's motion across a
-    /// new θ ringing out on it (150 Hz random steps: −11 % per frame without it).
+    /// The sleeve's shear stiffness (N/m) and damping (N s/m) along η, across the plate: with an
+    /// object stuck to the pad it is a second lightly damped mode in the plane, the old drive's
+    /// motion across a new θ ringing out on it (150 Hz random steps: −11 % per frame without it).
     pub shear_stiffness_n_m: f64,
     pub shear_damping_n_s_m: f64,
     /// ERM spin-up time constant (s).
     pub spin_up_s: f64,
     /// The steering motor as the twin has it: its position servo (gain N m/rad, damping N m s/rad,
-    /// torque limit N m, on the motor angle = BEVEL_GEAR_RATIO x θ), the inertia it turns (kg m²) and the
-    /// joints' own damping reflected to the motor (N m s/rad).
+    /// torque limit N m, on the motor angle = BEVEL_GEAR_RATIO x θ), the inertia it turns (kg m²)
+    /// and the joints' own damping reflected to the motor (N m s/rad).
     pub steer_kp: f64,
     pub steer_kv: f64,
     pub steer_torque_limit_n_m: f64,
     pub steer_inertia_kg_m2: f64,
     pub steer_damping_n_m_s: f64,
     pub object_mass_kg: f64,
-    /// The object's moment of inertia about its COM's normal axis (kg m²): driven at the contact, off its
-    /// COM, it turns (thesis eq. 4.7).
+    /// The object's moment of inertia about its COM's normal axis (kg m²): driven at the contact,
+    /// off its COM, it turns (thesis eq. 4.7).
     pub object_yaw_inertia_kg_m2: f64,
     /// Pad-object Coulomb friction coefficient.
     pub friction: f64,
-    /// Torsional friction length (m): the pad's patch resists the object's spin with up to this times
-    /// the normal force (thesis eq. 4.8), in one elliptic cone with the sliding friction, as MuJoCo's
-    /// condim-4 contact has it.
+    /// Torsional friction length (m): the pad's patch resists the object's spin with up to this
+    /// times the normal force (thesis eq. 4.8), in one elliptic cone with the sliding friction, as
+    /// MuJoCo's condim-4 contact has it.
     pub torsional_friction_m: f64,
     /// Sleeve normal stiffness (N/m) and damping (N s/m).
     pub sleeve_stiffness_n_m: f64,
     pub sleeve_damping_n_s_m: f64,
     /// Contact time constant (s), as the twin's solref.
     pub contact_time_s: f64,
-    /// The passive finger's mount along the normal as the finger scene holds it (its opening slide's
-    /// position servo): the moving mass (kg), the servo's stiffness (N/m) and its damping with the slide's
-    /// (N s/m). The ball rides on it; held rigid, the light grips drift up to 50 % too fast (docs/reduced-model.md).
+    /// The passive finger's mount along the normal as the finger scene holds it (its opening
+    /// slide's position servo): the moving mass (kg), the servo's stiffness (N/m) and its damping
+    /// with the slide's (N s/m). The ball rides on it; held rigid, the light grips drift up to 50 %
+    /// too fast (docs/reduced-model.md).
     pub ball_mount_mass_kg: f64,
     pub ball_mount_stiffness_n_m: f64,
     pub ball_mount_damping_n_s_m: f64,
@@ -140,7 +141,8 @@ impl ReducedParams {
             } else {
                 f64::INFINITY
             },
-            // the motor's rotor about its axis and the armature; the shaft's chain (a few grams at the axis) reflects ~1e-8
+            // the motor's rotor about its axis and the armature; the shaft's chain (a few grams at
+            // the axis) reflects ~1e-8
             steer_inertia_kg_m2: m.dof_armature()[m.jnt_dofadr()[motor] as usize]
                 + inertia_about_axis(m, motor_body, m.jnt_axis()[motor]),
             steer_damping_n_m_s: m.dof_damping()[m.jnt_dofadr()[motor] as usize]
@@ -287,8 +289,8 @@ impl ReducedModel {
             - p.sleeve_damping_n_s_m * self.pad_zeta_v;
         self.pad_zeta_v += (sleeve + f_zeta - n_pad - w_pad) / p.pad_mass_kg * dt;
         self.object_zeta_v += (n_pad - n_ball - w_obj) / p.object_mass_kg * dt;
-        // the mount about its loaded rest: its servo already holds f_b there (the twin corrects the preload
-        // until the ball carries f_b), so only the ball force's swing about f_b moves it
+        // the mount about its loaded rest: its servo already holds f_b there (the twin corrects the
+        // preload until the ball carries f_b), so only the ball force's swing about f_b moves it
         self.mount_v += (n_ball
             - self.grip_n
             - p.ball_mount_stiffness_n_m * self.mount_m
@@ -346,11 +348,12 @@ impl ReducedModel {
     pub fn step(&mut self) {
         let p = self.params;
         let dt = self.timestep_s;
-        // ERM: first-order spin-up; its reaction on the pad (the eccentric mass at arm l, angle φ about η).
+        // ERM: first-order spin-up; its reaction on the pad (the eccentric mass at arm l, angle φ
+        // about η).
         let alpha = (self.erm_command_rad_s - self.erm_omega_rad_s) / p.spin_up_s;
         self.erm_omega_rad_s += alpha * dt;
-        // (one wrap instead of libm's fmod on the hot path: a step turns the rotor far less than a turn,
-        // and the subtraction is exact there, so the phase is the same to the bit)
+        // (one wrap instead of libm's fmod on the hot path: a step turns the rotor far less than a
+        // turn, and the subtraction is exact there, so the phase is the same to the bit)
         self.erm_phase_rad += self.erm_omega_rad_s * dt;
         if self.erm_phase_rad >= std::f64::consts::TAU {
             self.erm_phase_rad -= std::f64::consts::TAU;
@@ -362,7 +365,8 @@ impl ReducedModel {
         let erm_moment = self.k.erm_moment;
         let f_xi = erm_moment * (w2 * c + alpha * s);
         let f_zeta = -erm_moment * (w2 * s - alpha * c);
-        // the steering motor's servo on the motor angle, its torque limited, the joints' damping outside it
+        // the steering motor's servo on the motor angle, its torque limited, the joints' damping
+        // outside it
         let (motor_err, motor_rate) = (
             BEVEL_GEAR_RATIO * (self.steer_command_rad - self.steer_rad),
             BEVEL_GEAR_RATIO * self.steer_rate_rad_s,
@@ -390,11 +394,11 @@ impl ReducedModel {
         let shear_n = -p.shear_stiffness_n_m * self.pad_eta_m
             - p.shear_damping_n_s_m * self.pad_eta_v_m_s
             + p.pad_mass_kg * g_eta;
-        // ξ and η turn with the shaft: while it turns (rate Ω), the pad's coordinates feel the rotating
-        // frame's Coriolis, Euler and centrifugal terms; the Coriolis ones carry the ξ vibration of the pad
-        // and of the eccentric mass whirling on it (its offset l(cos φ, −sin φ) in ξ, ζ) into the η mode,
-        // which rings after every turn (MuJoCo, whose slides sit on the shaft, has them)
-        // (zero while the shaft is still, most of the time: skipped then)
+        // ξ and η turn with the shaft: while it turns (rate Ω), the pad's coordinates feel the
+        // rotating frame's Coriolis, Euler and centrifugal terms; the Coriolis ones carry the ξ
+        // vibration of the pad and of the eccentric mass whirling on it (its offset l(cos φ, −sin
+        // φ) in ξ, ζ) into the η mode, which rings after every turn (MuJoCo, whose slides sit on
+        // the shaft, has them) (zero while the shaft is still, most of the time: skipped then)
         let (omega_s, (xi, eta)) = (self.steer_rate_rad_s, (self.pad_xi_m, self.pad_eta_m));
         let (pad_drive_n, shear_n) = if omega_s == 0.0 && steer_accel == 0.0 {
             (pad_drive_n, shear_n)
@@ -410,12 +414,13 @@ impl ReducedModel {
             (pad_drive_n + frame_xi, shear_n + frame_eta)
         };
 
-        // Exact Coulomb friction as an impulse per step (Moreau's time-stepping): predict the velocities
-        // without friction, then the impulse that would make the pad and the object's point under it move
-        // together, spin included; inside the friction cone they stick, else they slip with the impulse on
-        // the cone against the relative velocity it leaves (maximal dissipation). The pad moves along ξ on
-        // the plate and along η on the sleeve's shear, and does not spin (the sleeve tip is held against the
-        // steering); the object is driven at the contact, off its COM, so the impulse also turns it.
+        // Exact Coulomb friction as an impulse per step (Moreau's time-stepping): predict the
+        // velocities without friction, then the impulse that would make the pad and the object's
+        // point under it move together, spin included; inside the friction cone they stick, else
+        // they slip with the impulse on the cone against the relative velocity it leaves (maximal
+        // dissipation). The pad moves along ξ on the plate and along η on the sleeve's shear, and
+        // does not spin (the sleeve tip is held against the steering); the object is driven at the
+        // contact, off its COM, so the impulse also turns it.
         let pad_v = self.pad_v_m_s + pad_drive_n * self.k.inv_pad * dt;
         let pad_eta_v = self.pad_eta_v_m_s + shear_n * self.k.inv_pad * dt;
         // the pad's velocity in frame O: its slides' plus the shaft's turn carrying it
@@ -429,7 +434,8 @@ impl ReducedModel {
             self.object_v_m_s[1] + g_plane[1] * dt,
         ];
         let omega = self.object_yaw_rate_rad_s;
-        // the contact (the pad's tip, on the shaft's axis but for the pad's deflection) from the object's COM
+        // the contact (the pad's tip, on the shaft's axis but for the pad's deflection) from the
+        // object's COM
         let pad_o = [
             self.pad_xi_m * xi_hat[0] + self.pad_eta_m * eta_hat[0],
             self.pad_xi_m * xi_hat[1] + self.pad_eta_m * eta_hat[1],
@@ -483,14 +489,16 @@ struct StepConstants {
     inv_i: f64,
     inv_pad: f64,
     inv_mount: f64,
-    /// The eccentric mass times its arm (kg m): its force, and its share of the rotating frame's terms.
+    /// The eccentric mass times its arm (kg m): its force, and its share of the rotating frame's
+    /// terms.
     erm_moment: f64,
     mu: f64,
     mu_t: f64,
-    /// Weights along the normal (N); the contacts' stiffness (N/m) and damping (N s/m) as the twin's
-    /// solref (pad-object on their pair's mass, ball-object on the object's: on the object-and-mount pair's,
-    /// as MuJoCo scales its reference, the hopping light grips agree worse, 250 Hz / 0.1 N +41 % against +9 %,
-    /// a spring and damper being only MuJoCo's reference, not its constraint); their rest penetrations (m).
+    /// Weights along the normal (N); the contacts' stiffness (N/m) and damping (N s/m) as the
+    /// twin's solref (pad-object on their pair's mass, ball-object on the object's: on the
+    /// object-and-mount pair's, as MuJoCo scales its reference, the hopping light grips agree
+    /// worse, 250 Hz / 0.1 N +41 % against +9 %, a spring and damper being only MuJoCo's reference,
+    /// not its constraint); their rest penetrations (m).
     w_obj: f64,
     w_pad: f64,
     k_p: f64,
@@ -530,18 +538,18 @@ impl StepConstants {
 }
 
 /// The pad-object contact of one step, in contact space (frame O's x, y and the spin about z): the
-/// relative velocity (pad minus the object's point under it; spin: the pad's, zero, minus the object's)
-/// changes by −W·λ for an impulse λ on the object. Solved scaled by the elliptic cone's coefficients
-/// (μ, μ, μ_t, as MuJoCo's condim-4 contact): with λ = diag(μ)·x the cone is the ball |x| ≤ f_N·dt and
-/// the operator H = diag(μ)·W·diag(μ) symmetric.
+/// relative velocity (pad minus the object's point under it; spin: the pad's, zero, minus the
+/// object's) changes by −W·λ for an impulse λ on the object. Solved scaled by the elliptic cone's
+/// coefficients (μ, μ, μ_t, as MuJoCo's condim-4 contact): with λ = diag(μ)·x the cone is the ball
+/// |x| ≤ f_N·dt and the operator H = diag(μ)·W·diag(μ) symmetric.
 struct Contact {
     /// H's upper triangle: (0,0), (0,1), (0,2), (1,1), (1,2), (2,2).
     h: [f64; 6],
     mu: [f64; 3],
 }
 
-/// (H + s·I)⁻¹ for the symmetric H given by its upper triangle, as its upper triangle (the adjugate over
-/// the determinant: this runs on every physics step, so by hand); None if singular.
+/// (H + s·I)⁻¹ for the symmetric H given by its upper triangle, as its upper triangle (the adjugate
+/// over the determinant: this runs on every physics step, so by hand); None if singular.
 fn inverse_shifted(h: &[f64; 6], s: f64) -> Option<[f64; 6]> {
     let (a, b, c, d, e, f) = (h[0] + s, h[1], h[2], h[3] + s, h[4], h[5] + s);
     let (c00, c01, c02) = (d * f - e * e, c * e - b * f, b * e - c * d);
@@ -574,8 +582,8 @@ impl Contact {
         let (inv_m, inv_i, inv_pad) = (k.inv_m, k.inv_i, k.inv_pad);
         let (dx, dy) = (lever[0], lever[1]);
         let (mu, mu_t) = (k.mu, k.mu_t);
-        // W (the pad's inverse mass in the plane, along ξ and η alike, plus the object's at the contact,
-        // through the lever), scaled
+        // W (the pad's inverse mass in the plane, along ξ and η alike, plus the object's at the
+        // contact, through the lever), scaled
         let h = [
             (inv_m + dy * dy * inv_i + inv_pad) * mu * mu,
             -dx * dy * inv_i * mu * mu,
@@ -590,12 +598,13 @@ impl Contact {
         }
     }
 
-    /// The friction impulse on the object for relative velocity `rel` and normal impulse `normal` (f_N·dt):
-    /// the sticking impulse W⁻¹·rel where it lies inside the cone, else the impulse on the cone against the
-    /// relative velocity it leaves (maximal dissipation): x = (H + s·I)⁻¹·g with g = diag(μ)·rel and s > 0
-    /// such that |x| = f_N·dt, the trust-region equation. Newton's method on 1/(f_N·dt) − 1/|x(s)|, convex and
-    /// nearly linear in s (Moré and Sorensen): from either side its first step lands at or past the root,
-    /// and it converges from there in one to three more. `last_shift` carries s from slip to slip.
+    /// The friction impulse on the object for relative velocity `rel` and normal impulse `normal`
+    /// (f_N·dt): the sticking impulse W⁻¹·rel where it lies inside the cone, else the impulse on
+    /// the cone against the relative velocity it leaves (maximal dissipation): x = (H + s·I)⁻¹·g
+    /// with g = diag(μ)·rel and s > 0 such that |x| = f_N·dt, the trust-region equation. Newton's
+    /// method on 1/(f_N·dt) − 1/|x(s)|, convex and nearly linear in s (Moré and Sorensen): from
+    /// either side its first step lands at or past the root, and it converges from there in one to
+    /// three more. `last_shift` carries s from slip to slip.
     fn friction_impulse(&self, rel: [f64; 3], normal: f64, last_shift: &mut f64) -> [f64; 3] {
         if normal <= 0.0 {
             return [0.0; 3];
@@ -613,8 +622,8 @@ impl Contact {
         if norm_of(&x) <= normal {
             return [x[0] * self.mu[0], x[1] * self.mu[1], x[2] * self.mu[2]]; // sticks
         }
-        // Slips: Newton from the last slip's shift where that is a closer start (slips run for many steps
-        // in a row with nearly the same answer), else from s = 0.
+        // Slips: Newton from the last slip's shift where that is a closer start (slips run for many
+        // steps in a row with nearly the same answer), else from s = 0.
         let mut s = 0.0;
         let mut k = k;
         if *last_shift > 0.0 {

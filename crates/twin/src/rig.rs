@@ -17,7 +17,8 @@ use crate::Twin;
 pub enum PoseMode {
     /// The overhead camera rendered at 30 Hz, through the ArUco tracker (as on the real rig).
     Camera,
-    /// MuJoCo's ground truth, sampled at the camera's frame times (separates control from vision error).
+    /// MuJoCo's ground truth, sampled at the camera's frame times (separates control from vision
+    /// error).
     Truth,
 }
 

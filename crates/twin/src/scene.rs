@@ -1,7 +1,7 @@
-//! Loading the MJCF scenes: the embedded model files (or a user's copy of `models/`) go into MuJoCo's
-//! virtual file system together with the generated `object.xml` and `object_contacts.xml` for the chosen
-//! object, so one set of files serves every object without copies. The mechanism's values from
-//! `vfm/params.json` are then written into the compiled model (`super::params`).
+//! Loading the MJCF scenes: the embedded model files (or a user's copy of `models/`) go into
+//! MuJoCo's virtual file system together with the generated `object.xml` and `object_contacts.xml`
+//! for the chosen object, so one set of files serves every object without copies. The mechanism's
+//! values from `vfm/params.json` are then written into the compiled model (`super::params`).
 
 use mujoco_rs::prelude::*;
 use mujoco_rs::wrappers::mj_auxiliary::MjVfs;
@@ -369,7 +369,8 @@ pub fn load_scene(
         contact: params_file.contact(object)?,
     };
     let mut vfs = MjVfs::new();
-    // Where MuJoCo reads from disk it wants real paths; in the VFS it resolves includes relative to the root file.
+    // Where MuJoCo reads from disk it wants real paths; in the VFS it resolves includes relative to
+    // the root file.
     let root = Path::new("models");
     for (relative, _) in MODEL_FILES {
         if relative.ends_with(".json") {
@@ -397,7 +398,8 @@ pub fn load_scene(
                 reason: format!("{e:?}"),
             })?,
         );
-    // The MJCF leaves the mechanism's values to the parameter file: write them into the compiled model.
+    // The MJCF leaves the mechanism's values to the parameter file: write them into the compiled
+    // model.
     params_file.mechanism.apply(&mut model)?;
     Ok(LoadedScene {
         model,
@@ -415,7 +417,8 @@ fn add_file(vfs: &mut MjVfs, path: &Path, bytes: &[u8]) -> Result<(), TwinError>
         })
 }
 
-/// Where the object's marker sits in the object's frame (m): the point the thesis drove (Table 5.3).
+/// Where the object's marker sits in the object's frame (m): the point the thesis drove (Table
+/// 5.3).
 pub fn marker_offset_m(source: &ModelSource, object: ObjectKind) -> Result<[f64; 2], TwinError> {
     let scene = load_scene(source, SceneKind::Finger, object)?;
     let site = scene

@@ -1,5 +1,5 @@
-//! The running twin: one MuJoCo model and data, the handles the code drives, the grip procedure, and
-//! stepping with divergence checks.
+//! The running twin: one MuJoCo model and data, the handles the code drives, the grip procedure,
+//! and stepping with divergence checks.
 
 use mujoco_rs::prelude::*;
 use nalgebra::{Matrix3, Point3, Vector3};
@@ -16,7 +16,8 @@ use super::TwinError;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Grip {
-    /// Set f_b (N) directly: the gripper stops just clear of the object and the sleeve is preloaded.
+    /// Set f_b (N) directly: the gripper stops just clear of the object and the sleeve is
+    /// preloaded.
     Force { newtons: f64 },
     /// The 2F-85 position command (0 open .. 255 closed); the sleeve's compliance turns the closure
     /// into f_b. Full scene only.
@@ -221,7 +222,8 @@ impl Handles {
 /// Gap (m) the gripper or the passive fixture leaves between the object and the two contacts before
 /// the grip preload is applied.
 const GRIP_CLEARANCE_M: f64 = 0.3e-3;
-/// Settling time after closing, with the object held in place as a person would while the gripper closes.
+/// Settling time after closing, with the object held in place as a person would while the gripper
+/// closes.
 const GRIP_SETTLE_S: f64 = 0.06;
 const GRIPPER_CLOSE_SETTLE_S: f64 = 0.15;
 /// Divergence checks run every this many steps (1 ms at dt = 2e-5 s).
@@ -283,7 +285,8 @@ impl Twin {
         self.data.ctrl_mut()[h.steer_ctrl] = theta_rad * BEVEL_GEAR_RATIO;
     }
 
-    /// Sets the closing joints: the gripper's driver angle (rad) or the passive fixture's opening (m).
+    /// Sets the closing joints: the gripper's driver angle (rad) or the passive fixture's opening
+    /// (m).
     fn set_closure(&mut self, closure: f64) {
         if let Some(g) = self.handles.gripper_qpos {
             // A parallelogram: every driver, follower and spring link turns by the same angle.
@@ -327,7 +330,8 @@ impl Twin {
         self.data.forward();
     }
 
-    /// Opens the closure until the object has `GRIP_CLEARANCE_M` in all (bisection on the kinematics).
+    /// Opens the closure until the object has `GRIP_CLEARANCE_M` in all (bisection on the
+    /// kinematics).
     fn close_to_clearance(&mut self) -> f64 {
         let (mut open, mut closed) = match self.config.scene {
             SceneKind::Full => (0.0, 0.8),    // driver angle: 0 open, 0.8 closed
@@ -363,8 +367,8 @@ impl Twin {
                 let (pad, ball) = self.contact_gaps_m();
                 let k = h.sleeve_stiffness_n_m;
                 self.data.ctrl_mut()[h.sleeve_ctrl] = pad + ball + newtons / k;
-                // The fingers and the gripper's servo yield a little under the load: correct the sleeve's
-                // preload on the measured spring force until f_b is what was asked for.
+                // The fingers and the gripper's servo yield a little under the load: correct the
+                // sleeve's preload on the measured spring force until f_b is what was asked for.
                 for _ in 0..4 {
                     self.settle_holding(GRIP_SETTLE_S / 4.0, &held)?;
                     let error = newtons - self.ball_normal_force_n();
@@ -398,12 +402,14 @@ impl Twin {
     }
 
     /// The grip preload f_b (N) measured at rest, after gripping and before any vibration: the
-    /// passive finger's squeeze on the object (the pad carries f_b plus the object's weight, eq. 4.3).
+    /// passive finger's squeeze on the object (the pad carries f_b plus the object's weight, eq.
+    /// 4.3).
     pub fn static_grip_n(&self) -> f64 {
         self.static_grip_n
     }
 
-    /// Fails on NaN/Inf state or on any MuJoCo warning (MuJoCo resets a diverged simulation silently).
+    /// Fails on NaN/Inf state or on any MuJoCo warning (MuJoCo resets a diverged simulation
+    /// silently).
     pub fn check_health(&self) -> Result<(), TwinError> {
         let time_s = self.data.time();
         if let Some(i) = self
@@ -430,7 +436,8 @@ impl Twin {
                 });
             }
         }
-        // Past its edge the pad no longer holds the object: on the rig it would fall out of the grasp.
+        // Past its edge the pad no longer holds the object: on the rig it would fall out of the
+        // grasp.
         let p = self.object_pose_o();
         let (sin, cos) = p.yaw_rad.sin_cos();
         // O in the object's frame: R(yaw)^T (O - centre)
@@ -460,8 +467,9 @@ impl Twin {
         Ok(())
     }
 
-    /// Like [`Self::step_n`], calling `after_each(self)` after every step: read-only observers (filters, logging)
-    /// that need physics-rate samples. The same steps and checks as `step_n`, so results are identical.
+    /// Like [`Self::step_n`], calling `after_each(self)` after every step: read-only observers
+    /// (filters, logging) that need physics-rate samples. The same steps and checks as `step_n`, so
+    /// results are identical.
     pub fn step_n_observed(
         &mut self,
         steps: usize,
@@ -505,17 +513,20 @@ impl Twin {
         &self.data
     }
 
-    /// Direct access to MuJoCo's data, bypassing the twin's checks (benchmark baselines, renderers).
+    /// Direct access to MuJoCo's data, bypassing the twin's checks (benchmark baselines,
+    /// renderers).
     pub fn data_mut(&mut self) -> &mut MjData<Box<MjModel>> {
         &mut self.data
     }
 
-    /// Spins the ERM at `freq_hz` in the given direction (0 stops it); the rotor follows with its spin-up lag.
+    /// Spins the ERM at `freq_hz` in the given direction (0 stops it); the rotor follows with its
+    /// spin-up lag.
     pub fn set_erm(&mut self, freq_hz: f64, spin: Spin) {
         self.data.ctrl_mut()[self.handles.erm_ctrl] = spin.sign() * freq_hz * std::f64::consts::TAU;
     }
 
-    /// Commands the steering angle θ (rad); the motor's servo turns the shaft through the bevel gear.
+    /// Commands the steering angle θ (rad); the motor's servo turns the shaft through the bevel
+    /// gear.
     pub fn command_steer(&mut self, theta_rad: f64) {
         self.data.ctrl_mut()[self.handles.steer_ctrl] = theta_rad * BEVEL_GEAR_RATIO;
     }
@@ -530,7 +541,8 @@ impl Twin {
         self.data.qvel()[self.handles.erm_dof] / std::f64::consts::TAU
     }
 
-    /// The sleeve's spring force (N): the grip preload f_b (instantaneous; it carries the vibration too).
+    /// The sleeve's spring force (N): the grip preload f_b (instantaneous; it carries the vibration
+    /// too).
     pub fn sleeve_force_n(&self) -> f64 {
         self.data.actuator_force()[self.handles.sleeve_ctrl]
     }

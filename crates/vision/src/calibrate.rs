@@ -65,7 +65,8 @@ impl Calibrator {
         })
     }
 
-    /// Looks for the board in `frame`; keeps the view and returns true when all its corners are found.
+    /// Looks for the board in `frame`; keeps the view and returns true when all its corners are
+    /// found.
     pub fn add_frame(&mut self, frame: &Frame) -> Result<bool, VisionError> {
         if let Some((w, h)) = self.size {
             if (w, h) != (frame.width, frame.height) {
@@ -162,9 +163,9 @@ impl Calibrator {
     }
 }
 
-/// A synthetic view of `board` (with a one-square white margin) seen by an ideal pinhole camera with
-/// the board at rotation `r` and translation `t_m` (camera frame, board origin = first inner corner):
-/// for tests and for trying the command without a camera.
+/// A synthetic view of `board` (with a one-square white margin) seen by an ideal pinhole camera
+/// with the board at rotation `r` and translation `t_m` (camera frame, board origin = first inner
+/// corner): for tests and for trying the command without a camera.
 pub fn synthetic_view(
     board: &Chessboard,
     intrinsics: &CameraIntrinsics,

@@ -13,7 +13,8 @@ use super::VisionError;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Degradation {
-    /// Exposure: pixel values are multiplied by this (1 = as rendered; < 1 under-exposed), then clipped.
+    /// Exposure: pixel values are multiplied by this (1 = as rendered; < 1 under-exposed), then
+    /// clipped.
     pub exposure_gain: f64,
     /// Defocus: Gaussian blur of this standard deviation (px; 0 = none).
     pub blur_sigma_px: f64,
@@ -33,11 +34,12 @@ impl Degradation {
         jpeg_quality: 0,
     };
 
-    /// A cheap 640×480 USB webcam under lab light, chosen so that the twin's tracking error sits near
-    /// the thesis' ≈ 1.5 mm / 1° (measured: mean 0.9-1.0 mm, p95 ≈ 1.7 mm, 0.8° mean, 1.6° p95):
-    /// under-exposed (gain 0.6: indoor light, auto exposure capped for 30 fps), defocused (σ 1.5 px:
-    /// fixed-focus lenses are sharp from ~0.5 m, the camera sits 0.3 m above the grasp), sensor noise
-    /// σ 8 levels (small sensor at high gain), MJPEG at quality 50 (what USB 2 cameras stream at 30 fps).
+    /// A cheap 640×480 USB webcam under lab light, chosen so that the twin's tracking error sits
+    /// near the thesis' ≈ 1.5 mm / 1° (measured: mean 0.9-1.0 mm, p95 ≈ 1.7 mm, 0.8° mean, 1.6°
+    /// p95): under-exposed (gain 0.6: indoor light, auto exposure capped for 30 fps), defocused (σ
+    /// 1.5 px: fixed-focus lenses are sharp from ~0.5 m, the camera sits 0.3 m above the grasp),
+    /// sensor noise σ 8 levels (small sensor at high gain), MJPEG at quality 50 (what USB 2 cameras
+    /// stream at 30 fps).
     pub const WEBCAM: Degradation = Degradation {
         exposure_gain: 0.6,
         blur_sigma_px: 1.5,

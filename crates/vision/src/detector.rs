@@ -1,6 +1,6 @@
 //! ArUco detection (OpenCV 4.6 contrib `aruco`, sub-pixel corner refinement) and marker poses by
-//! `solvePnPGeneric` with IPPE_SQUARE, which returns both solutions of the planar ambiguity so a pose
-//! flip can be caught rather than passed on.
+//! `solvePnPGeneric` with IPPE_SQUARE, which returns both solutions of the planar ambiguity so a
+//! pose flip can be caught rather than passed on.
 
 use nalgebra::{Matrix3, Vector3};
 use opencv::aruco;
@@ -32,9 +32,9 @@ impl DetectedMarker {
     }
 }
 
-/// A marker's pose in the camera frame (OpenCV: x right, y down, z forward). The marker frame has its
-/// origin at the marker centre, x to the printed marker's right, y up, z out of the marker towards
-/// the camera.
+/// A marker's pose in the camera frame (OpenCV: x right, y down, z forward). The marker frame has
+/// its origin at the marker centre, x to the printed marker's right, y up, z out of the marker
+/// towards the camera.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MarkerPose {
     pub rotation: Matrix3<f64>,
@@ -80,10 +80,10 @@ impl Default for DetectorSettings {
 }
 
 impl DetectorSettings {
-    /// The further passes the tracker runs when the first misses a marker it needs: a lower threshold
-    /// constant segments low-contrast (dim, noisy, JPEG) borders that the default breaks up (on 400
-    /// webcam-like twin frames each of the two missed the reference once, never on the same frame),
-    /// and more, larger threshold windows find 4 % more of the small board markers.
+    /// The further passes the tracker runs when the first misses a marker it needs: a lower
+    /// threshold constant segments low-contrast (dim, noisy, JPEG) borders that the default breaks
+    /// up (on 400 webcam-like twin frames each of the two missed the reference once, never on the
+    /// same frame), and more, larger threshold windows find 4 % more of the small board markers.
     pub fn fallbacks() -> Vec<Self> {
         vec![
             Self {

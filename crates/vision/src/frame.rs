@@ -53,7 +53,8 @@ impl Frame {
         Ok(bgr)
     }
 
-    /// From an OpenCV BGR (3-channel) or grey (1-channel) 8-bit matrix, as `videoio` and `imread` give.
+    /// From an OpenCV BGR (3-channel) or grey (1-channel) 8-bit matrix, as `videoio` and `imread`
+    /// give.
     pub fn from_bgr_mat(mat: &Mat) -> Result<Self, VisionError> {
         if mat.empty() {
             return Err(VisionError::BadBuffer("empty image".into()));

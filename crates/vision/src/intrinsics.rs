@@ -1,5 +1,5 @@
-//! Pinhole camera intrinsics with lens distortion, stored as a small JSON file (`vfm calibrate-camera`
-//! writes it for a real webcam; the twin derives its own from the MuJoCo camera).
+//! Pinhole camera intrinsics with lens distortion, stored as a small JSON file (`vfm
+//! calibrate-camera` writes it for a real webcam; the twin derives its own from the MuJoCo camera).
 
 use std::path::Path;
 

@@ -1,5 +1,6 @@
 //! Where the markers are: the reference marker fixed relative to frame O and each object's marker
-//! board (several markers of known ids and poses on the object), with their printed sizes. The twin builds it from the model; the real rig reads it from a JSON file.
+//! board (several markers of known ids and poses on the object), with their printed sizes. The twin
+//! builds it from the model; the real rig reads it from a JSON file.
 
 use std::path::Path;
 

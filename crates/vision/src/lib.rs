@@ -1,6 +1,6 @@
-//! The camera pipeline, backend-agnostic: an image and the camera's intrinsics in, marker poses and the
-//! object's pose in frame O out. The same code reads frames rendered by the twin and a real webcam; it
-//! knows nothing of MuJoCo (the twin's camera renders into [`Frame`]s in `vfm-twin`).
+//! The camera pipeline, backend-agnostic: an image and the camera's intrinsics in, marker poses and
+//! the object's pose in frame O out. The same code reads frames rendered by the twin and a real
+//! webcam; it knows nothing of MuJoCo (the twin's camera renders into [`Frame`]s in `vfm-twin`).
 
 pub mod calibrate;
 pub mod checks;

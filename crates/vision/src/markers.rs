@@ -13,8 +13,8 @@ pub const DICTIONARY_NAME: &str = "DICT_4X4_50";
 /// Id 0: the reference marker on the passive finger's back, fixed relative to frame O.
 pub const REFERENCE_MARKER_ID: i32 = 0;
 /// Ids of each object's marker board (in the order of the thesis' objects; the boards' poses on the
-/// objects are in the models, `models/objects/*.xml`): disk 10-19, utility_knife 20-23, ruler 24-27,
-/// id_card 28-31, paper_sheet 32-35, paperboard 36-39, cardboard 40-43.
+/// objects are in the models, `models/objects/*.xml`): disk 10-19, utility_knife 20-23, ruler
+/// 24-27, id_card 28-31, paper_sheet 32-35, paperboard 36-39, cardboard 40-43.
 pub const OBJECT_MARKER_IDS: [(&str, std::ops::Range<i32>); 7] = [
     ("disk", 10..20),
     ("utility_knife", 20..24),

@@ -65,7 +65,8 @@ impl MjpegServer {
         self.clients.lock().map_or(0, |c| c.len())
     }
 
-    /// Sends `frame` (JPEG at `quality`, 0-100) to every client; clients that went away are dropped.
+    /// Sends `frame` (JPEG at `quality`, 0-100) to every client; clients that went away are
+    /// dropped.
     pub fn publish(&self, frame: &Frame, quality: i32) -> Result<(), VisionError> {
         let mut clients = self.clients.lock().expect("clients lock");
         if clients.is_empty() {

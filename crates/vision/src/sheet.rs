@@ -1,6 +1,6 @@
-//! A printable sheet of a marker layout at true scale: every marker at its printed size with its id,
-//! grouped by object, and a 50 mm bar to check the print's scale with a ruler (a sheet printed 1 %
-//! large biases every measured position, see docs/camera.md).
+//! A printable sheet of a marker layout at true scale: every marker at its printed size with its
+//! id, grouped by object, and a 50 mm bar to check the print's scale with a ruler (a sheet printed
+//! 1 % large biases every measured position, see docs/camera.md).
 
 use opencv::core::{Mat, Point, Rect, Scalar, Size, CV_8UC1};
 use opencv::imgproc;

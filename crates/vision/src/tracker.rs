@@ -1,7 +1,7 @@
-//! The pose source: one image in, the object's planar pose in frame O out, from every visible marker
-//! of the object's board measured against the reference marker (so the camera's own pose is never
-//! needed). Every failure is
-//! an explicit [`NotTracked`] result carrying the frame's timestamp: never an old pose passed off as new.
+//! The pose source: one image in, the object's planar pose in frame O out, from every visible
+//! marker of the object's board measured against the reference marker (so the camera's own pose is
+//! never needed). Every failure is an explicit [`NotTracked`] result carrying the frame's
+//! timestamp: never an old pose passed off as new.
 
 use nalgebra::{Matrix3, Rotation2, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
@@ -18,23 +18,23 @@ use super::VisionError;
 pub struct Tracked {
     /// The object's origin (its centre of mass) in frame O.
     pub pose_o: PlanarPose,
-    /// The centre and direction in frame O (from the fitted pose) of the first of the board's markers
-    /// that was seen, `marker_id`.
+    /// The centre and direction in frame O (from the fitted pose) of the first of the board's
+    /// markers that was seen, `marker_id`.
     pub marker_o: PlanarPose,
     pub marker_id: i32,
     /// How many of the board's markers the pose was fitted to.
     pub markers_used: u32,
     /// Time stamp of the frame this came from (s).
     pub timestamp_s: f64,
-    /// How well one plane and one planar pose explain all markers (mm): RMS of the used object markers'
-    /// corners back-projected onto the plane against the board's corners at the fitted pose, combined
-    /// with the reference's corners reprojected.
+    /// How well one plane and one planar pose explain all markers (mm): RMS of the used object
+    /// markers' corners back-projected onto the plane against the board's corners at the fitted
+    /// pose, combined with the reference's corners reprojected.
     pub residual_mm: f64,
     /// Angle between the reference marker's own normal and the plane's fitted normal (deg).
     pub normal_disagreement_deg: f64,
     /// Angle between the fitted object plane's normal and the camera's optical axis (deg): with the
-    /// camera looking straight down, as on the rig and in the twin, the gripper's inclination. Fitted
-    /// to every marker used, so far steadier than one marker's own tilt.
+    /// camera looking straight down, as on the rig and in the twin, the gripper's inclination.
+    /// Fitted to every marker used, so far steadier than one marker's own tilt.
     #[serde(default)]
     pub plane_tilt_deg: f64,
     /// The fitted object plane's unit normal in the camera frame (OpenCV axes, towards the camera).
@@ -67,16 +67,16 @@ impl Observation {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrackerSettings {
     pub detector: DetectorSettings,
-    /// Further detection passes, in turn, for frames where the first finds no reference or no object
-    /// marker (`None`s are skipped; all `None`: one pass).
+    /// Further detection passes, in turn, for frames where the first finds no reference or no
+    /// object marker (`None`s are skipped; all `None`: one pass).
     pub fallback_detectors: [Option<DetectorSettings>; 2],
     /// The two markers' normals may disagree by up to this (deg) before the frame is a pose flip.
     pub max_normal_disagreement_deg: f64,
     /// A pose solution is considered only if its reprojection error is within this factor of the
     /// marker's best solution (plus 0.5 px).
     pub solution_error_factor: f64,
-    /// Frames whose best plane leaves a larger residual (mm), overall or on one marker's corners, are
-    /// not tracked (after dropping the worst markers while more than one is left).
+    /// Frames whose best plane leaves a larger residual (mm), overall or on one marker's corners,
+    /// are not tracked (after dropping the worst markers while more than one is left).
     pub max_residual_mm: f64,
 }
 
@@ -167,8 +167,8 @@ impl ObjectTracker {
         &self.detector
     }
 
-    /// Detects, estimates and returns this frame's observation. Errors are for unusable input (a frame
-    /// of the wrong size); everything about markers is an [`Observation`].
+    /// Detects, estimates and returns this frame's observation. Errors are for unusable input (a
+    /// frame of the wrong size); everything about markers is an [`Observation`].
     pub fn observe(&mut self, frame: &Frame, timestamp_s: f64) -> Result<Observation, VisionError> {
         let (w, h) = (self.intrinsics.width, self.intrinsics.height);
         if frame.width != w || frame.height != h {
@@ -253,9 +253,9 @@ impl ObjectTracker {
         let Some(r) = ref_poses.first().cloned() else {
             return not(NotTracked::NoMarker);
         };
-        // Candidate normals of O's plane: each marker's IPPE solutions and the means of the pairs that
-        // agree with the reference's (all markers lie parallel to the plane). A marker's normal is the
-        // poorly measured part of its pose, and one solution may be the flipped one.
+        // Candidate normals of O's plane: each marker's IPPE solutions and the means of the pairs
+        // that agree with the reference's (all markers lie parallel to the plane). A marker's
+        // normal is the poorly measured part of its pose, and one solution may be the flipped one.
         let mut normals: Vec<Vector3<f64>> = ref_poses.iter().map(|p| p.normal()).collect();
         let mut closest = f64::INFINITY;
         for (m, d) in &seen {
@@ -317,7 +317,8 @@ impl ObjectTracker {
         }
     }
 
-    /// The plane normal (among `normals`, then refined locally) whose fit leaves the least residual.
+    /// The plane normal (among `normals`, then refined locally) whose fit leaves the least
+    /// residual.
     fn best_plane(
         &self,
         r: &MarkerPose,
@@ -354,10 +355,10 @@ impl ObjectTracker {
         best
     }
 
-    /// The object's pose in O's plane given the plane's normal `n` (camera frame, towards the camera):
-    /// the plane passes `height_above_object` below the reference marker; the seen object markers'
-    /// corners are back-projected onto it (so no marker's depth estimate is used beyond the
-    /// reference's), and the object's planar pose is the least-squares rigid fit of the board's
+    /// The object's pose in O's plane given the plane's normal `n` (camera frame, towards the
+    /// camera): the plane passes `height_above_object` below the reference marker; the seen object
+    /// markers' corners are back-projected onto it (so no marker's depth estimate is used beyond
+    /// the reference's), and the object's planar pose is the least-squares rigid fit of the board's
     /// corners to them. The residual says how well that explains what was seen: the corners' RMS
     /// misfit, and the reference's corners reprojected with normal `n`.
     fn plane_fit(
@@ -457,8 +458,8 @@ impl ObjectTracker {
             .collect())
     }
 
-    /// RMS distance (px) between a marker's detected corners and its corners projected with its pose
-    /// turned to have normal `n` (same translation, same in-plane direction).
+    /// RMS distance (px) between a marker's detected corners and its corners projected with its
+    /// pose turned to have normal `n` (same translation, same in-plane direction).
     fn rms_with_normal(
         &self,
         pose: &MarkerPose,

@@ -1,6 +1,7 @@
-//! The hardware rig's pose source: a webcam (or a recorded video) through the same ArUco tracker the
-//! twin's rendered frames go through. Frames are stamped with the rig's wall clock when grabbed; a
-//! camera that stops delivering, or a finished video, reads as "not tracked", never as a stale pose.
+//! The hardware rig's pose source: a webcam (or a recorded video) through the same ArUco tracker
+//! the twin's rendered frames go through. Frames are stamped with the rig's wall clock when
+//! grabbed; a camera that stops delivering, or a finished video, reads as "not tracked", never as a
+//! stale pose.
 
 use std::time::Instant;
 
@@ -22,7 +23,8 @@ pub struct WebcamPoses {
 }
 
 impl WebcamPoses {
-    /// `clock_start` must be the rig's clock origin, so pose stamps and the run loop share one clock.
+    /// `clock_start` must be the rig's clock origin, so pose stamps and the run loop share one
+    /// clock.
     pub fn new(
         source: VideoSource,
         tracker: ObjectTracker,

@@ -1,5 +1,5 @@
-//! Pure controllers (thesis §4.1.3, §5.3.2): observation in, command out, no I/O. They never see the
-//! twin or a rig; the run loop (`crate::run_controller`) feeds them.
+//! Pure controllers (thesis §4.1.3, §5.3.2): observation in, command out, no I/O. They never see
+//! the twin or a rig; the run loop (`crate::run_controller`) feeds them.
 
 mod goal;
 mod hold;

@@ -1,5 +1,5 @@
-//! Path tracking by "follow the carrot" (thesis §5.3.2): the path is discretised into points and the
-//! next point becomes the goal once the current one is reached.
+//! Path tracking by "follow the carrot" (thesis §5.3.2): the path is discretised into points and
+//! the next point becomes the goal once the current one is reached.
 
 use std::path::PathBuf;
 

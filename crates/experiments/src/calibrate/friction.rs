@@ -25,8 +25,9 @@ pub struct FrictionFit {
     /// Every MuJoCo evaluation of that search.
     pub mujoco_probes: Vec<FrictionProbe>,
     /// The object's net speed per step at that friction (mm/s): below
-    /// [`TRANSLATES_ABOVE_MM_S`](crate::mechanism::TRANSLATES_ABOVE_MM_S) it does not translate, and the
-    /// speed matched is the estimator's floor (a point stuck to the pad reads ~1.6 mm/s per frame).
+    /// [`TRANSLATES_ABOVE_MM_S`](crate::mechanism::TRANSLATES_ABOVE_MM_S) it does not translate,
+    /// and the speed matched is the estimator's floor (a point stuck to the pad reads ~1.6 mm/s per
+    /// frame).
     pub mujoco_net_mm_s: Option<f64>,
 }
 
@@ -73,15 +74,16 @@ impl FrictionFit {
         }
     }
 
-    /// The value the calibrated file gets: MuJoCo's where it was searched, else the reduced model's.
+    /// The value the calibrated file gets: MuJoCo's where it was searched, else the reduced
+    /// model's.
     pub fn final_friction(&self) -> f64 {
         self.mujoco_friction.unwrap_or(self.friction)
     }
 }
 
-/// The pad's resonance along ξ with `object` stuck to it, on the bending plate (Hz):
-/// √(k_ξ / (m_pad + M)) / 2π. In the twin the drift is this resonance driven by the ERM, so where it
-/// sits against the ERM's frequency sets how fast an object drifts, whatever its friction.
+/// The pad's resonance along ξ with `object` stuck to it, on the bending plate (Hz): √(k_ξ / (m_pad
+/// + M)) / 2π. In the twin the drift is this resonance driven by the ERM, so where it sits against
+/// the ERM's frequency sets how fast an object drifts, whatever its friction.
 pub fn loaded_plate_resonance_hz(
     source: &ModelSource,
     object: ObjectKind,
@@ -90,7 +92,8 @@ pub fn loaded_plate_resonance_hz(
     Ok((p.plate_stiffness_n_m / (p.pad_mass_kg + p.object_mass_kg)).sqrt() / std::f64::consts::TAU)
 }
 
-/// Sheets this thin or thinner bend under the pad and the ball; the twin's objects are rigid plates.
+/// Sheets this thin or thinner bend under the pad and the ball; the twin's objects are rigid
+/// plates.
 const FLEXIBLE_SHEET_MAX_THICKNESS_MM: f64 = 0.05;
 
 /// Table 5.3's stiff thin plates, whose speeds the thesis measured falling with their mass.
@@ -100,9 +103,9 @@ const RIGID_PLATES: [ObjectKind; 3] = [
     ObjectKind::IdCard,
 ];
 
-/// For each object whose target the fit did not match (out of reach, or matched without motion): the
-/// physics the twin lacks, with the numbers that show it, measured on `source` (the file fitted). The
-/// issue asks for this instead of a tuned-away number.
+/// For each object whose target the fit did not match (out of reach, or matched without motion):
+/// the physics the twin lacks, with the numbers that show it, measured on `source` (the file
+/// fitted). The issue asks for this instead of a tuned-away number.
 pub fn missing_physics(
     fits: &[FrictionFit],
     source: &ModelSource,
@@ -113,7 +116,8 @@ pub fn missing_physics(
         .iter()
         .filter(|f| f.out_of_reach().is_none() && !f.holds_in_mujoco())
         .collect();
-    // each resonance compiles the object's scene: once per object, and only if some target is out of reach
+    // each resonance compiles the object's scene: once per object, and only if some target is out
+    // of reach
     let mut resonances: Vec<(ObjectKind, f64)> = Vec::new();
     if fits
         .iter()
@@ -193,8 +197,8 @@ pub fn missing_physics(
                 .fold((f64::MAX, f64::MIN), |(lo, hi), &v| (lo.min(v), hi.max(v)));
             format!("{lo:.1}–{hi:.1} mm/s in MuJoCo at every friction searched")
         };
-        // How the thesis' rigid plates slow with their mass (knife -> ruler as M⁻², to the digit): what the
-        // matched rigid plate nearest in mass says this object should do.
+        // How the thesis' rigid plates slow with their mass (knife -> ruler as M⁻², to the digit):
+        // what the matched rigid plate nearest in mass says this object should do.
         let scaling = matched
             .iter()
             .filter(|f| RIGID_PLATES.contains(&f.object))
@@ -237,11 +241,11 @@ pub struct FrictionProbe {
 /// Friction range searched in MuJoCo (TPU on steel, plastics and paper, generously).
 pub const MUJOCO_FRICTION_RANGE: (f64, f64) = (0.05, 1.5);
 
-/// Searches the friction again with MuJoCo's speed, from the reduced model's fit: the two agree on the
-/// disk but not on every object (the pad lifts off for part of each cycle and the reduced model has no
-/// impacts), and MuJoCo is the reference. Above the speed's peak at very low friction, more friction
-/// means more stick and less drift, so the search steps ×1.4 from the start until the target is
-/// bracketed, then bisects in log μ. Returns the probe nearest the target and all probes.
+/// Searches the friction again with MuJoCo's speed, from the reduced model's fit: the two agree on
+/// the disk but not on every object (the pad lifts off for part of each cycle and the reduced model
+/// has no impacts), and MuJoCo is the reference. Above the speed's peak at very low friction, more
+/// friction means more stick and less drift, so the search steps ×1.4 from the start until the
+/// target is bracketed, then bisects in log μ. Returns the probe nearest the target and all probes.
 pub fn refine_friction_in_mujoco<E>(
     target_mm_s: f64,
     start: f64,
@@ -307,7 +311,8 @@ pub fn fit_friction(
         }
         Ok(())
     };
-    // TPU against plastics, metal and paper: 0.15..1.2 (a fit outside that is a model gap, not a value).
+    // TPU against plastics, metal and paper: 0.15..1.2 (a fit outside that is a model gap, not a
+    // value).
     for i in 0..=21 {
         consider(0.15 + 0.05 * f64::from(i), &mut best)?;
     }
@@ -352,8 +357,8 @@ pub fn params_with_friction(
     Ok(serde_json::to_string_pretty(&file).expect("params serialize") + "\n")
 }
 
-/// The parameter file with the fitted frictions written in (and where they came from); a target out of
-/// reach keeps the starting friction, saying so.
+/// The parameter file with the fitted frictions written in (and where they came from); a target out
+/// of reach keeps the starting friction, saying so.
 pub fn calibrated_params(
     base: &str,
     fits: &[FrictionFit],
@@ -363,7 +368,8 @@ pub fn calibrated_params(
     for fit in fits {
         if let Some(entry) = file.objects.get_mut(fit.object.file_stem()) {
             if let Some(reach) = fit.out_of_reach() {
-                // No friction reaches the target: keep the starting value rather than write a probe.
+                // No friction reaches the target: keep the starting value rather than write a
+                // probe.
                 entry.source = format!("not calibrated: `vfm calibrate` found no friction within ±25 % of {what} ({reach}); kept from the file it started from. Was: {}", entry.source);
                 continue;
             }

@@ -7,7 +7,8 @@ use vfm_twin::params::ParamsFile;
 use super::*;
 
 /// Fig. 5.5's thresholds, the targets of the grip fit: the thesis' low grip drove the object up the
-/// slope to 25° and let it slide above; the higher grip gave continuous motion to 60° and none above.
+/// slope to 25° and let it slide above; the higher grip gave continuous motion to 60° and none
+/// above.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct InclinationThresholds {
     pub slide_above_deg: f64,
@@ -29,7 +30,8 @@ impl InclinationThresholds {
 pub struct GripProbe {
     pub grip_n: f64,
     pub angle_deg: f64,
-    /// Driven up the slope (continuous motion); false: gravity won (slid, or slid out of the grasp).
+    /// Driven up the slope (continuous motion); false: gravity won (slid, or slid out of the
+    /// grasp).
     pub climbs: bool,
 }
 
@@ -38,23 +40,26 @@ pub struct GripProbe {
 pub struct GripFit {
     pub climbs_deg: f64,
     pub fails_deg: f64,
-    /// The least grip found that climbs at `climbs_deg`, and the most that still loses to gravity at
-    /// `fails_deg`: the window of grips with the threshold between the two angles (if lower < upper).
+    /// The least grip found that climbs at `climbs_deg`, and the most that still loses to gravity
+    /// at `fails_deg`: the window of grips with the threshold between the two angles (if lower <
+    /// upper).
     pub window_n: (Option<f64>, Option<f64>),
-    /// The fitted grip: the window's geometric middle (robust to either edge's noise), else the edge found.
+    /// The fitted grip: the window's geometric middle (robust to either edge's noise), else the
+    /// edge found.
     pub grip_n: Option<f64>,
     /// Whether the fitted grip was checked to climb at `climbs_deg` and lose at `fails_deg`.
     pub reached: bool,
-    /// Whether the grip was found by the scan of [`SCAN_GRIPS`] grips above inverted edges, not as the
-    /// window's middle.
+    /// Whether the grip was found by the scan of [`SCAN_GRIPS`] grips above inverted edges, not as
+    /// the window's middle.
     pub found_by_scan: bool,
     pub probes: Vec<GripProbe>,
 }
 
-/// Grips tried, each at both angles, when the two edges come out inverted (the least grip that climbs at
-/// the lower angle above the most that loses at the upper one): where the disk hops, at a grip of a few
-/// times its weight, whether it climbs is not monotonic in the grip (MuJoCo's disk at 30°: climbs at
-/// 0.049 N, loses at 0.051 and 0.052, climbs at 0.055), so a window can lie just above the edges.
+/// Grips tried, each at both angles, when the two edges come out inverted (the least grip that
+/// climbs at the lower angle above the most that loses at the upper one): where the disk hops, at a
+/// grip of a few times its weight, whether it climbs is not monotonic in the grip (MuJoCo's disk at
+/// 30°: climbs at 0.049 N, loses at 0.051 and 0.052, climbs at 0.055), so a window can lie just
+/// above the edges.
 pub const SCAN_GRIPS: usize = 6;
 
 /// Grip range of the search (N): from a touch to a firm hold of a 15 g disk.
@@ -62,9 +67,9 @@ pub const GRIP_RANGE_N: (f64, f64) = (0.01, 1.0);
 
 /// The grip at which the object starts to climb at `angle_deg`: more grip holds it against gravity,
 /// so (below the grip that stops the drive altogether, outside the range) "climbs" turns from false
-/// to true once as the grip rises. Brackets it from `start` in growing steps (×1.25, ×1.25², ×1.25⁴,
-/// ...; or from the range's ends), then bisects in log grip to `relative_tolerance`. Returns (most grip that fails, least
-/// that climbs).
+/// to true once as the grip rises. Brackets it from `start` in growing steps (×1.25, ×1.25²,
+/// ×1.25⁴, ...; or from the range's ends), then bisects in log grip to `relative_tolerance`.
+/// Returns (most grip that fails, least that climbs).
 fn climb_boundary<E>(
     angle_deg: f64,
     start: Option<f64>,
@@ -111,9 +116,9 @@ fn climb_boundary<E>(
 }
 
 /// Searches a grip whose slide threshold lies between `climbs_deg` and `fails_deg` (below
-/// `fails_deg`): the boundary grip at each angle ([`climb_boundary`], `max_evaluations` drives each,
-/// the lower angle's search starting from the upper's), then the window's geometric middle, checked
-/// at both angles (two more drives).
+/// `fails_deg`): the boundary grip at each angle ([`climb_boundary`], `max_evaluations` drives
+/// each, the lower angle's search starting from the upper's), then the window's geometric middle,
+/// checked at both angles (two more drives).
 pub fn fit_threshold_grip<E>(
     climbs_deg: f64,
     fails_deg: f64,
@@ -153,7 +158,8 @@ pub fn fit_threshold_grip<E>(
             (Some(grip), reached, false)
         }
         (Some(lo), Some(hi)) => {
-            // inverted edges: scan up from the lower edge to 1.25× the higher, ascending (the least grip wins)
+            // inverted edges: scan up from the lower edge to 1.25× the higher, ascending (the least
+            // grip wins)
             let (from, to) = (lo.min(hi), lo.max(hi) * 1.25);
             let mut found = None;
             for k in 1..=SCAN_GRIPS {

@@ -12,9 +12,9 @@ use crate::mechanism::{random_step_velocity, StepProtocol};
 
 use super::*;
 
-/// The two mechanism values a frequency curve separates: the ERM's eccentric mass (its force grows as
-/// m·l·ω², scaling the whole curve) and the bending plate's stiffness along ξ (where the pad and the
-/// object stuck to it resonate, which shapes the curve's rise).
+/// The two mechanism values a frequency curve separates: the ERM's eccentric mass (its force grows
+/// as m·l·ω², scaling the whole curve) and the bending plate's stiffness along ξ (where the pad and
+/// the object stuck to it resonate, which shapes the curve's rise).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Mechanism {
     pub erm_eccentric_mass_kg: f64,
@@ -22,8 +22,8 @@ pub struct Mechanism {
 }
 
 impl Mechanism {
-    /// What the search may reach: a 0.05–3 g rotor (10 mm coin motors carry ~0.1–1 g) and a plate from a
-    /// strip that barely holds the pad (1e3 N/m) to one ten times the shipped 2e4 N/m.
+    /// What the search may reach: a 0.05–3 g rotor (10 mm coin motors carry ~0.1–1 g) and a plate
+    /// from a strip that barely holds the pad (1e3 N/m) to one ten times the shipped 2e4 N/m.
     pub const ERM_RANGE_KG: (f64, f64) = (0.05e-3, 3e-3);
     pub const PLATE_RANGE_N_M: (f64, f64) = (1e3, 2e5);
 
@@ -36,7 +36,8 @@ impl Mechanism {
         })
     }
 
-    /// Four significant digits, as the file stores them: a probe runs exactly what would be written.
+    /// Four significant digits, as the file stores them: a probe runs exactly what would be
+    /// written.
     fn written(self) -> Self {
         let round = |v: f64| {
             let scale = 10f64.powi(3 - v.abs().log10().floor() as i32);
@@ -67,7 +68,8 @@ impl Mechanism {
     }
 }
 
-/// `base` with the ERM's mass and the plate's stiffness set (a probe of the search: sources unchanged).
+/// `base` with the ERM's mass and the plate's stiffness set (a probe of the search: sources
+/// unchanged).
 pub fn params_with_mechanism(base: &str, mechanism: Mechanism) -> Result<String, CalibrationError> {
     let mut file = ParamsFile::parse(base)?;
     let m = mechanism.written();
@@ -106,8 +108,8 @@ pub fn calibrated_mechanism_params(
 pub struct MechanismProbe {
     pub mechanism: Mechanism,
     pub speeds_mm_s: Vec<f64>,
-    /// Mean squared log ratio of speed to target (the search's objective: relative, so a 4 mm/s point
-    /// weighs as much as a 60 mm/s one).
+    /// Mean squared log ratio of speed to target (the search's objective: relative, so a 4 mm/s
+    /// point weighs as much as a 60 mm/s one).
     pub misfit: f64,
 }
 
@@ -120,23 +122,24 @@ pub struct MechanismFit {
     /// The reduced model's speeds at the fitted values, one per target.
     pub reduced_mm_s: Vec<f64>,
     pub evaluations: usize,
-    /// The best value found lies beyond the coarse grid's reach (two octaves from the start) or at the
-    /// range's end: the curve may want values beyond, and the fit is a bound, not a minimum.
+    /// The best value found lies beyond the coarse grid's reach (two octaves from the start) or at
+    /// the range's end: the curve may want values beyond, and the fit is a bound, not a minimum.
     pub at_search_edge: bool,
     /// A pattern search stopped on its evaluation budget before its finest step: not converged.
     pub budget_exhausted: bool,
-    /// The spread of values the data do not tell apart: every probe whose misfit is within twice the
-    /// best's plus 1e-4 (a 1 % RMS floor), as (least, most) ERM mass (kg) and plate stiffness (N/m). The
-    /// ERM's force and the plate's stiffness trade along a ridge (the pad's swing goes as F0/k); curves
-    /// of two objects of different mass narrow it, one object leaves it wide.
+    /// The spread of values the data do not tell apart: every probe whose misfit is within twice
+    /// the best's plus 1e-4 (a 1 % RMS floor), as (least, most) ERM mass (kg) and plate stiffness
+    /// (N/m). The ERM's force and the plate's stiffness trade along a ridge (the pad's swing goes
+    /// as F0/k); curves of two objects of different mass narrow it, one object leaves it wide.
     pub equally_good_erm_kg: (f64, f64),
     pub equally_good_plate_n_m: (f64, f64),
-    /// MuJoCo's speeds at the fitted values, one per target, when confirmed (null: the object left the
-    /// grasp there, too fast for the random walk to keep it).
+    /// MuJoCo's speeds at the fitted values, one per target, when confirmed (null: the object left
+    /// the grasp there, too fast for the random walk to keep it).
     pub mujoco_mm_s: Option<Vec<Option<f64>>>,
 }
 
-/// RMS of (speed / target − 1) over the targets with a speed, and how many had one (None: none had).
+/// RMS of (speed / target − 1) over the targets with a speed, and how many had one (None: none
+/// had).
 fn rms_relative(speeds: &[Option<f64>], targets: &[FrequencyTarget]) -> Option<(f64, usize)> {
     let residuals: Vec<f64> = speeds
         .iter()
@@ -164,16 +167,16 @@ impl MechanismFit {
         .map_or(f64::NAN, |(r, _)| r)
     }
 
-    /// MuJoCo's RMS relative residual and the number of targets it covers (those whose object stayed
-    /// in the grasp); None if not confirmed or no object stayed.
+    /// MuJoCo's RMS relative residual and the number of targets it covers (those whose object
+    /// stayed in the grasp); None if not confirmed or no object stayed.
     pub fn mujoco_rms_relative_residual(&self) -> Option<(f64, usize)> {
         self.mujoco_mm_s
             .as_ref()
             .and_then(|v| rms_relative(v, &self.targets))
     }
 
-    /// MuJoCo against the reduced model at the fitted values: the mean of MuJoCo / reduced − 1 where
-    /// both have a speed.
+    /// MuJoCo against the reduced model at the fitted values: the mean of MuJoCo / reduced − 1
+    /// where both have a speed.
     pub fn mujoco_against_reduced(&self) -> Option<f64> {
         let ratios: Vec<f64> = self
             .mujoco_mm_s
@@ -189,16 +192,17 @@ impl MechanismFit {
 /// Most evaluations of one pattern search of [`fit_mechanism`].
 pub const PATTERN_SEARCH_BUDGET: usize = 120;
 
-/// At most how many evaluations [`fit_mechanism`] makes: the grid, and up to six pattern searches that
-/// may each pass their budget by one batch.
+/// At most how many evaluations [`fit_mechanism`] makes: the grid, and up to six pattern searches
+/// that may each pass their budget by one batch.
 pub const MECHANISM_FIT_MAX_EVALUATIONS: usize = 81 + 6 * (PATTERN_SEARCH_BUDGET + 8);
 
 /// Fits the ERM's eccentric mass and the plate's stiffness to a frequency curve: a 9 × 9 grid of
-/// factors 2^(i/2) (¼× to 4×) about `start`, then a pattern search from each of its three best local
-/// minima and its three best cells 0.6 octave apart (the 8 neighbours in log scale, moving to the best if better, halving the step when
-/// none is, from 2^¼ down to 2^(1/64), ~1 %). A grid first, not a descent: the drift is a resonance,
-/// and the misfit has separate valleys either side of it and along the ridge on which the ERM's force
-/// and the plate trade. `speeds_at` gives the speed at every target.
+/// factors 2^(i/2) (¼× to 4×) about `start`, then a pattern search from each of its three best
+/// local minima and its three best cells 0.6 octave apart (the 8 neighbours in log scale, moving to
+/// the best if better, halving the step when none is, from 2^¼ down to 2^(1/64), ~1 %). A grid
+/// first, not a descent: the drift is a resonance, and the misfit has separate valleys either side
+/// of it and along the ridge on which the ERM's force and the plate trade. `speeds_at` gives the
+/// speed at every target.
 pub fn fit_mechanism<E: Send>(
     targets: &[FrequencyTarget],
     start: Mechanism,
@@ -251,8 +255,8 @@ pub fn fit_mechanism<E: Send>(
     let coarse =
         |i: i32, j: i32| start.scaled(2f64.powf(f64::from(i) * 0.5), 2f64.powf(f64::from(j) * 0.5));
     evaluate(grid(start, 0.5, 4), &mut probes)?;
-    // The ridge holds more than one valley: a pattern search from each of the coarse grid's three best
-    // local minima (cells whose neighbours on the grid are all worse) ...
+    // The ridge holds more than one valley: a pattern search from each of the coarse grid's three
+    // best local minima (cells whose neighbours on the grid are all worse) ...
     let misfit_of = |m: Mechanism, probes: &[MechanismProbe]| {
         probes
             .iter()
@@ -276,8 +280,8 @@ pub fn fit_mechanism<E: Send>(
         }
     }
     minima.sort_by(|a, b| a.0.total_cmp(&b.0));
-    // and from the three best cells at least 0.6 octave apart: a narrow valley across the grid's lines
-    // need not hold a local minimum of the grid
+    // and from the three best cells at least 0.6 octave apart: a narrow valley across the grid's
+    // lines need not hold a local minimum of the grid
     let mut ranked: Vec<&MechanismProbe> = probes.iter().collect();
     ranked.sort_by(|a, b| a.misfit.total_cmp(&b.misfit));
     let ratio = |v: f64, c: f64| (v / c).log2().abs();
@@ -361,8 +365,8 @@ pub fn fit_mechanism<E: Send>(
     Ok((fit, probes))
 }
 
-/// Each target's random-step speed (fig. 5.4's protocol: its object, its frequency) on the reduced model
-/// built from `params` (a parameter file's text) with `mechanism` written in.
+/// Each target's random-step speed (fig. 5.4's protocol: its object, its frequency) on the reduced
+/// model built from `params` (a parameter file's text) with `mechanism` written in.
 pub fn reduced_frequency_speeds(
     params: &str,
     mechanism: Mechanism,

@@ -1,8 +1,8 @@
-//! Calibration of the twin's unstated parameters against measured speeds, fitted on the reduced-order
-//! model (cheap) and searched again in MuJoCo: the ERM's eccentric mass and the bending plate's
-//! stiffness to fig. 5.4 curves measured on the rig (the thesis gives none in numbers), the pad-object
-//! friction of each object to the thesis' Table 5.3 velocities by default or to a CSV of speeds
-//! measured on the real rig, and fig. 5.5's two grips to its thresholds.
+//! Calibration of the twin's unstated parameters against measured speeds, fitted on the
+//! reduced-order model (cheap) and searched again in MuJoCo: the ERM's eccentric mass and the
+//! bending plate's stiffness to fig. 5.4 curves measured on the rig (the thesis gives none in
+//! numbers), the pad-object friction of each object to the thesis' Table 5.3 velocities by default
+//! or to a CSV of speeds measured on the real rig, and fig. 5.5's two grips to its thresholds.
 
 use std::path::PathBuf;
 
@@ -70,7 +70,8 @@ pub fn reduced_speed(
         .mean)
 }
 
-/// The protocol with its random walk kept inside `object`'s grasp (a narrow ruler leaves it past ±8 mm).
+/// The protocol with its random walk kept inside `object`'s grasp (a narrow ruler leaves it past ±8
+/// mm).
 pub fn protocol_within_grasp(
     source: &ModelSource,
     object: ObjectKind,

@@ -91,9 +91,9 @@ pub struct FrequencyTarget {
 }
 
 /// Reads fig. 5.4 curves: a header line naming the columns `freq_hz` and `velocity_mm_s` (or
-/// `velocity_mean_mm_s`, as `vfm experiment frequency` writes its points.csv, so a run on the real rig
-/// is a target file as it stands) and optionally `object` (else every row is the disk, fig. 5.4's
-/// object); other columns ignored, `#` comments allowed.
+/// `velocity_mean_mm_s`, as `vfm experiment frequency` writes its points.csv, so a run on the real
+/// rig is a target file as it stands) and optionally `object` (else every row is the disk, fig.
+/// 5.4's object); other columns ignored, `#` comments allowed.
 pub fn read_frequency_targets_csv(path: &Path) -> Result<Vec<FrequencyTarget>, CalibrationError> {
     let text = std::fs::read_to_string(path).map_err(|e| CalibrationError::Unreadable {
         path: path.into(),
