@@ -1,20 +1,18 @@
 //! `vfm experiment goals|paths`: the thesis' Tables 5.1 and 5.2 on the chosen rig; CSV + JSON +
 //! a Markdown table beside the thesis' numbers.
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use rayon::prelude::*;
-use serde::Serialize;
 
 use vfm_core::control::Path;
 use vfm_experiments::goals::{
-    random_goals, run_goal_trials, GoalTrial, Strategy, StrategySummary, DEFAULT_GOAL_RADIUS_M,
+    random_goals, run_goal_trials, trials_csv, GoalTrial, GoalsResults, Strategy,
+    DEFAULT_GOAL_RADIUS_M,
 };
-use vfm_experiments::paths::track_path;
-use vfm_experiments::MeanStd;
+use vfm_experiments::paths::{runs_csv, track_path, PathRun, PathsResults};
 
 use super::rig_args::{interrupt_flag, AnyRig, RigArgs};
 
@@ -80,25 +78,6 @@ pub fn run(command: ExperimentCommand) -> anyhow::Result<()> {
     }
 }
 
-/// The thesis' Table 5.1, as `../shared/data/thesis-results.json` has it.
-/// Table 5.1's rows as the report's columns: error, orientation change, path length.
-fn thesis_columns(row: vfm_experiments::thesis::GoalControlRow) -> [[f64; 2]; 3] {
-    [row.error_mm, row.orientation_change_deg, row.path_length_mm]
-}
-
-#[derive(Debug, Serialize)]
-struct GoalsResults {
-    direct: StrategySummary,
-    via_origin: StrategySummary,
-    /// 1 - mean orientation change via origin / direct (the thesis: 0.62).
-    orientation_reduction: f64,
-    trials: usize,
-    seed: u64,
-    goal_radius_mm: f64,
-    rig: String,
-    pose: String,
-}
-
 fn goals(args: GoalsArgs) -> anyhow::Result<()> {
     if args.trials == 0 {
         anyhow::bail!("--trials must be at least 1");
@@ -145,91 +124,16 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
     let mut chains = chains.into_iter();
     let direct = chains.next().unwrap().context("direct chain")?;
     let via = chains.next().unwrap().context("via-origin chain")?;
-    let results = GoalsResults {
-        direct: StrategySummary::of(&direct),
-        via_origin: StrategySummary::of(&via),
-        orientation_reduction: 0.0,
-        trials: args.trials,
-        seed: args.seed,
-        goal_radius_mm: args.goal_radius_mm,
-        rig: format!("{:?}", args.rig.rig).to_lowercase(),
-        pose: format!("{:?}", args.rig.pose).to_lowercase(),
-    };
-    let results = GoalsResults {
-        orientation_reduction: 1.0
-            - results.via_origin.orientation_change_deg.mean
-                / results.direct.orientation_change_deg.mean,
-        ..results
-    };
-
-    let mut csv = String::from("trial,strategy,goal_x_mm,goal_y_mm,reached,error_mm,true_error_mm,orientation_change_deg,true_orientation_change_deg,path_length_mm,time_s\n");
-    for t in direct.iter().chain(&via) {
-        let _ = writeln!(
-            csv,
-            "{},{:?},{:.3},{:.3},{},{:.3},{},{:.3},{},{:.3},{:.3}",
-            t.trial,
-            t.strategy,
-            t.goal_mm[0],
-            t.goal_mm[1],
-            t.reached,
-            t.error_mm,
-            t.true_error_mm
-                .map(|e| format!("{e:.3}"))
-                .unwrap_or_default(),
-            t.orientation_change_deg,
-            t.true_orientation_change_deg
-                .map(|e| format!("{e:.3}"))
-                .unwrap_or_default(),
-            t.path_length_mm,
-            t.time_s
-        );
-    }
-    let row = |name: &str, ours: &StrategySummary, thesis: &[[f64; 2]; 3]| {
-        format!(
-            "| {name} | {} | {} | {} | {} | {} | {} | {}/{} |\n",
-            ours.error_mm,
-            MeanStd::thesis(thesis[0]),
-            ours.orientation_change_deg,
-            MeanStd::thesis(thesis[1]),
-            ours.path_length_mm,
-            MeanStd::thesis(thesis[2]),
-            ours.reached,
-            ours.trials
-        )
-    };
-    let mut report = format!(
-        "# Table 5.1 in the twin\n\n{} trials, seed {}, goals uniform within {:.0} mm of O, rig `{}`, pose `{}`.\n\n\
-         | strategy | error (mm) | thesis | orientation change (deg) | thesis | path length (mm) | thesis | reached |\n\
-         |---|---|---|---|---|---|---|---|\n",
-        args.trials, args.seed, args.goal_radius_mm, results.rig, results.pose
+    let results = GoalsResults::of(
+        &direct,
+        &via,
+        args.seed,
+        args.goal_radius_mm,
+        &format!("{:?}", args.rig.rig).to_lowercase(),
+        &format!("{:?}", args.rig.pose).to_lowercase(),
     );
-    report += &row(
-        "direct",
-        &results.direct,
-        &thesis_columns(vfm_experiments::thesis::TABLE_5_1_DIRECT),
-    );
-    report += &row(
-        "via origin",
-        &results.via_origin,
-        &thesis_columns(vfm_experiments::thesis::TABLE_5_1_VIA_ORIGIN),
-    );
-    let _ = writeln!(
-        report,
-        "\nVia the origin cuts the mean orientation change by {:.0} % (thesis: 62 %).",
-        results.orientation_reduction * 100.0
-    );
-    if let (Some(d), Some(v)) = (
-        &results.direct.true_orientation_change_deg,
-        &results.via_origin.true_orientation_change_deg,
-    ) {
-        let _ = writeln!(
-            report,
-            "Ground truth: {d} direct, {v} via the origin, a {:.0} % cut. Start and end orientation are each the mean of {} frames at rest.",
-            (1.0 - v.mean / d.mean) * 100.0,
-            settings.rest_frames
-        );
-    }
-
+    let csv = trials_csv(direct.iter().chain(&via));
+    let report = results.report(settings.rest_frames);
     super::write_report_set(
         &args.out,
         "trials.csv",
@@ -246,22 +150,6 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-#[derive(Debug, Serialize)]
-struct PathSummary {
-    rmse_mm: MeanStd,
-    orientation_change_deg: MeanStd,
-    completed: usize,
-    runs: usize,
-}
-
-#[derive(Debug, Serialize)]
-struct PathsResults {
-    rectangle: PathSummary,
-    circle: PathSummary,
-    rig: String,
-    pose: String,
-}
-
 fn paths(args: PathsArgs) -> anyhow::Result<()> {
     if args.runs == 0 {
         anyhow::bail!("--runs must be at least 1");
@@ -273,7 +161,7 @@ fn paths(args: PathsArgs) -> anyhow::Result<()> {
         .flat_map(|s| (0..args.runs).map(move |r| (s, r)))
         .collect();
     let bar = super::progress_bar(jobs.len() as u64, "paths");
-    let results: Vec<anyhow::Result<(usize, f64, f64, bool)>> = jobs
+    let results: Vec<anyhow::Result<PathRun>> = jobs
         .par_iter()
         .map(|&(shape, run)| {
             // Each run sees its own camera noise, as repeated runs on the rig do.
@@ -292,49 +180,24 @@ fn paths(args: PathsArgs) -> anyhow::Result<()> {
             )?;
             recorder.flush();
             bar.inc(1);
-            Ok((
+            Ok(PathRun {
                 shape,
-                result.rmse_mm,
-                result.orientation_change_deg,
-                result.completed,
-            ))
+                rmse_mm: result.rmse_mm,
+                orientation_change_deg: result.orientation_change_deg,
+                completed: result.completed,
+            })
         })
         .collect();
     bar.finish_and_clear();
-    let results: Vec<(usize, f64, f64, bool)> =
-        results.into_iter().collect::<anyhow::Result<_>>()?;
-    let summary = |shape: usize| {
-        let mine: Vec<&(usize, f64, f64, bool)> = results.iter().filter(|r| r.0 == shape).collect();
-        PathSummary {
-            rmse_mm: MeanStd::of(&mine.iter().map(|r| r.1).collect::<Vec<_>>()),
-            orientation_change_deg: MeanStd::of(&mine.iter().map(|r| r.2).collect::<Vec<_>>()),
-            completed: mine.iter().filter(|r| r.3).count(),
-            runs: mine.len(),
-        }
-    };
-    let out = PathsResults {
-        rectangle: summary(0),
-        circle: summary(1),
-        rig: format!("{:?}", args.rig.rig).to_lowercase(),
-        pose: format!("{:?}", args.rig.pose).to_lowercase(),
-    };
-    let mut csv = String::from("path,rmse_mm,orientation_change_deg,completed\n");
-    for r in &results {
-        let _ = writeln!(csv, "{},{:.4},{:.3},{}", shapes[r.0].name, r.1, r.2, r.3);
-    }
-    let report = format!(
-        "# Table 5.2 in the twin\n\n{} runs per path, rig `{}`, pose `{}`, 60 points per path.\n\n\
-         | path | size (mm) | tracking RMSE (mm) | thesis | completed |\n|---|---|---|---|---|\n\
-         | rectangle | 15 × 15 | {} | {:.2} ± {:.2} | {}/{} |\n| circle | 9 (radius) | {} | {:.2} ± {:.2} | {}/{} |\n",
-        args.runs, out.rig, out.pose, out.rectangle.rmse_mm,
-        vfm_experiments::thesis::TABLE_5_2_RECTANGLE_RMSE_MM[0],
-        vfm_experiments::thesis::TABLE_5_2_RECTANGLE_RMSE_MM[1],
-        out.rectangle.completed, out.rectangle.runs,
-        out.circle.rmse_mm,
-        vfm_experiments::thesis::TABLE_5_2_CIRCLE_RMSE_MM[0],
-        vfm_experiments::thesis::TABLE_5_2_CIRCLE_RMSE_MM[1],
-        out.circle.completed, out.circle.runs
+    let runs: Vec<PathRun> = results.into_iter().collect::<anyhow::Result<_>>()?;
+    let out = PathsResults::of(
+        &runs,
+        &format!("{:?}", args.rig.rig).to_lowercase(),
+        &format!("{:?}", args.rig.pose).to_lowercase(),
     );
+    let names: Vec<&str> = shapes.iter().map(|p| p.name.as_str()).collect();
+    let csv = runs_csv(&runs, &names);
+    let report = out.report(args.runs);
     super::write_report_set(
         &args.out,
         "runs.csv",

@@ -181,8 +181,7 @@ pub(super) fn measure_uphill(rig_args: &RigArgs) -> anyhow::Result<Uphill> {
     }
 }
 
-/// How long the uphill drive runs (s): 15 camera frames, several mm at the twin's speeds.
-pub(super) const UPHILL_DRIVE_S: f64 = 0.5;
+use vfm_experiments::mechanism::UPHILL_DRIVE_S;
 /// Uphill speed above which the object counts as driven against gravity (mm/s): "continuous
 /// motion".
 const CONTINUOUS_MOTION_MM_S: f64 = 1.0;

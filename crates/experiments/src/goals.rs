@@ -119,3 +119,128 @@ impl StrategySummary {
         }
     }
 }
+
+/// Table 5.1 in the twin: both strategies' summaries and the run's set-up, as results.json has it.
+#[derive(Debug, Clone, Serialize)]
+pub struct GoalsResults {
+    pub direct: StrategySummary,
+    pub via_origin: StrategySummary,
+    /// 1 - mean orientation change via origin / direct (the thesis: 0.62).
+    pub orientation_reduction: f64,
+    pub trials: usize,
+    pub seed: u64,
+    pub goal_radius_mm: f64,
+    pub rig: String,
+    pub pose: String,
+}
+
+impl GoalsResults {
+    /// The summaries of the two chains of trials.
+    pub fn of(
+        direct: &[GoalTrial],
+        via_origin: &[GoalTrial],
+        seed: u64,
+        goal_radius_mm: f64,
+        rig: &str,
+        pose: &str,
+    ) -> Self {
+        let (direct_summary, via_summary) =
+            (StrategySummary::of(direct), StrategySummary::of(via_origin));
+        Self {
+            orientation_reduction: 1.0
+                - via_summary.orientation_change_deg.mean
+                    / direct_summary.orientation_change_deg.mean,
+            direct: direct_summary,
+            via_origin: via_summary,
+            trials: direct.len(),
+            seed,
+            goal_radius_mm,
+            rig: rig.to_string(),
+            pose: pose.to_string(),
+        }
+    }
+
+    /// `report.md`: the table beside the thesis' Table 5.1. `rest_frames`: how many frames at rest
+    /// each start and end orientation is the mean of.
+    pub fn report(&self, rest_frames: usize) -> String {
+        use std::fmt::Write as _;
+        let columns = |row: crate::thesis::GoalControlRow| {
+            [row.error_mm, row.orientation_change_deg, row.path_length_mm]
+        };
+        let row = |name: &str, ours: &StrategySummary, thesis: [[f64; 2]; 3]| {
+            format!(
+                "| {name} | {} | {} | {} | {} | {} | {} | {}/{} |\n",
+                ours.error_mm,
+                MeanStd::thesis(thesis[0]),
+                ours.orientation_change_deg,
+                MeanStd::thesis(thesis[1]),
+                ours.path_length_mm,
+                MeanStd::thesis(thesis[2]),
+                ours.reached,
+                ours.trials
+            )
+        };
+        let mut report = format!(
+            "# Table 5.1 in the twin\n\n{} trials, seed {}, goals uniform within {:.0} mm of O, \
+             rig `{}`, pose `{}`.\n\n\
+             | strategy | error (mm) | thesis | orientation change (deg) | thesis | path length (mm) \
+             | thesis | reached |\n|---|---|---|---|---|---|---|---|\n",
+            self.trials, self.seed, self.goal_radius_mm, self.rig, self.pose
+        );
+        report += &row(
+            "direct",
+            &self.direct,
+            columns(crate::thesis::TABLE_5_1_DIRECT),
+        );
+        report += &row(
+            "via origin",
+            &self.via_origin,
+            columns(crate::thesis::TABLE_5_1_VIA_ORIGIN),
+        );
+        let _ = writeln!(
+            report,
+            "\nVia the origin cuts the mean orientation change by {:.0} % (thesis: 62 %).",
+            self.orientation_reduction * 100.0
+        );
+        if let (Some(d), Some(v)) = (
+            &self.direct.true_orientation_change_deg,
+            &self.via_origin.true_orientation_change_deg,
+        ) {
+            let _ = writeln!(
+                report,
+                "Ground truth: {d} direct, {v} via the origin, a {:.0} % cut. Start and end \
+                 orientation are each the mean of {rest_frames} frames at rest.",
+                (1.0 - v.mean / d.mean) * 100.0,
+            );
+        }
+        report
+    }
+}
+
+/// `trials.csv`: one row per trial.
+pub fn trials_csv<'a>(trials: impl IntoIterator<Item = &'a GoalTrial>) -> String {
+    use std::fmt::Write as _;
+    let mut csv = String::from(
+        "trial,strategy,goal_x_mm,goal_y_mm,reached,error_mm,true_error_mm,orientation_change_deg,\
+         true_orientation_change_deg,path_length_mm,time_s\n",
+    );
+    let optional = |v: Option<f64>| v.map(|e| format!("{e:.3}")).unwrap_or_default();
+    for t in trials {
+        let _ = writeln!(
+            csv,
+            "{},{:?},{:.3},{:.3},{},{:.3},{},{:.3},{},{:.3},{:.3}",
+            t.trial,
+            t.strategy,
+            t.goal_mm[0],
+            t.goal_mm[1],
+            t.reached,
+            t.error_mm,
+            optional(t.true_error_mm),
+            t.orientation_change_deg,
+            optional(t.true_orientation_change_deg),
+            t.path_length_mm,
+            t.time_s
+        );
+    }
+    csv
+}

@@ -103,6 +103,10 @@ impl VelocityResult {
 }
 
 /// Runs the random steps on `rig` and estimates the velocity as the thesis did.
+/// How long the straight uphill drive of the fig. 5.5 check runs (s): 15 camera frames, several mm at
+/// the twin's speeds.
+pub const UPHILL_DRIVE_S: f64 = 0.5;
+
 pub fn random_step_velocity(
     rig: &mut dyn Rig,
     protocol: &StepProtocol,

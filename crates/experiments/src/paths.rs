@@ -74,3 +74,97 @@ pub fn track_path(
         report,
     })
 }
+
+/// One path's row of Table 5.2 in the twin.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PathSummary {
+    pub rmse_mm: crate::MeanStd,
+    pub orientation_change_deg: crate::MeanStd,
+    pub completed: usize,
+    pub runs: usize,
+}
+
+/// One tracking run of `vfm experiment paths`.
+#[derive(Debug, Clone, Copy)]
+pub struct PathRun {
+    /// 0: the rectangle, 1: the circle.
+    pub shape: usize,
+    pub rmse_mm: f64,
+    pub orientation_change_deg: f64,
+    pub completed: bool,
+}
+
+/// Table 5.2 in the twin, as results.json has it.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PathsResults {
+    pub rectangle: PathSummary,
+    pub circle: PathSummary,
+    pub rig: String,
+    pub pose: String,
+}
+
+impl PathsResults {
+    pub fn of(runs: &[PathRun], rig: &str, pose: &str) -> Self {
+        let summary = |shape: usize| {
+            let mine: Vec<&PathRun> = runs.iter().filter(|r| r.shape == shape).collect();
+            PathSummary {
+                rmse_mm: crate::MeanStd::of(&mine.iter().map(|r| r.rmse_mm).collect::<Vec<_>>()),
+                orientation_change_deg: crate::MeanStd::of(
+                    &mine
+                        .iter()
+                        .map(|r| r.orientation_change_deg)
+                        .collect::<Vec<_>>(),
+                ),
+                completed: mine.iter().filter(|r| r.completed).count(),
+                runs: mine.len(),
+            }
+        };
+        Self {
+            rectangle: summary(0),
+            circle: summary(1),
+            rig: rig.to_string(),
+            pose: pose.to_string(),
+        }
+    }
+
+    /// `report.md`: the table beside the thesis' Table 5.2.
+    pub fn report(&self, runs_per_path: usize) -> String {
+        let [rect, circle] = [
+            crate::thesis::TABLE_5_2_RECTANGLE_RMSE_MM,
+            crate::thesis::TABLE_5_2_CIRCLE_RMSE_MM,
+        ];
+        format!(
+            "# Table 5.2 in the twin\n\n{runs_per_path} runs per path, rig `{}`, pose `{}`, 60 points \
+             per path.\n\n\
+             | path | size (mm) | tracking RMSE (mm) | thesis | completed |\n|---|---|---|---|---|\n\
+             | rectangle | 15 × 15 | {} | {:.2} ± {:.2} | {}/{} |\n\
+             | circle | 9 (radius) | {} | {:.2} ± {:.2} | {}/{} |\n",
+            self.rig,
+            self.pose,
+            self.rectangle.rmse_mm,
+            rect[0],
+            rect[1],
+            self.rectangle.completed,
+            self.rectangle.runs,
+            self.circle.rmse_mm,
+            circle[0],
+            circle[1],
+            self.circle.completed,
+            self.circle.runs
+        )
+    }
+}
+
+/// `runs.csv`: one row per run; `names[shape]` names the path.
+pub fn runs_csv(runs: &[PathRun], names: &[&str]) -> String {
+    use std::fmt::Write as _;
+    let mut csv = String::from("path,rmse_mm,orientation_change_deg,completed\n");
+    for r in runs {
+        let _ = writeln!(
+            csv,
+            "{},{:.4},{:.3},{}",
+            names[r.shape], r.rmse_mm, r.orientation_change_deg, r.completed
+        );
+    }
+    csv
+}

@@ -18,11 +18,13 @@ use crate::mechanism::{random_step_velocity, StepProtocol};
 mod friction;
 mod grip;
 mod mechanism;
+mod report;
 mod targets;
 
 pub use friction::*;
 pub use grip::*;
 pub use mechanism::*;
+pub use report::*;
 pub use targets::*;
 
 #[derive(Debug, thiserror::Error)]
