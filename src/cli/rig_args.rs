@@ -4,7 +4,6 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 use clap::{Args, ValueEnum};
-use serde::Serialize;
 
 use vfm_core::Spin;
 use vfm_core::{RunSettings, SafeRig};
@@ -314,39 +313,7 @@ impl RigArgs {
     }
 }
 
-impl std::fmt::Display for RunSetup {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "rig {}, {}", self.rig, self.model)?;
-        if let Some(scene) = &self.scene {
-            write!(f, " ({scene} scene)")?;
-        }
-        write!(f, "; poses: {}", self.poses)?;
-        if let Some(realism) = &self.realism {
-            write!(f, " ({realism} frames)")?;
-        }
-        write!(f, " at {} Hz; ERM {}", self.frame_hz, self.spin)?;
-        if let Some(freq) = self.freq_hz {
-            write!(f, " at {freq} Hz")?;
-        }
-        write!(f, "; parameters: {}", self.params)
-    }
-}
-
-/// [`RigArgs::setup`], as results.json records it.
-#[derive(Debug, Clone, Serialize)]
-pub struct RunSetup {
-    pub rig: String,
-    pub model: String,
-    pub scene: Option<String>,
-    /// `camera` (rendered frames through the ArUco tracker, or the webcam) or `ground truth`.
-    pub poses: String,
-    pub realism: Option<String>,
-    pub frame_hz: f64,
-    /// The ERM's frequency (none where the sweep sets it).
-    pub freq_hz: Option<f64>,
-    pub spin: String,
-    pub params: String,
-}
+pub use vfm_experiments::sweeps::RunSetup;
 
 impl RigArgs {
     /// The defaults of the flags, for one object: what experiments start from.

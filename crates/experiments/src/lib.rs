@@ -12,6 +12,7 @@ pub mod mechanism;
 pub mod paths;
 pub mod plot;
 pub mod stats;
+pub mod sweeps;
 pub mod thesis;
 pub mod velocity;
 

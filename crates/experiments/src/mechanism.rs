@@ -103,6 +103,10 @@ impl VelocityResult {
 }
 
 /// Runs the random steps on `rig` and estimates the velocity as the thesis did.
+/// Uphill speed above which the object counts as driven against gravity (mm/s): "continuous
+/// motion" (fig. 5.5).
+pub const CONTINUOUS_MOTION_MM_S: f64 = 1.0;
+
 /// How long the straight uphill drive of the fig. 5.5 check runs (s): 15 camera frames, several mm at
 /// the twin's speeds.
 pub const UPHILL_DRIVE_S: f64 = 0.5;
