@@ -81,8 +81,8 @@ impl FrictionFit {
     }
 }
 
-/// The pad's resonance along ξ with `object` stuck to it, on the bending plate (Hz): √(k_ξ / (m_pad
-/// + M)) / 2π. In the twin the drift is this resonance driven by the ERM, so where it sits against
+/// The pad's resonance along ξ with `object` stuck to it, on the bending plate (Hz):
+/// √(k_ξ / (m_pad + M)) / 2π. In the twin the drift is this resonance driven by the ERM, so where it sits against
 /// the ERM's frequency sets how fast an object drifts, whatever its friction.
 pub fn loaded_plate_resonance_hz(
     source: &ModelSource,
