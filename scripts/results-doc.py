@@ -85,7 +85,19 @@ def calibration(directory):
     return "the fitted parameter file (`--params assets/results/calibration/params.json`)", table(["parameter", "value", "source"], rows)
 
 
-KINDS = {"goals": goals, "paths": paths, "objects": objects, "frequency": frequency, "inclination": inclination}
+def camera(j):
+    rows = []
+    for r in j["runs"]:
+        p, o = r["position_error_mm"], r["orientation_error_deg"]
+        rows.append([r["object"].replace("_", " "), r["realism"], r["frames"], f"{r['detection_rate'] * 100:.0f} %",
+                     f"{p['mean']:.2f} / {p['p95']:.2f} / {p['max']:.2f}", f"{o['mean']:.2f} / {o['p95']:.2f} / {o['max']:.2f}",
+                     r["no_visible_marker_draws"], f"{r['mean_markers_used']:.1f}"])
+    return ("seed 1, poses uniform over the workspace, inclinations 0-30°",
+            table(["object", "realism", "frames", "detection", "position error mean / p95 / max (mm)",
+                   "yaw error mean / p95 / max (deg)", "no board marker in view", "markers used"], rows))
+
+
+KINDS = {"camera": camera, "goals": goals, "paths": paths, "objects": objects, "frequency": frequency, "inclination": inclination}
 
 
 def main():
@@ -102,7 +114,8 @@ def main():
         else:
             if not source.exists():
                 continue
-            kind = next((k for k in KINDS if name.startswith(f"experiment-{k}")), None)
+            kind = "camera" if name == "camera-check" else next(
+                (k for k in KINDS if name.startswith(f"experiment-{k}")), None)
             if kind is None:
                 continue
             commit, date = provenance(source)
