@@ -1,6 +1,6 @@
 //! The reduced-order model behind the rig traits (`--model reduced`): the same protocols and
 //! controllers run on it, hundreds of times faster than MuJoCo. Poses are its ground truth at the
-//! camera's frame times; it does not model the object's rotation.
+//! camera's frame times, the object's yaw included.
 
 use vfm_core::{
     Clock, Finger, FingerTelemetry, PlanarPose, PoseReading, PoseSource, Rig, RigError, Spin,
