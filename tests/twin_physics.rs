@@ -1,7 +1,7 @@
 //! The stick-slip physics of the full rig (arm + gripper + VFM + disk), as the thesis describes it.
 
 use vfm_core::Spin;
-use vfm_twin::{Twin, TwinError};
+use vfm_twin::{SceneKind, Twin, TwinConfig, TwinError};
 
 use crate::util::{angle_diff_deg, drift, full_scene};
 
@@ -120,8 +120,19 @@ fn the_disk_turns_only_when_the_pad_force_misses_its_centre_of_mass() {
 
 #[test]
 fn arm_inclines_the_object_plane_as_commanded() {
-    for inclination in [0.0, 30.0, 60.0] {
-        let twin = Twin::new(full_scene(0.5, inclination)).expect("twin");
+    // The full scene tilts through the arm; the finger scene, with no arm, tilts gravity: both
+    // measure the plane against gravity's vertical.
+    let finger_scene = |grip_n: f64, inclination_deg: f64| TwinConfig {
+        scene: SceneKind::Finger,
+        ..full_scene(grip_n, inclination_deg)
+    };
+    for (scene, inclination) in [
+        (full_scene as fn(f64, f64) -> TwinConfig, 0.0),
+        (full_scene, 30.0),
+        (full_scene, 60.0),
+        (finger_scene, 30.0),
+    ] {
+        let twin = Twin::new(scene(0.5, inclination)).expect("twin");
         let measured = twin.measured_inclination_deg();
         assert!(
             (measured - inclination).abs() < 0.5,

@@ -621,10 +621,21 @@ impl Twin {
         }
     }
 
-    /// Measured inclination (deg) of the object plane: frame O's z against the vertical.
+    /// Measured inclination (deg) of the object plane: frame O's z against the vertical, which is
+    /// gravity's direction (the finger scene tilts gravity, not the fingers).
     pub fn measured_inclination_deg(&self) -> f64 {
         let (_, r) = self.frame_o_world();
-        arm::plane_inclination_deg(&r.column(2).into_owned())
+        let g = self.data.model_opt().gravity;
+        let up = Vector3::new(-g[0], -g[1], -g[2]);
+        if up.norm() == 0.0 {
+            return arm::plane_inclination_deg(&r.column(2).into_owned());
+        }
+        let cos = r
+            .column(2)
+            .normalize()
+            .dot(&up.normalize())
+            .clamp(-1.0, 1.0);
+        cos.acos().to_degrees()
     }
 
     /// Gravity projected on the object plane, in frame O (m/s²).
