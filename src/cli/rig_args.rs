@@ -569,18 +569,8 @@ impl AnyRig {
 
 /// Opens the finger's port, pings and homes it; errors say what to do.
 pub fn connect_finger(port: &str) -> anyhow::Result<SerialFinger> {
-    let explain = |e: vfm_core::RigError| anyhow::anyhow!("{}", vfm_hw::explain(&e, port));
-    let link = vfm_link::Link::open(port, Default::default())
-        .map_err(|e| explain(vfm_core::RigError::backend(e)))?;
-    // Nothing sent yet: a port another program reads would split the replies between the two.
-    let holders = vfm_hw::port_holders(port);
-    if !holders.is_empty() {
-        anyhow::bail!(
-            "serial port {port} is busy: held by {} (close it and retry)",
-            holders.join(", ")
-        );
-    }
-    SerialFinger::start(link).map_err(explain)
+    let link = vfm_hw::open_unshared(port).map_err(anyhow::Error::msg)?;
+    SerialFinger::start(link).map_err(|e| anyhow::anyhow!("{}", vfm_hw::explain(&e, port)))
 }
 
 /// The rig file's camera, at its size and rate.
@@ -628,7 +618,7 @@ fn warn_on_inclination(
         return Ok(());
     }
     let measured = vfm_vision::checks::tilt_deg(&normals);
-    if (measured - stated_deg.abs()).abs() > INCLINATION_WARN_DEG + INCLINATION_RESOLUTION_DEG {
+    if inclination_disagrees(measured, stated_deg) {
         eprintln!(
             "warning: the camera sees the object plane tilted {measured:.1}° but the rig file says \
              inclination_deg = {stated_deg}: set it to what the arm holds"
@@ -646,6 +636,12 @@ pub const INCLINATION_WARN_DEG: f64 = 2.0;
 /// from 0.5 m, and a pose fit to every board corner of a level twin (true tilt 0.04°) read 0.5–2.0°
 /// over 30 frames (clean and webcam frames alike).
 pub const INCLINATION_RESOLUTION_DEG: f64 = 1.5;
+
+/// The camera's `measured_deg` and the stated inclination differ by more than the camera resolves
+/// plus [`INCLINATION_WARN_DEG`]: the run start's warning and the rig check's step.
+pub fn inclination_disagrees(measured_deg: f64, stated_deg: f64) -> bool {
+    (measured_deg - stated_deg.abs()).abs() > INCLINATION_WARN_DEG + INCLINATION_RESOLUTION_DEG
+}
 
 /// Ctrl-C stops the run through the loop (which stops the ERM) instead of killing the process.
 pub fn interrupt_flag() -> Arc<AtomicBool> {

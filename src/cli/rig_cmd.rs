@@ -263,36 +263,24 @@ fn run_checks(args: &CheckArgs, doctor: &mut Doctor) -> Result<(), usize> {
 }
 
 fn check_port(doctor: &mut Doctor, port: &str) -> Option<Link> {
-    let link = match Link::open(port, Default::default()) {
-        Ok(link) => link,
-        Err(e) => {
-            let explained = vfm_hw::explain(&vfm_core::RigError::backend(e), port);
+    match vfm_hw::open_unshared(port) {
+        Ok(link) => {
+            doctor.report("port found and free", Ok(format!("{port} opened")));
+            Some(link)
+        }
+        Err(explained) => {
             doctor.report(
                 "port found and free",
                 Err((
                     explained,
-                    "plug in the Nucleo, close other programs on the port, or start `vfm virtual-finger`"
+                    "plug in the Nucleo, close other programs on the port, or start \
+                     `vfm virtual-finger`"
                         .into(),
                 )),
             );
-            return None;
+            None
         }
-    };
-    // Opened, nothing sent yet. As root the port's exclusive lock does not stop a second opener,
-    // and two programs reading one port each get half of the replies: ask the OS who holds it.
-    let holders = vfm_hw::port_holders(port);
-    if !holders.is_empty() {
-        doctor.report(
-            "port found and free",
-            Err((
-                format!("{port} is busy: held by {}", holders.join(", ")),
-                "close that program (a serial terminal, another vfm) and re-run".into(),
-            )),
-        );
-        return None;
     }
-    doctor.report("port found and free", Ok(format!("{port} opened")));
-    Some(link)
 }
 
 fn check_firmware(doctor: &mut Doctor, link: &mut Link) -> bool {
@@ -683,16 +671,13 @@ fn check_markers(doctor: &mut Doctor, file: &RigFile, source: &mut VideoSource) 
         true
     } else {
         let measured = vfm_vision::checks::tilt_deg(&tilts);
-        let off = (measured - file.inclination_deg.abs()).abs();
         let detail = format!(
             "the camera sees the object plane at {measured:.1}° ± {:.1}° (mean normal of {} frames), the rig file says {}°",
             super::rig_args::INCLINATION_RESOLUTION_DEG,
             tilts.len(),
             file.inclination_deg
         );
-        if off
-            <= super::rig_args::INCLINATION_WARN_DEG + super::rig_args::INCLINATION_RESOLUTION_DEG
-        {
+        if !super::rig_args::inclination_disagrees(measured, file.inclination_deg) {
             doctor.report("inclination", Ok(detail))
         } else {
             doctor.report(

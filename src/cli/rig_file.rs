@@ -272,20 +272,16 @@ fn check(
         };
     let width = size("camera_width_px", default_width(), &mut problem);
     let height = size("camera_height_px", default_height(), &mut problem);
-    let point_mm = match typed("point_mm") {
-        None => Some([0.0, 0.0]),
-        Some(toml::Value::Array(a)) if a.len() == 2 && a.iter().all(|v| number(v).is_some()) => {
-            Some([number(&a[0]).unwrap(), number(&a[1]).unwrap()])
-        }
-        Some(other) => {
-            problem(
-                "point_mm",
-                format!("is {other}, not two numbers"),
-                "write point_mm = [x, y] in mm, in the object's frame".into(),
-            );
-            None
-        }
-    };
+    // Checked here for the report; its value is the schema's (below).
+    match typed("point_mm") {
+        None => {}
+        Some(toml::Value::Array(a)) if a.len() == 2 && a.iter().all(|v| number(v).is_some()) => {}
+        Some(other) => problem(
+            "point_mm",
+            format!("is {other}, not two numbers"),
+            "write point_mm = [x, y] in mm, in the object's frame".into(),
+        ),
+    }
 
     // Ranges and referenced files.
     if let Some(port) = &port {
@@ -413,7 +409,6 @@ fn check(
             problems,
         });
     }
-    let _ = (point_mm, width, height);
     let fields: RigFileFields =
         toml::Value::Table(table.clone())
             .try_into()

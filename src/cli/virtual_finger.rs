@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
-use vfm_core::{Clock, Finger, Spin};
+use vfm_core::Clock;
 use vfm_link::virtual_finger::{self, VirtualFingerConfig};
 use vfm_twin::camera::TwinCamera;
 use vfm_twin::{PoseMode, SceneKind, Twin, TwinRig};
@@ -120,10 +120,7 @@ pub fn run(args: VirtualFingerArgs) -> anyhow::Result<()> {
                 // The world follows the firmware's simulated plant, 1 ms at a time, never ahead of
                 // the finger's real-time clock (a slower machine runs the world slower than real
                 // time).
-                let plant = device.plant();
-                rig.steer(f64::from(plant.shaft_angle_deg).to_radians())?;
-                let hz = f64::from(plant.erm_hz);
-                rig.set_erm(hz.abs(), if hz >= 0.0 { Spin::Ccw } else { Spin::Cw })?;
+                vfm_hw::follow_plant(rig, &device.plant())?;
                 let now = rig.now_s();
                 if let Err(e) = rig.wait_until(now + 1e-3) {
                     anyhow::bail!("the twin stopped: {e} (restart `vfm virtual-finger` to put the object back)");

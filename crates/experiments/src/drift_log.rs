@@ -2,9 +2,9 @@
 //! calls, decimating physics-rate signals; also the worked example of what a run loop calls on the
 //! twin.
 
-use vfm_core::PlanarPose;
 use vfm_log::{
-    ControlView, Decimator, EventLevel, LogError, LowPass, Recorder, Signals, MAX_SCALAR_RATE_HZ,
+    ControlView, Decimator, EventLevel, LogError, LowPass, PoseVelocity, Recorder, Signals,
+    MAX_SCALAR_RATE_HZ,
 };
 use vfm_twin::Twin;
 
@@ -84,8 +84,9 @@ pub struct TwinLogger<'a> {
     pad_force: LowPass,
     ball_force: LowPass,
     sleeve_force: LowPass,
-    velocity: [LowPass; 2],
-    last_pose: Option<(f64, PlanarPose)>,
+    velocity: PoseVelocity,
+    /// The filtered velocity at the last sample (mm/s in O).
+    last_velocity: Option<[f64; 2]>,
     run: Option<DriftRun>,
     timestep_s: f64,
     /// The forces are read every this many steps.
@@ -111,11 +112,8 @@ impl<'a> TwinLogger<'a> {
             pad_force: LowPass::new(rates.force_cutoff_hz),
             ball_force: LowPass::new(rates.force_cutoff_hz),
             sleeve_force: LowPass::new(rates.force_cutoff_hz),
-            velocity: [
-                LowPass::new(rates.velocity_cutoff_hz),
-                LowPass::new(rates.velocity_cutoff_hz),
-            ],
-            last_pose: None,
+            velocity: PoseVelocity::new(rates.velocity_cutoff_hz),
+            last_velocity: None,
             run: None,
             timestep_s: 0.0,
             force_every_steps: 1,
@@ -235,14 +233,7 @@ impl DriftObserver for TwinLogger<'_> {
         }
         let t = twin.sim_time_s();
         let pose = twin.object_pose_o();
-        if let Some((t_prev, prev)) = self.last_pose {
-            let dt = t - t_prev;
-            if dt > 0.0 {
-                self.velocity[0].update((pose.x_m - prev.x_m) / dt * 1e3, dt);
-                self.velocity[1].update((pose.y_m - prev.y_m) / dt * 1e3, dt);
-            }
-        }
-        self.last_pose = Some((t, pose));
+        self.last_velocity = self.velocity.update(t, [pose.x_m * 1e3, pose.y_m * 1e3]);
         let (bodies, poses, signals, control) = (
             self.bodies.due(t),
             self.poses.due(t),
@@ -273,10 +264,7 @@ impl DriftObserver for TwinLogger<'_> {
             });
         }
         if signals {
-            let velocity = match (self.velocity[0].value(), self.velocity[1].value()) {
-                (Some(x), Some(y)) => Some([x, y]),
-                _ => None,
-            };
+            let velocity = self.last_velocity;
             self.recorder.log_signals(&Signals {
                 steer_commanded_rad: Some(run.steer_rad),
                 steer_measured_rad: Some(twin.steer_rad()),

@@ -260,6 +260,34 @@ impl<P: PoseSource> Rig for HardwareRig<P> {
     }
 }
 
+/// Drives a simulated world's actuators as the virtual finger's plant has them: its true shaft angle
+/// and its ERM speed (negative: reverse).
+pub fn follow_plant(
+    world: &mut impl Finger,
+    plant: &virtual_finger::PlantSnapshot,
+) -> Result<(), RigError> {
+    world.steer(f64::from(plant.shaft_angle_deg).to_radians())?;
+    let hz = f64::from(plant.erm_hz);
+    world.set_erm(hz.abs(), if hz >= 0.0 { Spin::Ccw } else { Spin::Cw })
+}
+
+/// Opens `port` for this program alone: a user-ready error when it is missing, not a serial port or
+/// busy. Nothing is sent. As root the port's exclusive lock does not stop a second opener, and two
+/// programs reading one port each get half of the replies, so the OS is asked who else holds it.
+pub fn open_unshared(port: &str) -> Result<Link, String> {
+    let link =
+        Link::open(port, LinkConfig::default()).map_err(|e| explain(&link_error(e), port))?;
+    let holders = port_holders(port);
+    if holders.is_empty() {
+        Ok(link)
+    } else {
+        Err(format!(
+            "serial port {port} is busy: held by {} (close it and retry)",
+            holders.join(", ")
+        ))
+    }
+}
+
 /// The hardware rig's serial path against the virtual finger (firmware logic on a pty), with a
 /// simulated world as the physical one: the finger's simulated shaft angle and ERM drive are the
 /// world's commands, so the world moves only as the firmware drives it.
@@ -308,14 +336,7 @@ impl<W: Rig> VirtualFingerRig<W> {
     /// off) nothing drives the ERM.
     fn sync_actuators(&mut self) -> Result<(), RigError> {
         match &self.device {
-            Some(device) => {
-                let plant = device.plant();
-                self.world
-                    .steer(f64::from(plant.shaft_angle_deg).to_radians())?;
-                let hz = f64::from(plant.erm_hz);
-                self.world
-                    .set_erm(hz.abs(), if hz >= 0.0 { Spin::Ccw } else { Spin::Cw })
-            }
+            Some(device) => follow_plant(&mut self.world, &device.plant()),
             None => self.world.set_erm(0.0, Spin::Ccw),
         }
     }

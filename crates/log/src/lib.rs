@@ -53,7 +53,7 @@ pub use args::RerunFlags;
 pub use blueprint::{default_blueprint, Layout};
 pub use inspect::{rows_per_entity, RowCounts};
 pub use recorder::{CameraView, Clock, ControlView, EventLevel, Recorder, Signals, APPLICATION_ID};
-pub use run_loop::{log_run_end, RunLogger};
+pub use run_loop::{log_run_end, PoseVelocity, RunLogger};
 pub use scene::{body_entity_paths, geom_entity_paths, moving_body_paths};
 pub use signal::{Decimator, LowPass};
 pub use vfm_core::{LinkCounters, MarkerDetection, Pose3};

@@ -18,15 +18,21 @@ pub struct PoseVelocity {
 }
 
 impl Default for PoseVelocity {
+    /// At the run loop's cut-off, [`VELOCITY_CUTOFF_HZ`].
     fn default() -> Self {
-        Self {
-            last: None,
-            filters: [LowPass::new(VELOCITY_CUTOFF_HZ); 2],
-        }
+        Self::new(VELOCITY_CUTOFF_HZ)
     }
 }
 
 impl PoseVelocity {
+    /// Low-passed at `cutoff_hz` (> 0).
+    pub fn new(cutoff_hz: f64) -> Self {
+        Self {
+            last: None,
+            filters: [LowPass::new(cutoff_hz); 2],
+        }
+    }
+
     /// Feeds a position (mm) measured at `stamp_s`; the filtered velocity once two distinct frames
     /// were seen. A repeated stamp (the same frame again) changes nothing.
     pub fn update(&mut self, stamp_s: f64, position_mm: [f64; 2]) -> Option<[f64; 2]> {

@@ -32,15 +32,6 @@ pub struct Tracked {
     pub residual_mm: f64,
     /// Angle between the reference marker's own normal and the plane's fitted normal (deg).
     pub normal_disagreement_deg: f64,
-    /// Angle between the fitted object plane's normal and the camera's optical axis (deg): with the
-    /// camera looking straight down, as on the rig and in the twin, the gripper's inclination.
-    /// Fitted to every marker used, so far steadier than one marker's own tilt.
-    #[serde(default)]
-    pub plane_tilt_deg: f64,
-    /// The fitted object plane's unit normal in the camera frame (OpenCV axes, towards the camera).
-    /// Average these, not the tilts, over frames: the tilt's magnitude is biased up by noise.
-    #[serde(default)]
-    pub plane_normal_cam: [f64; 3],
 }
 
 /// What one frame gave.
@@ -297,8 +288,6 @@ impl ObjectTracker {
                     timestamp_s,
                     residual_mm: fit.residual_mm,
                     normal_disagreement_deg: angle,
-                    plane_tilt_deg: crate::checks::tilt_deg(&[[n.x, n.y, n.z]]),
-                    plane_normal_cam: [n.x, n.y, n.z],
                 }));
             }
             if seen.len() == 1 {
