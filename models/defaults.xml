@@ -24,10 +24,10 @@
     <default class="vfm">
       <default class="vfm_visual"><geom group="2"/></default>
       <default class="vfm_contact"><geom group="3"/></default>
-      <!-- bending plate along xi and sleeve shear along eta: their stiffness and damping come from
-           vfm/params.json (mechanism), written into the compiled model by the loader (src/twin/params.rs) -->
-      <default class="vfm_plate"><joint range="-0.001 0.001"/></default>
-      <default class="vfm_sleeve_shear"><joint range="-0.001 0.001"/></default>
+      <!-- bending plate along xi and sleeve shear along eta: stiffness (N/m) and damping (N s/m) are the
+           shipped vfm/params.json (mechanism); a test keeps the two equal, --params overrides them -->
+      <default class="vfm_plate"><joint range="-0.001 0.001" stiffness="20000" damping="0.5"/></default>
+      <default class="vfm_sleeve_shear"><joint range="-0.001 0.001" stiffness="20000" damping="0.5"/></default>
       <!-- normal compliance of the TPU sleeve: the spring lives in the vfm_sleeve_preload actuator -->
       <default class="vfm_sleeve_normal"><joint range="-0.004 0.004"/></default>
     </default>

@@ -23,12 +23,13 @@
       </body>
     </body>
     <body name="object_frame" pos="0.03 0 0.1339">
-      <include file="object.xml"/>
+      <include file="grasped/object.xml"/>
     </body>
   </worldbody>
   <actuator>
     <position name="passive_opening" joint="passive_opening" kp="2e4" kv="100" ctrlrange="0 0.1"/>
   </actuator>
   <include file="vfm/vfm_actuators.xml"/>
-  <include file="object_contacts.xml"/>
+  <include file="grasped/object_contacts.xml"/>
+  <include file="grasped/finger_scene_key.xml"/>
 </mujoco>

@@ -1,6 +1,8 @@
 <!-- The full VFM rig: Kinova Gen3 -> Robotiq 2F-85 -> VFM finger + passive roller-ball finger, a grasped
-     thin object and the overhead camera. `object.xml` and `object_contacts.xml` are written into MuJoCo's
-     virtual file system by the twin for the object chosen at run time (src/twin/scene.rs). -->
+     thin object and the overhead camera. Opens as it is in MuJoCo's tools with the disk grasped
+     (grasped/); keyframe `vfm_sim` is `vfm sim`'s start (gripped at 0.5 N, the ERM commanded to 200 Hz
+     ccw at θ = 0). The twin writes the chosen object's grasped/ files at run time
+     (crates/twin/src/scene.rs). -->
 <mujoco model="vfm_rig">
   <compiler angle="degree" autolimits="true"/>
   <!-- Stick-slip needs stiff pad contacts and dt <= 2e-5 s (softer or coarser gives x3-x10 wrong drift
@@ -30,5 +32,6 @@
   <include file="kinova_gen3/gen3_actuators.xml"/>
   <include file="robotiq_2f85/2f85_actuators.xml"/>
   <include file="vfm/vfm_actuators.xml"/>
-  <include file="object_contacts.xml"/>
+  <include file="grasped/object_contacts.xml"/>
+  <include file="grasped/scene_key.xml"/>
 </mujoco>

@@ -269,7 +269,7 @@ fn params_file_of_another_version_is_refused() {
     crate::util::copy_models(&dir);
     let text = std::fs::read_to_string(dir.join("vfm/params.json"))
         .unwrap()
-        .replace("\"version\": 3", "\"version\": 99");
+        .replace("\"version\": 4", "\"version\": 99");
     std::fs::write(dir.join("vfm/params.json"), text).unwrap();
     let error = load_scene(
         &ModelSource::Dir(dir.clone()),
@@ -294,7 +294,7 @@ fn older_params_files_are_refused() {
         .expect("refused")
         .to_string();
     assert!(
-        error.contains("version 1") && error.contains("reads version 3"),
+        error.contains("version 1") && error.contains("reads versions 3 and 4"),
         "{error}"
     );
     let mut v2 = shipped_params();
@@ -307,18 +307,19 @@ fn older_params_files_are_refused() {
         .expect("refused")
         .to_string();
     assert!(
-        error.contains("version 2") && error.contains("reads version 3"),
+        error.contains("version 2") && error.contains("reads versions 3 and 4"),
         "{error}"
     );
 }
 
-/// The values the MJCF carried before they moved to params.json (models/CHANGELOG.md, params.json
-/// v2).
+/// The shipped set is the calibrated one (params.json v4): the mechanism the MJCF always carried,
+/// the fig. 5.5 grips `vfm calibrate` fitted, and each value's source; the set before calibration
+/// stays as `--params uncalibrated`.
 #[test]
-fn shipped_params_file_carries_the_mjcf_era_mechanism_into_the_model() {
+fn shipped_params_file_is_the_calibrated_set_and_reaches_the_model() {
     let file = ParamsFile::embedded();
     let m = &file.mechanism;
-    let expected = [
+    let mut expected = [
         ("erm_eccentric_mass_kg", 0.0003),
         ("erm_arm_m", 0.00075),
         ("plate_stiffness_n_m", 2e4),
@@ -331,7 +332,49 @@ fn shipped_params_file_carries_the_mjcf_era_mechanism_into_the_model() {
         ("inclination_low_grip_n", 0.3),
         ("inclination_high_grip_n", 1.0),
     ];
+    let uncalibrated = ModelSource::Embedded
+        .with_params_arg(std::path::Path::new("uncalibrated"))
+        .unwrap();
+    assert_eq!(
+        ParamsFile::load(&uncalibrated)
+            .unwrap()
+            .mechanism
+            .named_values(),
+        expected
+    );
+    for (name, value) in m.named_values() {
+        if name.starts_with("inclination_") {
+            continue;
+        }
+        assert_eq!(
+            expected.iter().find(|(n, _)| *n == name).unwrap().1,
+            value,
+            "{name}"
+        );
+    }
+    for (field, sourced) in [
+        ("inclination_low_grip_n", &m.inclination_low_grip_n),
+        ("inclination_high_grip_n", &m.inclination_high_grip_n),
+    ] {
+        assert!(
+            sourced.source.contains("vfm calibrate") && sourced.value < 0.5,
+            "{field}: {sourced:?}"
+        );
+        expected.iter_mut().find(|(n, _)| *n == field).unwrap().1 = sourced.value;
+    }
     assert_eq!(m.named_values(), expected);
+    let calibrated_friction: Vec<&str> = file
+        .objects
+        .iter()
+        .filter(|(_, c)| c.source.starts_with("calibrated by `vfm calibrate`"))
+        .map(|(name, _)| name.as_str())
+        .collect();
+    for object in ["utility_knife", "id_card", "paper_sheet", "paperboard"] {
+        assert!(
+            calibrated_friction.contains(&object),
+            "{object} not calibrated"
+        );
+    }
     for (name, value) in [
         ("erm_eccentric_mass_kg", &m.erm_eccentric_mass_kg),
         ("grip_preload_n", &m.grip_preload_n),

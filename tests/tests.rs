@@ -6,6 +6,7 @@ mod cli;
 mod control;
 mod mechanism;
 mod models;
+mod native_model;
 mod recording;
 mod rig;
 mod twin_physics;

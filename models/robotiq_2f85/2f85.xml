@@ -54,7 +54,7 @@
     <!-- The grasped object's planar joints live in the palm frame, aligned with the VFM's frame O
          (x = approach, z = pad normal towards the object = -x of the palm). -->
     <body name="object_frame" pos="0 0 0.1419" euler="0 -90 0">
-      <include file="object.xml"/>
+      <include file="grasped/object.xml"/>
     </body>
   </body>
 </mujoco>

@@ -17,10 +17,10 @@
     <general name="vfm_erm" joint="vfm_erm" dyntype="filter" dynprm="0.04" gainprm="1e-5" biastype="affine" biasprm="0 0 -1e-5"
              ctrlrange="-2500 2500"/>
     <!-- the sleeve's normal compliance as a spring whose rest offset is the ctrl (m): 0 with the gripper
-         setting the grip, positive to preload the pad by a set force (--grip-n). Its stiffness k and
-         damping c (gainprm = k, biasprm = 0 -k -c) come from vfm/params.json (mechanism), written into
-         the compiled model by the loader -->
-    <general name="vfm_sleeve_preload" joint="vfm_pad_zeta" ctrlrange="-0.005 0.005" biastype="affine"/>
+         setting the grip, positive to preload the pad by a set force (--grip-n). Stiffness k = 1000 N/m
+         and damping c = 0.3 N s/m (gainprm = k, biasprm = 0 -k -c), as vfm/params.json (mechanism:
+         sleeve_normal_stiffness_n_m, sleeve_normal_damping_n_s_m) ships them -->
+    <general name="vfm_sleeve_preload" joint="vfm_pad_zeta" ctrlrange="-0.005 0.005" gainprm="1000" biastype="affine" biasprm="0 -1000 -0.3"/>
   </actuator>
   <sensor>
     <jointpos name="vfm_steer" joint="vfm_steer"/>

@@ -1,8 +1,8 @@
 <!-- The Vibratory Finger Manipulator (thesis §4.1.1), mounted on the 2F-85's +x fingertip.
      vfm_mount is frame O of the thesis: origin on the shaft axis, z = pad normal towards the object,
      x = the gripper's approach direction. Parameters the thesis does not state (ERM mass and arm,
-     suspension stiffnesses and damping) live in vfm/params.json (mechanism), with where each value
-     came from; the loader writes them into the compiled model.
+     suspension stiffnesses and damping) are written here as shipped in vfm/params.json (mechanism),
+     which says where each value came from; a test keeps the two equal, and --params overrides them.
      Chain: steering motor (bevel gear 2:1) -> shaft (steering angle theta about z) -> pad on the
      bending plate (xi) and TPU sleeve (eta, zeta) -> ERM rotor (axis eta, eccentric mass in the xi-zeta plane). -->
 <mujoco>
@@ -35,9 +35,9 @@
           <geom name="vfm_pad_contact" class="vfm_contact" type="sphere" size="0.003" pos="0 0 0" material="vfm_sleeve"/>
         </body>
         <body name="vfm_erm_rotor" pos="0 0 -0.001">
-          <!-- the eccentric mass: pos gives its direction (xi at zero phase); its mass and distance from
-               the axis are placeholders that the loader overwrites from vfm/params.json (mechanism) -->
-          <inertial pos="0.001 0 0" mass="0.001" diaginertia="1e-11 1e-11 1e-11"/>
+          <!-- the eccentric mass: 0.3 g at 0.75 mm from the axis, along xi at zero phase
+               (vfm/params.json mechanism: erm_eccentric_mass_kg, erm_arm_m) -->
+          <inertial pos="0.00075 0 0" mass="0.0003" diaginertia="1e-11 1e-11 1e-11"/>
           <joint name="vfm_erm" type="hinge" axis="0 1 0" armature="5e-10" damping="1e-10"/>
           <geom class="vfm_visual" type="cylinder" size="0.0012 0.0015" euler="90 0 0" pos="0 0 0" material="vfm_metal"/>
           <geom class="vfm_visual" type="box" size="0.0006 0.0014 0.0004" pos="0.0008 0 0" material="vfm_erm_mass"/>

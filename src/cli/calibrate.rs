@@ -78,7 +78,8 @@ pub struct CalibrateArgs {
     pub no_inclination: bool,
     /// Parameter file to start from (its mechanism is kept, the values fitted replaced: the
     /// frictions, the fig. 5.5 grips, and with --frequency-targets the ERM's mass and the plate's
-    /// stiffness) instead of the embedded models/vfm/params.json.
+    /// stiffness) instead of the embedded models/vfm/params.json (`uncalibrated`: the set before
+    /// calibration).
     #[arg(long)]
     pub params: Option<PathBuf>,
     /// Directory for params.json (the calibrated file), residuals.json/csv, grips.csv,
@@ -375,7 +376,7 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         None => (thesis_targets(), "the thesis' Table 5.3".to_string()),
     };
     let source = match &args.params {
-        Some(path) => vfm_twin::ModelSource::Embedded.with_params_file(path)?,
+        Some(path) => vfm_twin::ModelSource::Embedded.with_params_arg(path)?,
         None => vfm_twin::ModelSource::Embedded,
     };
     let frequency_targets = if args.frequency_targets.is_empty() {

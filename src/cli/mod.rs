@@ -8,6 +8,7 @@ mod camera_check;
 mod control;
 mod demo;
 mod experiment;
+mod export_model;
 mod make_markers;
 mod mechanism;
 mod rig_args;
@@ -59,6 +60,9 @@ pub enum Command {
     CalibrateCamera(calibrate_camera::CalibrateCameraArgs),
     /// Write the ArUco marker labels (PNG) the models and the printed rig use.
     MakeMarkers(make_markers::MakeMarkersArgs),
+    /// Write the twin's model for MuJoCo's own tools: one self-contained MJCF with the parameter
+    /// file's values written in, its textures, the compiled .mjb, and the `vfm_sim` keyframe.
+    ExportModel(export_model::ExportModelArgs),
     /// The real rig: `init` writes a rig file and what goes with it, `check` tests every part.
     #[command(subcommand)]
     Rig(rig_cmd::RigCommand),
@@ -82,6 +86,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::CameraCheck(args) => camera_check::run(args),
         Command::CalibrateCamera(args) => calibrate_camera::run(args),
         Command::MakeMarkers(args) => make_markers::run(args),
+        Command::ExportModel(args) => export_model::run(args),
         Command::Rig(command) => rig_cmd::run(command),
         Command::VirtualFinger(args) => virtual_finger::run(args),
         Command::TrackCamera(args) => track_camera::run(args),

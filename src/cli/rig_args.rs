@@ -99,8 +99,8 @@ pub struct RigFlags {
     /// Seed of the twin camera's sensor noise (repeated runs differ by it).
     #[arg(long, default_value_t = 1)]
     pub camera_seed: u64,
-    /// Twin parameter file to use instead of the embedded models/vfm/params.json (e.g. `vfm
-    /// calibrate`'s).
+    /// Twin parameter file to use instead of the embedded models/vfm/params.json (the calibrated
+    /// set), e.g. `vfm calibrate`'s, or `uncalibrated` for the set before calibration.
     #[arg(long)]
     pub params: Option<std::path::PathBuf>,
 }
@@ -188,7 +188,7 @@ impl RigFlags {
         };
         let file = hardware.as_deref();
         let models = match &self.params {
-            Some(path) => vfm_twin::ModelSource::Embedded.with_params_file(path)?,
+            Some(path) => vfm_twin::ModelSource::Embedded.with_params_arg(path)?,
             None => vfm_twin::ModelSource::Embedded,
         };
         let point_mm = match (&self.point_mm, file) {
@@ -325,7 +325,7 @@ impl RigArgs {
         params: Option<std::path::PathBuf>,
     ) -> anyhow::Result<Self> {
         let models = match &params {
-            Some(path) => vfm_twin::ModelSource::Embedded.with_params_file(path)?,
+            Some(path) => vfm_twin::ModelSource::Embedded.with_params_arg(path)?,
             None => vfm_twin::ModelSource::Embedded,
         };
         Ok(Self {

@@ -53,7 +53,8 @@ pub struct SimArgs {
     /// Read the models from this directory instead of the embedded copy.
     #[arg(long)]
     pub models: Option<PathBuf>,
-    /// Twin parameter file to use instead of the models' vfm/params.json (e.g. `vfm calibrate`'s).
+    /// Twin parameter file to use instead of the models' vfm/params.json (the calibrated set), e.g.
+    /// `vfm calibrate`'s, or `uncalibrated` for the set before calibration.
     #[arg(long)]
     pub params: Option<PathBuf>,
     /// Trajectory sampling rate (Hz).
@@ -85,7 +86,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
         .map(ModelSource::Dir)
         .unwrap_or_default();
     if let Some(path) = &args.params {
-        models = models.with_params_file(path)?;
+        models = models.with_params_arg(path)?;
         // a file that does not parse is refused before the twin is built
         vfm_twin::ParamsFile::load(&models)?;
     }

@@ -3,6 +3,7 @@
 
 pub mod arm;
 pub mod camera;
+pub mod export;
 pub mod names;
 pub mod objects;
 pub mod params;

@@ -114,8 +114,12 @@ impl ObjectParams {
         let torsion = self.contact.torsional_m;
         // solref 1e-4 s and solimp 0.99: MuJoCo's default softness (0.02 s) gives x3-x10 wrong
         // drift speeds.
+        let name = self.kind.file_stem();
         format!(
-            r#"<mujoco>
+            r#"<!-- The pad's and the ball's contact pairs with the grasped object ({name}), generated from
+     vfm/params.json (objects.{name}): the twin writes them for the object it grasps, and a test
+     keeps the shipped models/grasped/object_contacts.xml equal to the shipped object's. -->
+<mujoco>
   <contact>
     <pair name="pad_object" geom1="vfm_pad_contact" geom2="object_collision" condim="4"
           friction="{mu} {mu} {torsion} 0 0" solref="1e-4 1" solimp="0.99 0.99 0.001"/>

@@ -1,7 +1,8 @@
 //! `models/vfm/params.json`: the twin's parameters the thesis does not state, each with its unit
-//! and where it came from. The file is the single source of truth: `objects` becomes the generated
-//! contact pairs, `mechanism` is written into the compiled model by [`MechanismParams::apply`] and
-//! gives the default grip preload.
+//! and where it came from. The shipped MJCF carries the shipped file's values (a test keeps them
+//! equal), so the model opens as it is in MuJoCo's own tools; a `--params` file overrides them:
+//! `objects` becomes the generated contact pairs, `mechanism` is written into the parsed model by
+//! [`MechanismParams::apply`] and gives the default grip preload.
 
 use std::collections::BTreeMap;
 
@@ -13,9 +14,11 @@ use super::objects::{ContactParams, ObjectKind};
 use super::scene::ModelSource;
 use super::TwinError;
 
-/// Supported version of `models/vfm/params.json` (2: the `mechanism` section; 3: the fig. 5.5
-/// grips).
-pub const PARAMS_VERSION: u32 = 3;
+/// Version of `models/vfm/params.json` this build writes (2: the `mechanism` section; 3: the fig.
+/// 5.5 grips; 4: the calibrated set is the shipped one, the layout of 3).
+pub const PARAMS_VERSION: u32 = 4;
+/// Versions this build reads: 3 has 4's layout (a calibrated version-3 file reads as it is).
+pub const READABLE_PARAMS_VERSIONS: [u32; 2] = [3, 4];
 
 /// `models/vfm/params.json`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -105,57 +108,91 @@ impl MechanismParams {
         Ok(())
     }
 
-    /// Writes the mechanism into a compiled model: the MJCF carries no values of its own for these
-    /// (the ERM rotor's inertial only a placeholder, which this overwrites).
-    pub fn apply(&self, model: &mut MjModel) -> Result<(), TwinError> {
-        let find = |kind: MjtObjBase, kind_name: &'static str, name: &str| {
-            model
-                .name_to_id(kind, name)
-                .ok_or_else(|| TwinError::MissingName {
-                    kind: kind_name,
-                    name: name.to_string(),
-                })
-        };
-        let rotor = find(MjtObjBase::mjOBJ_BODY, "body", ERM_ROTOR_BODY)?;
-        let plate = find(MjtObjBase::mjOBJ_JOINT, "joint", PAD_JOINTS[0])?;
-        let shear = find(MjtObjBase::mjOBJ_JOINT, "joint", PAD_JOINTS[1])?;
-        let sleeve = find(MjtObjBase::mjOBJ_ACTUATOR, "actuator", SLEEVE_ACTUATOR)?;
-        let plate_dof = model.jnt_dofadr()[plate] as usize;
-        let shear_dof = model.jnt_dofadr()[shear] as usize;
+    /// The values the MJCF itself carries for the mechanism (the model as parsed, before
+    /// [`Self::apply`]), named as in the file: the shipped MJCF must carry the shipped file's.
+    /// The grips are run-time settings, not model values, and are not among them.
+    pub fn mjcf_values(spec: &MjSpec) -> Result<[(&'static str, f64); 8], TwinError> {
+        let rotor = spec
+            .body(ERM_ROTOR_BODY)
+            .ok_or_else(|| missing("body", ERM_ROTOR_BODY))?;
+        let plate = spec
+            .joint(PAD_JOINTS[0])
+            .ok_or_else(|| missing("joint", PAD_JOINTS[0]))?;
+        let shear = spec
+            .joint(PAD_JOINTS[1])
+            .ok_or_else(|| missing("joint", PAD_JOINTS[1]))?;
+        let sleeve = spec
+            .actuator(SLEEVE_ACTUATOR)
+            .ok_or_else(|| missing("actuator", SLEEVE_ACTUATOR))?;
+        let arm = rotor.ipos().iter().map(|c| c * c).sum::<f64>().sqrt();
+        Ok([
+            ("erm_eccentric_mass_kg", rotor.mass()),
+            ("erm_arm_m", arm),
+            ("plate_stiffness_n_m", plate.stiffness()[0]),
+            ("plate_damping_n_s_m", plate.damping()[0]),
+            ("sleeve_shear_stiffness_n_m", shear.stiffness()[0]),
+            ("sleeve_shear_damping_n_s_m", shear.damping()[0]),
+            ("sleeve_normal_stiffness_n_m", sleeve.gainprm()[0]),
+            ("sleeve_normal_damping_n_s_m", -sleeve.biasprm()[2]),
+        ])
+    }
 
+    /// Writes the mechanism into a parsed model before it is compiled (the shipped MJCF already
+    /// carries the shipped values; a `--params` file overrides them here).
+    pub fn apply(&self, spec: &mut MjSpec) -> Result<(), TwinError> {
+        let rotor = spec
+            .body_mut(ERM_ROTOR_BODY)
+            .ok_or_else(|| missing("body", ERM_ROTOR_BODY))?;
         // The MJCF's inertial pos gives the mass's direction from the axis (ξ at zero phase); the
         // file its distance.
-        let ipos = model.body_ipos()[rotor];
-        let norm = (ipos[0] * ipos[0] + ipos[1] * ipos[1] + ipos[2] * ipos[2]).sqrt();
+        let ipos = *rotor.ipos();
+        let norm = ipos.iter().map(|c| c * c).sum::<f64>().sqrt();
         let direction = if norm > 0.0 {
             ipos.map(|c| c / norm)
         } else {
             [1.0, 0.0, 0.0]
         };
-        model.body_ipos_mut()[rotor] = direction.map(|c| c * self.erm_arm_m.value);
-        model.body_mass_mut()[rotor] = self.erm_eccentric_mass_kg.value;
+        *rotor.ipos_mut() = direction.map(|c| c * self.erm_arm_m.value);
+        rotor.set_mass(self.erm_eccentric_mass_kg.value);
 
-        model.jnt_stiffness_mut()[plate] = self.plate_stiffness_n_m.value;
-        model.dof_damping_mut()[plate_dof] = self.plate_damping_n_s_m.value;
-        model.jnt_stiffness_mut()[shear] = self.sleeve_shear_stiffness_n_m.value;
-        model.dof_damping_mut()[shear_dof] = self.sleeve_shear_damping_n_s_m.value;
+        for (joint, stiffness, damping) in [
+            (
+                PAD_JOINTS[0],
+                &self.plate_stiffness_n_m,
+                &self.plate_damping_n_s_m,
+            ),
+            (
+                PAD_JOINTS[1],
+                &self.sleeve_shear_stiffness_n_m,
+                &self.sleeve_shear_damping_n_s_m,
+            ),
+        ] {
+            let joint_spec = spec
+                .joint_mut(joint)
+                .ok_or_else(|| missing("joint", joint))?;
+            joint_spec.stiffness_mut()[0] = stiffness.value;
+            joint_spec.damping_mut()[0] = damping.value;
+        }
 
         // The sleeve spring is an affine actuator: force = k ctrl - k ζ - c ζ' (ctrl = the spring's
         // rest offset).
         let k = self.sleeve_normal_stiffness_n_m.value;
-        // SAFETY: only the gain's numbers change; the actuator keeps its fixed gain type, and
-        // nothing sized or indexed by these parameters exists.
-        unsafe { model.actuator_gainprm_mut()[sleeve][0] = k };
-        let bias = &mut model.actuator_biasprm_mut()[sleeve];
+        let sleeve = spec
+            .actuator_mut(SLEEVE_ACTUATOR)
+            .ok_or_else(|| missing("actuator", SLEEVE_ACTUATOR))?;
+        sleeve.gainprm_mut()[0] = k;
+        let bias = sleeve.biasprm_mut();
         bias[0] = 0.0;
         bias[1] = -k;
         bias[2] = -self.sleeve_normal_damping_n_s_m.value;
-
-        // Masses and centres of mass feed the constants MuJoCo derives at compile time (subtree
-        // masses, the constraint solver's inverse weights): derive them again.
-        let mut data = MjData::new(&mut *model);
-        data.set_const();
         Ok(())
+    }
+}
+
+fn missing(kind: &'static str, name: &str) -> TwinError {
+    TwinError::MissingName {
+        kind,
+        name: name.to_string(),
     }
 }
 
@@ -177,10 +214,11 @@ impl ParamsFile {
                 reason: format!("{file_name}: {e}"),
             })?
             .version;
-        if version != PARAMS_VERSION {
+        if !READABLE_PARAMS_VERSIONS.contains(&version) {
             return Err(TwinError::Params {
                 reason: format!(
-                    "{file_name} is version {version}, this build reads version {PARAMS_VERSION}"
+                    "{file_name} is version {version}, this build reads versions 3 and \
+                     {PARAMS_VERSION}"
                 ),
             });
         }

@@ -1,7 +1,9 @@
 //! Loading the MJCF scenes: the embedded model files (or a user's copy of `models/`) go into
-//! MuJoCo's virtual file system together with the generated `object.xml` and `object_contacts.xml`
-//! for the chosen object, so one set of files serves every object without copies. The mechanism's
-//! values from `vfm/params.json` are then written into the compiled model (`super::params`).
+//! MuJoCo's virtual file system. `models/grasped/` holds the grasped object as shipped (the disk,
+//! so the scenes open as they are in MuJoCo's own tools); the loader replaces those files with the
+//! chosen object's, so one set of files serves every object without copies. The mechanism's values
+//! from the parameter file are written into the parsed model before it is compiled
+//! (`super::params`), so a `--params` file overrides what the MJCF ships.
 
 use mujoco_rs::prelude::*;
 use mujoco_rs::wrappers::mj_auxiliary::MjVfs;
@@ -56,6 +58,26 @@ const MODEL_FILES: &[(&str, &str)] = &[
         include_str!("../../../models/vfm/params.json"),
     ),
     (
+        UNCALIBRATED_PARAMS_FILE,
+        include_str!("../../../models/vfm/params-uncalibrated.json"),
+    ),
+    (
+        GRASPED_OBJECT_FILE,
+        include_str!("../../../models/grasped/object.xml"),
+    ),
+    (
+        GRASPED_CONTACTS_FILE,
+        include_str!("../../../models/grasped/object_contacts.xml"),
+    ),
+    (
+        "grasped/scene_key.xml",
+        include_str!("../../../models/grasped/scene_key.xml"),
+    ),
+    (
+        "grasped/finger_scene_key.xml",
+        include_str!("../../../models/grasped/finger_scene_key.xml"),
+    ),
+    (
         "objects/disk.xml",
         include_str!("../../../models/objects/disk.xml"),
     ),
@@ -84,6 +106,19 @@ const MODEL_FILES: &[(&str, &str)] = &[
         include_str!("../../../models/objects/cardboard.xml"),
     ),
 ];
+
+/// The object the shipped `models/grasped/` files hold: the scenes open with it in MuJoCo's tools.
+pub const SHIPPED_OBJECT: ObjectKind = ObjectKind::Disk;
+/// The grasped object's body (an include of `objects/<name>.xml`), its contact pairs with the pad
+/// and the ball (generated from the parameter file), relative to `models/`.
+pub const GRASPED_OBJECT_FILE: &str = "grasped/object.xml";
+pub const GRASPED_CONTACTS_FILE: &str = "grasped/object_contacts.xml";
+/// A keyframe file with no key (MuJoCo refuses an include with nothing in it).
+pub const NO_KEYFRAME: &str = "<mujoco><keyframe/></mujoco>\n";
+/// The parameter set before `vfm calibrate` (`--params uncalibrated`), relative to `models/`.
+pub const UNCALIBRATED_PARAMS_FILE: &str = "vfm/params-uncalibrated.json";
+/// The name `--params` takes for [`UNCALIBRATED_PARAMS_FILE`].
+pub const UNCALIBRATED_PARAMS_NAME: &str = "uncalibrated";
 
 /// Binary assets (textures), relative to `models/`: the ArUco labels written by `vfm make-markers`.
 pub const MODEL_ASSETS: &[(&str, &[u8])] = &[
@@ -249,10 +284,20 @@ pub enum SceneKind {
 }
 
 impl SceneKind {
-    fn root_file(self) -> &'static str {
+    /// The scene's root file, relative to `models/`.
+    pub fn root_file(self) -> &'static str {
         match self {
             SceneKind::Full => "scene.xml",
             SceneKind::Finger => "finger_scene.xml",
+        }
+    }
+
+    /// The scene's keyframe file, relative to `models/`: the `vfm sim` start for the grasped object
+    /// (`super::keyframe`).
+    pub fn keyframe_file(self) -> &'static str {
+        match self {
+            SceneKind::Full => "grasped/scene_key.xml",
+            SceneKind::Finger => "grasped/finger_scene_key.xml",
         }
     }
 }
@@ -275,6 +320,20 @@ pub enum ModelSource {
 }
 
 impl ModelSource {
+    /// This source with the parameter file `--params` names: a path, or `uncalibrated` for the
+    /// set before `vfm calibrate` (a file of that name wins).
+    pub fn with_params_arg(self, path: &Path) -> Result<Self, TwinError> {
+        if path == Path::new(UNCALIBRATED_PARAMS_NAME) && !path.exists() {
+            let params_json = self.read(UNCALIBRATED_PARAMS_FILE)?;
+            return Ok(ModelSource::WithParams {
+                base: Box::new(self),
+                params_json,
+                path: Some(PathBuf::from(format!("models/{UNCALIBRATED_PARAMS_FILE}"))),
+            });
+        }
+        self.with_params_file(path)
+    }
+
     /// This source with the parameter file read from `path` instead.
     pub fn with_params_file(self, path: &Path) -> Result<Self, TwinError> {
         let params_json = std::fs::read_to_string(path).map_err(|e| TwinError::ModelFile {
@@ -357,12 +416,60 @@ pub struct LoadedScene {
     pub mechanism: MechanismParams,
 }
 
-/// Compiles a scene for one object.
-pub fn load_scene(
+/// A scene parsed but not compiled, with the files it was parsed from: what the twin compiles and
+/// what `vfm export-model` saves.
+pub struct ParsedScene {
+    /// The model as parsed, with the parameter file's mechanism written in.
+    pub spec: MjSpec,
+    /// The files it was parsed from (the textures are read from here when it compiles).
+    pub vfs: MjVfs,
+    pub kind: SceneKind,
+    pub object: ObjectParams,
+    pub mechanism: MechanismParams,
+}
+
+impl ParsedScene {
+    /// Compiles the model, keeping the spec (MuJoCo saves only a compiled spec as XML).
+    pub fn compile_model(&mut self) -> Result<MjModel, TwinError> {
+        self.spec
+            .compile_with_vfs(&self.vfs)
+            .map_err(|e| compile_error(self.kind, e))
+    }
+
+    /// Compiles the model.
+    pub fn compile(mut self) -> Result<LoadedScene, TwinError> {
+        let model = self.compile_model()?;
+        Ok(LoadedScene {
+            model: Box::new(model),
+            kind: self.kind,
+            object: self.object,
+            mechanism: self.mechanism,
+        })
+    }
+}
+
+/// The grasped object's files for `object` (its body and its contact pairs), relative to
+/// `models/`: what `models/grasped/` ships for [`SHIPPED_OBJECT`].
+pub fn grasped_files(
+    source: &ModelSource,
+    object: &ObjectParams,
+) -> Result<[(&'static str, String); 2], TwinError> {
+    let object_xml = source.read(&format!("objects/{}.xml", object.kind.file_stem()))?;
+    Ok([
+        (GRASPED_OBJECT_FILE, object_xml),
+        (GRASPED_CONTACTS_FILE, object.contacts_xml()),
+    ])
+}
+
+/// Parses a scene for one object. `keyframe` replaces the scene's keyframe file (`None`: no
+/// keyframe; the shipped one holds the shipped object's state, which another object's twin must
+/// not carry).
+pub fn parse_scene(
     source: &ModelSource,
     kind: SceneKind,
     object: ObjectKind,
-) -> Result<LoadedScene, TwinError> {
+    keyframe: Option<&str>,
+) -> Result<ParsedScene, TwinError> {
     let params_file = ParamsFile::load(source)?;
     let params = ObjectParams {
         kind: object,
@@ -372,41 +479,60 @@ pub fn load_scene(
     // Where MuJoCo reads from disk it wants real paths; in the VFS it resolves includes relative to
     // the root file.
     let root = Path::new("models");
+    let grasped = grasped_files(source, &params)?;
     for (relative, _) in MODEL_FILES {
-        if relative.ends_with(".json") {
+        if relative.ends_with(".json") || relative.starts_with("grasped/") {
             continue;
         }
         let text = source.read(relative)?;
         add_file(&mut vfs, &root.join(relative), text.as_bytes())?;
     }
+    for (relative, text) in &grasped {
+        add_file(&mut vfs, &root.join(relative), text.as_bytes())?;
+    }
+    for scene in [SceneKind::Full, SceneKind::Finger] {
+        let text = if scene == kind {
+            keyframe.unwrap_or(NO_KEYFRAME)
+        } else {
+            NO_KEYFRAME
+        };
+        add_file(&mut vfs, &root.join(scene.keyframe_file()), text.as_bytes())?;
+    }
     for (relative, _) in MODEL_ASSETS {
         let bytes = source.read_bytes(relative)?;
         add_file(&mut vfs, &root.join(relative), &bytes)?;
     }
-    let object_xml = source.read(&format!("objects/{}.xml", object.file_stem()))?;
-    add_file(&mut vfs, &root.join("object.xml"), object_xml.as_bytes())?;
-    add_file(
-        &mut vfs,
-        &root.join("object_contacts.xml"),
-        params.contacts_xml().as_bytes(),
-    )?;
     let root_file = root.join(kind.root_file());
-    let mut model =
-        Box::new(
-            MjModel::from_xml_vfs(&root_file, &vfs).map_err(|e| TwinError::ModelCompile {
-                scene: kind.root_file().to_string(),
-                reason: format!("{e:?}"),
-            })?,
-        );
-    // The MJCF leaves the mechanism's values to the parameter file: write them into the compiled
-    // model.
-    params_file.mechanism.apply(&mut model)?;
-    Ok(LoadedScene {
-        model,
+    let mut spec = MjSpec::from_xml_vfs(&root_file, &vfs).map_err(|e| compile_error(kind, e))?;
+    params_file.mechanism.apply(&mut spec)?;
+    Ok(ParsedScene {
+        spec,
+        vfs,
         kind,
         object: params,
         mechanism: params_file.mechanism,
     })
+}
+
+/// Compiles a scene for one object.
+pub fn load_scene(
+    source: &ModelSource,
+    kind: SceneKind,
+    object: ObjectKind,
+) -> Result<LoadedScene, TwinError> {
+    parse_scene(source, kind, object, None)?.compile()
+}
+
+fn compile_error(kind: SceneKind, error: mujoco_rs::error::MjEditError) -> TwinError {
+    use mujoco_rs::error::MjEditError;
+    let reason = match error {
+        MjEditError::ParseFailed(reason) | MjEditError::CompileFailed(reason) => reason,
+        other => format!("{other:?}"),
+    };
+    TwinError::ModelCompile {
+        scene: kind.root_file().to_string(),
+        reason,
+    }
 }
 
 fn add_file(vfs: &mut MjVfs, path: &Path, bytes: &[u8]) -> Result<(), TwinError> {

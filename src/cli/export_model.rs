@@ -1,0 +1,88 @@
+//! `vfm export-model`: the twin's model for MuJoCo's own tools (`simulate`, the Python bindings).
+
+use std::path::PathBuf;
+
+use clap::Args;
+use vfm_core::Spin;
+use vfm_twin::export::{export_model, DriftStart, DRIFT_START_KEY};
+use vfm_twin::{Grip, ModelSource, ObjectKind, SceneKind, TwinConfig};
+
+#[derive(Debug, Args)]
+pub struct ExportModelArgs {
+    /// The grasped object.
+    #[arg(long, default_value = "disk")]
+    pub object: String,
+    /// Which scene: the full rig or the finger on fixtures.
+    #[arg(long, value_enum, default_value_t = SceneKind::Full)]
+    pub scene: SceneKind,
+    /// Twin parameter file whose values are written in (default: the shipped, calibrated set;
+    /// `uncalibrated` for the set before calibration).
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+    /// Read the models from this directory instead of the embedded copy.
+    #[arg(long)]
+    pub models: Option<PathBuf>,
+    /// Grip preload f_b (N) in the keyframe (default: the parameter file's).
+    #[arg(long, allow_negative_numbers = true)]
+    pub grip_n: Option<f64>,
+    /// ERM frequency (Hz) and spin the keyframe commands.
+    #[arg(long, default_value_t = 200.0, allow_negative_numbers = true)]
+    pub freq_hz: f64,
+    #[arg(long, value_enum, default_value_t = Spin::Ccw)]
+    pub spin: Spin,
+    /// Steering angle θ (deg) in the keyframe.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub steer_deg: f64,
+    /// Inclination (deg): the finger scene's gravity is tilted by it (the full scene's arm is
+    /// tilted in MuJoCo, so it exports level).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub inclination_deg: f64,
+    /// Output folder: <scene>.xml, <scene>.mjb, assets/.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+pub fn run(args: ExportModelArgs) -> anyhow::Result<()> {
+    let object: ObjectKind = args.object.parse()?;
+    let mut models = args.models.map(ModelSource::Dir).unwrap_or_default();
+    if let Some(path) = &args.params {
+        models = models.with_params_arg(path)?;
+        vfm_twin::ParamsFile::load(&models)?;
+    }
+    let newtons = match args.grip_n {
+        Some(newtons) => newtons,
+        None => vfm_twin::default_grip_n(&models)?,
+    };
+    let config = TwinConfig {
+        scene: args.scene,
+        object,
+        inclination_deg: args.inclination_deg,
+        grip: Grip::Force { newtons },
+        steer_start_rad: args.steer_deg.to_radians(),
+        models,
+        ..TwinConfig::default()
+    };
+    let start = DriftStart {
+        freq_hz: args.freq_hz,
+        spin: args.spin,
+    };
+    let exported = export_model(&config, start, &args.out)?;
+    println!("model     {}", exported.xml.display());
+    println!("compiled  {}", exported.mjb.display());
+    println!(
+        "assets    {} textures in {}",
+        exported.assets.len(),
+        args.out.join("assets").display()
+    );
+    println!(
+        "keyframe  `{DRIFT_START_KEY}`: {object} gripped at {newtons} N, ERM {} Hz {}",
+        args.freq_hz,
+        format!("{:?}", args.spin).to_lowercase()
+    );
+    println!(
+        "open it:  python3 -c \"import mujoco; m = mujoco.MjModel.from_xml_path('{}'); d = \
+         mujoco.MjData(m); mujoco.mj_resetDataKeyframe(m, d, m.key('{DRIFT_START_KEY}').id)\"",
+        exported.xml.display()
+    );
+    Ok(())
+}
