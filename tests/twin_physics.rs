@@ -171,14 +171,75 @@ fn closing_the_gripper_further_squeezes_the_disk_harder() {
     );
 }
 
+/// The grip asked for is the grip the passive finger feels, within 2 %, from grips far below the
+/// disk's weight (0.146 N, which the pad's spring carries too) to 2 N, level to 70°, in both
+/// scenes; measured after the object is released, at rest.
 #[test]
 fn grip_force_set_directly_is_what_the_passive_finger_feels() {
-    for newtons in [0.3, 1.0] {
-        let twin = Twin::new(full_scene(newtons, 0.0)).expect("twin");
+    let mut misses = Vec::new();
+    for scene in [SceneKind::Full, SceneKind::Finger] {
+        for inclination_deg in [0.0, 35.0, 70.0] {
+            for newtons in [0.03, 0.1, 0.5, 2.0] {
+                let mut twin = Twin::new(TwinConfig {
+                    scene,
+                    ..full_scene(newtons, inclination_deg)
+                })
+                .expect("twin");
+                let delivered = twin.static_grip_n();
+                // at rest after release (unless gravity pulls a light grip's object down the
+                // slope: 0.03 N cannot hold the disk at 70°)
+                let start = twin.object_pose_o();
+                let (mut sum, mut n) = (0.0, 0);
+                let window = twin.steps_for(0.01);
+                if twin
+                    .step_n_observed(window, |t| {
+                        sum += t.ball_normal_force_n();
+                        n += 1;
+                    })
+                    .is_ok()
+                {
+                    let end = twin.object_pose_o();
+                    let slid_mm = (end.x_m - start.x_m).hypot(end.y_m - start.y_m) * 1e3;
+                    let at_rest = if slid_mm < 0.01 {
+                        sum / n as f64
+                    } else {
+                        newtons
+                    };
+                    if (at_rest / newtons - 1.0).abs() > 0.02 {
+                        misses.push(format!(
+                            "{scene:?} {inclination_deg}° {newtons} N: {at_rest:.4} N at rest"
+                        ));
+                    }
+                }
+                if (delivered / newtons - 1.0).abs() > 0.02 {
+                    misses.push(format!(
+                        "{scene:?} {inclination_deg}° {newtons} N: {delivered:.4} N gripped"
+                    ));
+                }
+            }
+        }
+    }
+    assert!(misses.is_empty(), "grip off by more than 2 %: {misses:#?}");
+}
+
+/// With the grip delivered, a light grip that holds the disk in the finger scene holds it in the
+/// full scene too (the full scene's grip fell 36 % short at 0.05 N and the disk crept at 40°).
+#[test]
+fn a_light_grip_holds_the_disk_at_40_degrees_in_both_scenes_with_the_erm_off() {
+    for scene in [SceneKind::Full, SceneKind::Finger] {
+        let mut twin = Twin::new(TwinConfig {
+            scene,
+            ..full_scene(0.05, 40.0)
+        })
+        .expect("twin");
+        let start = twin.object_pose_o();
+        let steps = twin.steps_for(0.3);
+        twin.step_n(steps).expect("holds");
+        let end = twin.object_pose_o();
+        let moved_mm = (end.x_m - start.x_m).hypot(end.y_m - start.y_m) * 1e3;
         assert!(
-            (twin.static_grip_n() - newtons).abs() < 0.02,
-            "asked {newtons} N, got {:.3}",
-            twin.static_grip_n()
+            moved_mm < 0.01,
+            "{scene:?}: crept {moved_mm:.4} mm in 0.3 s"
         );
     }
 }

@@ -226,6 +226,11 @@ const GRIP_CLEARANCE_M: f64 = 0.3e-3;
 /// closes.
 const GRIP_SETTLE_S: f64 = 0.06;
 const GRIPPER_CLOSE_SETTLE_S: f64 = 0.15;
+/// The grip is corrected until the ball's force is within this fraction of the grip asked for
+/// (or after `GRIP_MAX_CORRECTIONS` corrections), measured over `GRIP_MEASURE_S`.
+const GRIP_TOLERANCE: f64 = 0.005;
+const GRIP_MAX_CORRECTIONS: usize = 12;
+const GRIP_MEASURE_S: f64 = 0.002;
 /// Divergence checks run every this many steps (1 ms at dt = 2e-5 s).
 pub const CHECK_EVERY_STEPS: usize = 50;
 
@@ -367,12 +372,23 @@ impl Twin {
                 let (pad, ball) = self.contact_gaps_m();
                 let k = h.sleeve_stiffness_n_m;
                 self.data.ctrl_mut()[h.sleeve_ctrl] = pad + ball + newtons / k;
-                // The fingers and the gripper's servo yield a little under the load: correct the
-                // sleeve's preload on the measured spring force until f_b is what was asked for.
-                for _ in 0..4 {
+                // The sleeve's spring also carries the pad's and the object's weight along the
+                // closing axis, and the fingers and the gripper's servo yield under the load:
+                // correct the preload on the ball's measured force until f_b is what was asked for.
+                // While the ball is not reached (a grip below the object's weight), close its gap.
+                for _ in 0..GRIP_MAX_CORRECTIONS {
                     self.settle_holding(GRIP_SETTLE_S / 4.0, &held)?;
-                    let error = newtons - self.ball_normal_force_n();
-                    self.data.ctrl_mut()[h.sleeve_ctrl] += error / k;
+                    let delivered = self.mean_ball_force_holding(&held)?;
+                    let error = newtons - delivered;
+                    if error.abs() <= GRIP_TOLERANCE * newtons {
+                        break;
+                    }
+                    let gap = if delivered > 0.0 {
+                        0.0
+                    } else {
+                        self.contact_gaps_m().1.max(0.0)
+                    };
+                    self.data.ctrl_mut()[h.sleeve_ctrl] += gap + error / k;
                 }
                 self.settle_holding(GRIP_SETTLE_S / 4.0, &held)?;
             }
@@ -381,8 +397,20 @@ impl Twin {
                 self.settle_holding(GRIPPER_CLOSE_SETTLE_S, &held)?;
             }
         }
-        self.static_grip_n = self.ball_normal_force_n();
+        self.static_grip_n = self.mean_ball_force_holding(&held)?;
         self.check_health()
+    }
+
+    /// The ball's normal force (N) averaged over `GRIP_MEASURE_S`, the object held: the grip
+    /// delivered (one step's force is not enough, the contact settles in small oscillations).
+    fn mean_ball_force_holding(&mut self, held: &[f64]) -> Result<f64, TwinError> {
+        let steps = self.steps_for(GRIP_MEASURE_S).max(1);
+        let mut sum = 0.0;
+        for _ in 0..steps {
+            self.settle_holding(self.timestep_s, held)?;
+            sum += self.ball_normal_force_n();
+        }
+        Ok(sum / steps as f64)
     }
 
     /// Steps with the object's in-plane pose held, as a hand holds it while the grip closes.
