@@ -8,7 +8,12 @@
   <!-- Stick-slip needs stiff pad contacts and dt <= 2e-5 s (softer or coarser gives x3-x10 wrong drift
        speeds and even the wrong sign). Elliptic cones with impratio 100 hold the object without creep. -->
   <option timestep="2e-5" integrator="implicitfast" cone="elliptic" impratio="100"/>
+  <!-- Viewers open on the grasp (frame O): the free camera looks at `center` from 1.5 x `extent`.
+       znear/zfar are scaled with the smaller extent so the clip planes stay at 0.0197 / 98.7 m, the
+       depth range the overhead camera's frames were made with. -->
+  <statistic center="0.565 -0.025 0.652" extent="0.2"/>
   <visual>
+    <map znear="0.09868" zfar="493.4"/>
     <global offwidth="640" offheight="480"/>
     <quality shadowsize="1024" offsamples="4"/>
     <headlight ambient="0.3 0.3 0.3" diffuse="0.3 0.3 0.3" specular="0.1 0.1 0.1"/>

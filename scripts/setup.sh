@@ -15,7 +15,7 @@ for arg in "$@"; do
   esac
 done
 
-apt_packages=(libegl1 libegl-mesa0 libgl1-mesa-dri libopencv-dev clang libclang-dev qemu-system-arm python3-pip fonts-dejavu-core)
+apt_packages=(libegl1 libegl-mesa0 libgl1-mesa-dri libopencv-dev clang libclang-dev qemu-system-arm python3-pip fonts-dejavu-core xvfb xauth libgl1 libglx-mesa0 libx11-xcb1 libxcursor1 libxrandr2 libxi6 libxkbcommon-x11-0)
 [ "$viewer" -eq 1 ] && apt_packages+=(python3-venv)
 missing=()
 for p in "${apt_packages[@]}"; do

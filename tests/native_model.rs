@@ -201,3 +201,85 @@ fn exported_model_loads_in_mujoco_and_drifts_as_vfm_sim() {
     );
     std::fs::remove_dir_all(&out).ok();
 }
+
+/// `vfm …` under a fresh X server (Xvfb, software GL), as a headless machine runs the viewer.
+fn under_xvfb(args: &[&str]) -> std::process::Output {
+    let output = std::process::Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1600x900x24"])
+        .arg(env!("CARGO_BIN_EXE_vfm"))
+        .args(args)
+        .output()
+        .expect("xvfb-run (apt package xvfb, installed by scripts/setup.sh)");
+    assert!(
+        output.status.success(),
+        "vfm {args:?} under Xvfb: {}{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    output
+}
+
+/// `vfm view` opens MuJoCo's viewer on the twin with the ERM running: the screenshot shows a drawn
+/// scene and the panel, and the disk drifted along θ = 0 while it was open.
+#[test]
+fn vfm_view_shows_the_twin_running_in_mujocos_viewer() {
+    let shot = std::env::temp_dir().join(format!("vfm-view-{}.png", std::process::id()));
+    let out = under_xvfb(&[
+        "view",
+        "--duration-s",
+        "0.5",
+        "--screenshot",
+        shot.to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    // "after 0.50 s: object at (x, y) mm, yaw° in frame O"
+    let x_mm: f64 = stdout
+        .split("object at (")
+        .nth(1)
+        .and_then(|rest| rest.split(',').next())
+        .and_then(|x| x.trim().parse().ok())
+        .unwrap_or_else(|| panic!("no pose in {stdout}"));
+    assert!(x_mm > 3.0, "the disk moved {x_mm} mm along θ = 0 in 0.5 s");
+    let image =
+        opencv::imgcodecs::imread(shot.to_str().unwrap(), opencv::imgcodecs::IMREAD_COLOR).unwrap();
+    use opencv::prelude::*;
+    assert_eq!(
+        (image.cols(), image.rows()),
+        (1280, 720),
+        "the viewer's window"
+    );
+    // a drawn scene has many colours; a black or failed window has a handful
+    let bytes = image.data_bytes().unwrap();
+    let colours: std::collections::HashSet<&[u8]> = bytes.chunks(3).collect();
+    assert!(
+        colours.len() > 500,
+        "{} colours in the screenshot",
+        colours.len()
+    );
+    std::fs::remove_file(&shot).ok();
+}
+
+/// The controllers run in the viewer: `vfm goto … --view` with the camera in the loop reaches the
+/// goal (the camera's offscreen EGL context and the window's GLX context take turns).
+#[test]
+fn goto_runs_in_mujocos_viewer_with_the_camera_in_the_loop() {
+    let json = std::env::temp_dir().join(format!("vfm-view-goto-{}.json", std::process::id()));
+    under_xvfb(&[
+        "goto",
+        "--x-mm",
+        "12",
+        "--y-mm",
+        "-8",
+        "--view",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(report["reached"], true, "{report}");
+    assert!(
+        report["final_true_error_mm"].as_f64().unwrap() < 2.0,
+        "{report}"
+    );
+    std::fs::remove_file(&json).ok();
+}

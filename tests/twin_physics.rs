@@ -277,3 +277,32 @@ fn the_arm_and_gripper_do_not_soak_up_the_drive() {
         );
     }
 }
+
+/// The viewer's live settings act on the running twin: a new grip reaches the passive finger, a
+/// new inclination is where the arm's servos take the object plane.
+#[test]
+fn grip_and_inclination_change_while_the_twin_runs() {
+    let mut twin = Twin::new(full_scene(0.5, 0.0)).expect("twin");
+    twin.set_grip_n(1.0).unwrap();
+    twin.set_inclination_deg(20.0).unwrap();
+    let settle = twin.steps_for(0.6);
+    twin.step_n(settle).unwrap();
+    let (mut sum, mut n) = (0.0, 0);
+    let window = twin.steps_for(0.02);
+    twin.step_n_observed(window, |t| {
+        sum += t.ball_normal_force_n();
+        n += 1;
+    })
+    .unwrap();
+    let grip = sum / n as f64;
+    assert!(
+        (grip - 1.0).abs() < 0.05,
+        "grip {grip:.3} N after asking 1 N"
+    );
+    let inclination = twin.measured_inclination_deg();
+    assert!(
+        (inclination - 20.0).abs() < 0.5,
+        "inclination {inclination:.2}° after asking 20°"
+    );
+    assert!(twin.set_inclination_deg(120.0).is_err());
+}

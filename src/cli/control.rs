@@ -23,6 +23,10 @@ pub struct GotoArgs {
     /// Go through the origin first (the force stays through the COM: less rotation).
     #[arg(long)]
     pub via_origin: bool,
+    /// Watch the run live in MuJoCo's viewer, paced to real time (the MuJoCo twin; closing the
+    /// window stops the run).
+    #[arg(long)]
+    pub view: bool,
     #[command(flatten)]
     pub rig: RigArgs,
     #[arg(long)]
@@ -36,6 +40,10 @@ pub struct TrackArgs {
     /// `rect` (15 x 15 mm), `circle` (9 mm radius) or a CSV file of x_mm,y_mm rows.
     #[arg(long)]
     pub path: String,
+    /// Watch the run live in MuJoCo's viewer, paced to real time (the MuJoCo twin; closing the
+    /// window stops the run).
+    #[arg(long)]
+    pub view: bool,
     #[command(flatten)]
     pub rig: RigArgs,
     #[arg(long)]
@@ -64,6 +72,9 @@ pub fn goto(args: GotoArgs) -> anyhow::Result<()> {
     // The recorder first: `--connect` to no viewer fails before the rig starts.
     let mut recorder = recorder_for(&args.rerun, &args.rig)?;
     let mut rig = AnyRig::build(&args.rig)?;
+    if args.view {
+        rig.attach_view()?;
+    }
     let mut controller = if args.via_origin {
         GoalController::via_origin(goal, GOAL_TOLERANCE_M)
     } else {
@@ -145,6 +156,9 @@ pub fn track(args: TrackArgs) -> anyhow::Result<()> {
     let settings = args.rig.settings(Some(interrupt_flag()))?;
     let mut recorder = recorder_for(&args.rerun, &args.rig)?;
     let mut rig = AnyRig::build(&args.rig)?;
+    if args.view {
+        rig.attach_view()?;
+    }
     let result = track_path(
         rig.as_rig(),
         &path,

@@ -16,6 +16,7 @@ mod rig_cmd;
 mod rig_file;
 mod sim;
 mod track_camera;
+mod view;
 mod virtual_finger;
 
 use std::io::Write;
@@ -63,6 +64,9 @@ pub enum Command {
     /// Write the twin's model for MuJoCo's own tools: one self-contained MJCF with the parameter
     /// file's values written in, its textures, the compiled .mjb, and the `vfm_sim` keyframe.
     ExportModel(export_model::ExportModelArgs),
+    /// The twin live in MuJoCo's interactive viewer: keys and a panel steer θ, switch the ERM and
+    /// its spin, change the frequency and the grip, and tilt the arm.
+    View(view::ViewArgs),
     /// The real rig: `init` writes a rig file and what goes with it, `check` tests every part.
     #[command(subcommand)]
     Rig(rig_cmd::RigCommand),
@@ -87,6 +91,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::CalibrateCamera(args) => calibrate_camera::run(args),
         Command::MakeMarkers(args) => make_markers::run(args),
         Command::ExportModel(args) => export_model::run(args),
+        Command::View(args) => view::run(args),
         Command::Rig(command) => rig_cmd::run(command),
         Command::VirtualFinger(args) => virtual_finger::run(args),
         Command::TrackCamera(args) => track_camera::run(args),

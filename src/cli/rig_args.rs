@@ -491,6 +491,19 @@ pub enum AnyRig {
 }
 
 impl AnyRig {
+    /// Opens MuJoCo's viewer on the run (`--view`): the MuJoCo twin only, the one rig with a scene
+    /// in this process to show.
+    pub fn attach_view(&mut self) -> anyhow::Result<()> {
+        match self {
+            AnyRig::Twin(rig) => Ok(rig.inner_mut().attach_view()?),
+            _ => anyhow::bail!(
+                "--view shows the MuJoCo twin: drop --rig and --model reduced (the virtual finger's \
+                 world runs in its own thread, the reduced model and the real rig have no MuJoCo \
+                 scene)"
+            ),
+        }
+    }
+
     pub fn build(args: &RigArgs) -> anyhow::Result<Self> {
         match args.rig {
             RigKind::Twin if args.model == PhysicsModel::Reduced => {

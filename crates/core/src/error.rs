@@ -13,6 +13,9 @@ pub enum RigError {
     Setup(String),
     #[error("interrupted (Ctrl-C)")]
     Interrupted,
+    /// The user ended the run another way than Ctrl-C (closed the window watching it).
+    #[error("stopped: {0}")]
+    Stopped(String),
     #[error(transparent)]
     Backend(Box<dyn std::error::Error + Send + Sync>),
 }

@@ -13,6 +13,7 @@ mod rig;
 pub mod scene;
 mod scene_geometry;
 pub mod sim;
+pub mod view;
 
 use std::path::PathBuf;
 

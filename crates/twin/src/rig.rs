@@ -39,6 +39,8 @@ pub struct TwinRig {
     force_samples: u32,
     /// Their means over the last frame interval (N).
     frame_forces: Option<[f64; 3]>,
+    /// MuJoCo's viewer watching the run (`--view`).
+    view: Option<crate::view::LiveView>,
 }
 
 /// Forces are sampled every this many physics steps (50 kHz / 8: 31 samples per 200 Hz period).
@@ -87,9 +89,17 @@ impl TwinRig {
             force_sums: [0.0; 3],
             force_samples: 0,
             frame_forces: None,
+            view: None,
         };
         rig.capture_frame()?;
         Ok(rig)
+    }
+
+    /// Opens MuJoCo's viewer on the run: the scene is shown as it steps, paced to real time, and
+    /// closing the window stops the run.
+    pub fn attach_view(&mut self) -> Result<(), RigError> {
+        self.view = Some(crate::view::LiveView::open(&self.twin, None)?);
+        Ok(())
     }
 
     pub fn twin(&self) -> &Twin {
@@ -218,6 +228,13 @@ impl Clock for TwinRig {
             (self.force_sums, self.force_samples) = (sums, samples);
             if self.twin.sim_time_s() + 0.5 * dt >= self.next_frame_s {
                 self.capture_frame()?;
+            }
+            if let Some(view) = &mut self.view {
+                if !view.running() {
+                    return Err(RigError::Stopped("the viewer window was closed".into()));
+                }
+                let grip = self.frame_forces.map(|f| f[0]);
+                view.show(&mut self.twin, grip)?;
             }
         }
         Ok(())

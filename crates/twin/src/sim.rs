@@ -241,6 +241,9 @@ pub struct Twin {
     config: TwinConfig,
     timestep_s: f64,
     static_grip_n: f64,
+    /// The grip (N) a live change asked for ([`Twin::set_grip_n`]): from then on the sleeve's
+    /// preload follows the ball's force to it, as a force-controlled gripper would.
+    grip_servo_n: Option<f64>,
 }
 
 impl Twin {
@@ -250,20 +253,20 @@ impl Twin {
         config.validate()?;
         let loaded = load_scene(&config.models, config.scene, config.object)?;
         let handles = Handles::resolve(&loaded.model, config.scene)?;
-        let mut data = MjData::new(loaded.model);
+        let data = MjData::new(loaded.model);
         let timestep_s = data.model_opt().timestep;
-        if config.scene == SceneKind::Finger {
-            // No arm to tilt: tilt gravity instead, about frame O's x axis, as the arm would.
-            let a = config.inclination_deg.to_radians();
-            data.model_opt_mut().gravity = [0.0, 9.81 * a.sin(), -9.81 * a.cos()];
-        }
+        let finger_scene = config.scene == SceneKind::Finger;
         let mut twin = Self {
             data,
             handles,
             config,
             timestep_s,
             static_grip_n: 0.0,
+            grip_servo_n: None,
         };
+        if finger_scene {
+            twin.tilt_gravity();
+        }
         twin.pose_arm();
         twin.set_steer_instantly(twin.config.steer_start_rad);
         twin.grip()?;
@@ -490,6 +493,7 @@ impl Twin {
                 self.data.step();
             }
             left -= chunk;
+            self.servo_grip();
             self.check_health()?;
         }
         Ok(())
@@ -511,6 +515,7 @@ impl Twin {
                 after_each(self);
             }
             left -= chunk;
+            self.servo_grip();
             self.check_health()?;
         }
         Ok(())
@@ -551,6 +556,67 @@ impl Twin {
     /// spin-up lag.
     pub fn set_erm(&mut self, freq_hz: f64, spin: Spin) {
         self.data.ctrl_mut()[self.handles.erm_ctrl] = spin.sign() * freq_hz * std::f64::consts::TAU;
+    }
+
+    /// Changes the grip preload f_b while running (N): the sleeve's rest offset moves by the change
+    /// over its stiffness, then follows the ball's force to the grip asked for (the gripper's
+    /// links yield under the added load). Force grips only.
+    pub fn set_grip_n(&mut self, newtons: f64) -> Result<(), TwinError> {
+        let Grip::Force { newtons: now } = self.config.grip else {
+            return Err(TwinError::InvalidSetting(
+                "the grip is the gripper's command: change the command, not the force".into(),
+            ));
+        };
+        let config = TwinConfig {
+            grip: Grip::Force { newtons },
+            ..self.config.clone()
+        };
+        config.validate()?;
+        let h = &self.handles;
+        self.data.ctrl_mut()[h.sleeve_ctrl] += (newtons - now) / h.sleeve_stiffness_n_m;
+        self.config = config;
+        self.grip_servo_n = Some(newtons);
+        Ok(())
+    }
+
+    /// After a live grip change, once per health check (1 ms): the preload moves 2 % of the way
+    /// to the asked grip (a 50 ms time constant). The ball's force is read at 1 ms steps, which
+    /// sample the 200-250 Hz vibration at evenly spread phases, so their mean is the grip.
+    fn servo_grip(&mut self) {
+        let Some(target) = self.grip_servo_n else {
+            return;
+        };
+        let error = target - self.ball_normal_force_n();
+        let h = &self.handles;
+        self.data.ctrl_mut()[h.sleeve_ctrl] += 0.02 * error / h.sleeve_stiffness_n_m;
+    }
+
+    /// Tilts the object plane while running (deg): the arm's servos move to the inclined pose (the
+    /// full scene), or gravity turns (the finger scene).
+    pub fn set_inclination_deg(&mut self, inclination_deg: f64) -> Result<(), TwinError> {
+        let config = TwinConfig {
+            inclination_deg,
+            ..self.config.clone()
+        };
+        config.validate()?;
+        self.config = config;
+        match self.handles.arm_ctrl {
+            Some(ctrl) => {
+                let q = arm::inclined_pose_rad(inclination_deg);
+                for i in 0..7 {
+                    self.data.ctrl_mut()[ctrl[i]] = q[i];
+                }
+            }
+            None => self.tilt_gravity(),
+        }
+        Ok(())
+    }
+
+    /// The finger scene has no arm to tilt: gravity turns about frame O's x axis, as the arm would
+    /// tilt the fingers.
+    fn tilt_gravity(&mut self) {
+        let a = self.config.inclination_deg.to_radians();
+        self.data.model_opt_mut().gravity = [0.0, 9.81 * a.sin(), -9.81 * a.cos()];
     }
 
     /// Commands the steering angle θ (rad); the motor's servo turns the shaft through the bevel

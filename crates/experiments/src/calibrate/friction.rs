@@ -383,5 +383,16 @@ pub fn calibrated_params(
             };
         }
     }
+    // The file says what made it: the one it started from may call itself the uncalibrated set.
+    let started_from = file.about.split(" Twin parameters").next().unwrap_or("");
+    file.about = format!(
+        "Written by `vfm calibrate`, fitted to {what}; each fitted value's source names its fit, \
+         'assumed' where none did.{}",
+        file.about
+            .strip_prefix(started_from)
+            .filter(|_| !started_from.is_empty())
+            .unwrap_or(&format!(" It started from a file about: {}", file.about))
+    );
+    file.version = vfm_twin::params::PARAMS_VERSION;
     Ok(serde_json::to_string_pretty(&file).expect("params serialize") + "\n")
 }
