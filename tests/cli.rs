@@ -61,7 +61,10 @@ fn bad_input_fails_with_a_clear_message_and_no_output_file() {
     let path = std::env::temp_dir().join(format!("vfm-bad-{}.json", std::process::id()));
     let cases: [(&[&str], &str); 3] = [
         (&["sim", "--object", "spoon"], "unknown object `spoon`"),
-        (&["sim", "--freq-hz", "-5"], "--freq-hz must be >= 0"),
+        (
+            &["sim", "--freq-hz", "-5"],
+            "--freq-hz must be 0 (off) or 50..300 Hz",
+        ),
         (
             &["sim", "--models", "/nonexistent/models"],
             "cannot read model file",
@@ -255,4 +258,198 @@ fn the_default_grip_comes_from_the_parameter_file() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("mechanism.erm_arm_m"), "{stderr}");
     std::fs::remove_dir_all(dir).ok();
+}
+
+/// What the finger would refuse, or a flag would silently ignore, is refused before anything runs
+/// (exit 1 or 2 with the reason, no output file): frequencies outside the ERM's range, negative
+/// numbers answered as values, the twin's flags on a real rig, the camera's on the reduced model.
+#[test]
+fn nonsense_is_refused_before_anything_runs() {
+    let json = std::env::temp_dir().join(format!("vfm-nonsense-{}.json", std::process::id()));
+    let rig = crate::util::rig_file("nonsense", "/dev/null", "rig.toml");
+    let rig = rig.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["sim", "--freq-hz", "1e9"],
+            "50..300 Hz, the finger's ERM range (got 1000000000)",
+        ),
+        (
+            vec!["sim", "--freq-hz", "20"],
+            "the finger's ERM range (got 20)",
+        ),
+        (
+            vec!["goto", "--x-mm", "5", "--y-mm", "0", "--freq-hz", "400"],
+            "got 400",
+        ),
+        (
+            vec!["experiment", "frequency", "--freqs", "100,1000"],
+            "got 1000",
+        ),
+        (vec!["sim", "--duration-s", "-1"], "must be > 0"),
+        (
+            vec!["view", "--duration-s", "-1"],
+            "--duration-s must be > 0 (got -1)",
+        ),
+        (
+            vec![
+                "goto", "--x-mm", "5", "--y-mm", "0", "--rig", rig, "--scene", "finger",
+            ],
+            "--scene set the twin, which the real rig does not run",
+        ),
+        (
+            vec![
+                "goto", "--x-mm", "5", "--y-mm", "0", "--rig", rig, "--pose", "truth",
+            ],
+            "--pose set the twin",
+        ),
+        (
+            vec![
+                "goto",
+                "--x-mm",
+                "5",
+                "--y-mm",
+                "0",
+                "--model",
+                "reduced",
+                "--realism",
+                "clean",
+            ],
+            "--realism set the MuJoCo twin's camera",
+        ),
+        (
+            vec![
+                "goto", "--x-mm", "5", "--y-mm", "0", "--model", "reduced", "--view",
+            ],
+            "--view shows the MuJoCo twin",
+        ),
+    ];
+    for (args, message) in cases {
+        let mut command = vfm();
+        command.args(&args);
+        if args[0] != "view" {
+            command.arg("--json").arg(&json);
+        }
+        let out = command.output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            matches!(out.status.code(), Some(1) | Some(2)),
+            "{args:?}: exit {:?}, {stderr}",
+            out.status.code()
+        );
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+        assert!(!json.exists(), "{args:?} left an output file");
+    }
+}
+
+/// A goal not reached (or a path not completed) is not a success: exit code 3, with the JSON
+/// written and saying so.
+#[test]
+fn goto_that_does_not_reach_its_goal_exits_3_with_its_json() {
+    let json = std::env::temp_dir().join(format!("vfm-unreached-{}.json", std::process::id()));
+    let out = vfm()
+        .args(["goto", "--x-mm", "15", "--y-mm", "0", "--pose", "truth"])
+        .args(["--model", "reduced", "--timeout-s", "0.2", "--json"])
+        .arg(&json)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "{stderr}");
+    assert!(stderr.contains("was not reached"), "{stderr}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(report["reached"], false);
+    std::fs::remove_file(&json).ok();
+}
+
+/// Outputs go where the user pointed: a FIFO stays a FIFO (its reader gets the JSON), a symlink
+/// stays a link (its target gets the JSON), a directory is refused naming it, and no temporary file
+/// is left behind in any case.
+#[test]
+fn json_outputs_respect_fifos_symlinks_and_directories() {
+    let dir = std::env::temp_dir().join(format!("vfm-outputs-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    let sim = |json: &std::path::Path| {
+        vfm()
+            .args(["sim", "--scene", "finger", "--duration-s", "0.05", "--json"])
+            .arg(json)
+            .output()
+            .unwrap()
+    };
+    // FIFO: read it while vfm writes
+    let fifo = dir.join("fifo.json");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    let out = sim(&fifo);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = reader.join().unwrap();
+    assert!(text.contains("speed_mm_s"), "the FIFO's reader got: {text}");
+    use std::os::unix::fs::FileTypeExt;
+    assert!(std::fs::symlink_metadata(&fifo)
+        .unwrap()
+        .file_type()
+        .is_fifo());
+    // symlink
+    let target = dir.join("target.json");
+    std::fs::write(&target, "old").unwrap();
+    let link = dir.join("link.json");
+    std::os::unix::fs::symlink(&target, &link).unwrap();
+    assert!(sim(&link).status.success());
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert!(std::fs::read_to_string(&target)
+        .unwrap()
+        .contains("speed_mm_s"));
+    // directory
+    let folder = dir.join("folder");
+    std::fs::create_dir_all(&folder).unwrap();
+    let out = sim(&folder);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && stderr.contains("is a directory"),
+        "{stderr}"
+    );
+    assert!(stderr.contains(folder.to_str().unwrap()), "{stderr}");
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(
+        names.iter().all(|n| !n.contains("partial")),
+        "temporary files left: {names:?}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// An experiment whose output folder cannot be written fails at once, not after its trials.
+#[test]
+fn experiment_with_an_unwritable_out_fails_before_it_runs() {
+    let file = std::env::temp_dir().join(format!("vfm-not-a-dir-{}", std::process::id()));
+    std::fs::write(&file, "").unwrap();
+    let out = vfm()
+        .args(["experiment", "goals", "--trials", "100", "--out"])
+        .arg(file.join("results"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{stderr}");
+    // the folder check's own message: it failed before the first trial, not when writing
+    assert!(
+        stderr.contains("cannot create the output folder"),
+        "{stderr}"
+    );
+    std::fs::remove_file(&file).ok();
 }

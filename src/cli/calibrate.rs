@@ -121,11 +121,7 @@ fn disk_climbs(
 
 /// The protocol's settings: each must describe a run that can measure a speed.
 fn check_settings(args: &CalibrateArgs) -> anyhow::Result<()> {
-    anyhow::ensure!(
-        args.freq_hz.is_finite() && args.freq_hz > 0.0,
-        "--freq-hz must be > 0 (got {}): the targets were measured with the ERM running",
-        args.freq_hz
-    );
+    super::rig_args::check_erm_hz("--freq-hz", args.freq_hz, false)?;
     if let Some(grip) = args.grip_n {
         anyhow::ensure!(
             grip.is_finite() && grip > 0.0 && grip <= 20.0,
@@ -421,6 +417,7 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     // any fitting starts (and before anything is written).
     vfm_twin::ParamsFile::load(&source)?;
     check_settings(&args)?;
+    super::check_output_dir(&args.out)?;
     let thresholds = if args.no_inclination {
         None
     } else {

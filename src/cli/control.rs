@@ -135,6 +135,13 @@ pub fn goto(args: GotoArgs) -> anyhow::Result<()> {
     if let Some(path) = &args.json {
         super::write_json_atomically(path, &output)?;
     }
+    if !report.reached {
+        return Err(super::NotReached(format!(
+            "the goal ({:.1}, {:.1}) mm was not reached in {:.1} s (final error {:.2} mm)",
+            args.x_mm, args.y_mm, report.time_s, report.final_error_mm
+        ))
+        .into());
+    }
     Ok(())
 }
 
@@ -194,6 +201,13 @@ pub fn track(args: TrackArgs) -> anyhow::Result<()> {
             run: report,
         };
         super::write_json_atomically(json, &output)?;
+    }
+    if !report.reached {
+        return Err(super::NotReached(format!(
+            "the path `{}` was not completed in {:.1} s",
+            path.name, report.time_s
+        ))
+        .into());
     }
     Ok(())
 }

@@ -69,6 +69,14 @@ pub struct PathsArgs {
 }
 
 pub fn run(command: ExperimentCommand) -> anyhow::Result<()> {
+    // Before any trial runs: results computed for an unwritable folder would be lost.
+    super::check_output_dir(match &command {
+        ExperimentCommand::Goals(args) => &args.out,
+        ExperimentCommand::Paths(args) => &args.out,
+        ExperimentCommand::Frequency(args) => &args.out,
+        ExperimentCommand::Inclination(args) => &args.out,
+        ExperimentCommand::Objects(args) => &args.out,
+    })?;
     match command {
         ExperimentCommand::Goals(args) => goals(args),
         ExperimentCommand::Paths(args) => paths(args),

@@ -283,8 +283,8 @@ pub fn frequency(mut args: FrequencyArgs) -> anyhow::Result<()> {
         "from --freqs",
     )?;
     // every point checked before the first runs
-    if let Some(bad) = args.freqs.iter().find(|f| !(f.is_finite() && **f > 0.0)) {
-        anyhow::bail!("--freqs must all be > 0 Hz (got {bad})");
+    for &hz in &args.freqs {
+        super::rig_args::check_erm_hz("each of --freqs", hz, false)?;
     }
     args.rig.twin_config()?;
     let bar = super::progress_bar(args.freqs.len() as u64, "frequency");

@@ -98,6 +98,16 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
+/// A closed-loop command ran to its end without reaching its goal or completing its path: exit code
+/// [`NotReached::EXIT_CODE`], distinct from an error's 1 and a usage error's 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct NotReached(pub String);
+
+impl NotReached {
+    pub const EXIT_CODE: u8 = 3;
+}
+
 /// Writes JSON through a temporary file and a rename, so a failed run never leaves half a file.
 pub fn write_json_atomically(path: &Path, value: &impl serde::Serialize) -> anyhow::Result<()> {
     let text = serde_json::to_string_pretty(value)?;
@@ -123,17 +133,76 @@ pub fn write_report_set(
     Ok(())
 }
 
+/// Writes `bytes` to `path` so that a failed write never leaves half a file: a regular file (or a
+/// new one) through a temporary file beside it and a rename; a symlink's target the same way, the
+/// link kept; a FIFO or a device (`/dev/stdout`, `/dev/null`) directly, since replacing it would
+/// break what the user pointed there. Errors name `path` as the user gave it.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let fail =
+        |what: &str, e: std::io::Error| anyhow::anyhow!("cannot {what} {}: {e}", path.display());
+    let target = match std::fs::symlink_metadata(path) {
+        Ok(meta) if meta.file_type().is_symlink() => {
+            std::fs::canonicalize(path).map_err(|e| fail("follow the link", e))?
+        }
+        Ok(_) | Err(_) => path.to_path_buf(),
+    };
+    match std::fs::metadata(&target) {
+        Ok(meta) if meta.is_dir() => {
+            anyhow::bail!("cannot write {}: it is a directory", path.display())
+        }
+        Ok(meta) if !meta.is_file() => {
+            // a FIFO, a terminal or a device: written in place
+            let mut file = std::fs::OpenOptions::new()
+                .write(true)
+                .open(&target)
+                .map_err(|e| fail("write", e))?;
+            return file.write_all(bytes).map_err(|e| fail("write", e));
+        }
+        _ => {}
     }
-    let tmp = path.with_extension("partial");
-    let mut file =
-        std::fs::File::create(&tmp).with_context(|| format!("cannot write {}", tmp.display()))?;
-    file.write_all(bytes)?;
-    file.sync_all()?;
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+    if let Some(dir) = target.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("cannot create {} for {}", dir.display(), path.display()))?;
+    }
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = target.with_file_name(format!(".{name}.{}.partial", std::process::id()));
+    let written = (|| {
+        let mut file = std::fs::File::create(&tmp)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        std::fs::rename(&tmp, &target)
+    })();
+    if let Err(e) = written {
+        std::fs::remove_file(&tmp).ok();
+        return Err(fail("write", e));
+    }
     Ok(())
+}
+
+/// Checks before a long run that its output folder can be written, so results are not computed
+/// and then lost. A folder it had to make is removed again: a run refused later leaves nothing.
+pub fn check_output_dir(dir: &Path) -> anyhow::Result<()> {
+    // the outermost folder that does not exist yet: what the check makes, and takes away again
+    let made = dir
+        .ancestors()
+        .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
+        .last()
+        .map(Path::to_path_buf);
+    let probe = dir.join(format!(".vfm-write-check-{}", std::process::id()));
+    let checked = std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create the output folder {}", dir.display()))
+        .and_then(|()| {
+            std::fs::write(&probe, b"")
+                .with_context(|| format!("cannot write into the output folder {}", dir.display()))
+        });
+    std::fs::remove_file(&probe).ok();
+    if let Some(made) = made {
+        std::fs::remove_dir_all(made).ok();
+    }
+    checked
 }
 
 /// A progress bar on stderr for long work (hidden when stderr is not a terminal).

@@ -186,6 +186,7 @@ impl RigFlags {
                 (RigKind::Hardware, Some(Box::new(RigFile::load(path)?)))
             }
         };
+        check_erm_hz("--freq-hz", self.freq_hz, false)?;
         let file = hardware.as_deref();
         let models = match &self.params {
             Some(path) => vfm_twin::ModelSource::Embedded.with_params_arg(path)?,
@@ -228,14 +229,80 @@ impl RigFlags {
     }
 }
 
+/// The ERM frequencies the finger accepts (Hz): 0 (off) or the firmware's range, which it enforces
+/// (`FingerConfig`'s `erm_min_hz`..`erm_max_hz`; below it the motor stalls).
+pub fn erm_range_hz() -> (f64, f64) {
+    let config = vfm_link::virtual_finger::FingerConfig::default();
+    (f64::from(config.erm_min_hz), f64::from(config.erm_max_hz))
+}
+
+/// Refuses an ERM frequency the finger would refuse (`off_ok`: 0 switches it off).
+pub fn check_erm_hz(flag: &str, hz: f64, off_ok: bool) -> anyhow::Result<()> {
+    let (min, max) = erm_range_hz();
+    if (off_ok && hz == 0.0) || (min..=max).contains(&hz) {
+        return Ok(());
+    }
+    let off = if off_ok { "0 (off) or " } else { "" };
+    anyhow::bail!(
+        "{flag} must be {off}{min}..{max} Hz, the finger's ERM range (got {hz}){}",
+        if hz < 0.0 {
+            "; reverse the drive with --spin cw"
+        } else {
+            ""
+        }
+    )
+}
+
+/// A flag the chosen rig would ignore is an error, not a silent no-op: on the real rig the twin's
+/// flags, on the reduced model the camera's.
+fn refuse_flags_without_effect(args: &RigArgs, given: &dyn Fn(&str) -> bool) -> anyhow::Result<()> {
+    let refuse = |flags: &[(&str, &str)], why: &str| -> anyhow::Result<()> {
+        let set: Vec<&str> = flags
+            .iter()
+            .filter(|(id, _)| given(id))
+            .map(|(_, flag)| *flag)
+            .collect();
+        anyhow::ensure!(set.is_empty(), "{} {why}", set.join(", "));
+        Ok(())
+    };
+    match args.rig {
+        RigKind::Hardware => refuse(
+            &[
+                ("model", "--model"),
+                ("pose", "--pose"),
+                ("realism", "--realism"),
+                ("scene", "--scene"),
+                ("start_mm", "--start-mm"),
+                ("camera_seed", "--camera-seed"),
+                ("params", "--params"),
+            ],
+            "set the twin, which the real rig does not run: drop them with a rig file",
+        ),
+        RigKind::Twin if args.model == PhysicsModel::Reduced => refuse(
+            &[
+                ("realism", "--realism"),
+                ("camera_seed", "--camera-seed"),
+                ("scene", "--scene"),
+            ],
+            "set the MuJoCo twin's camera and scene, which the reduced model does not have",
+        ),
+        _ => Ok(()),
+    }
+}
+
 /// The flags are parsed into [`RigFlags`] and resolved at once: a bad rig or parameter file is a
 /// usage error, reported before the command starts.
 impl clap::FromArgMatches for RigArgs {
     fn from_arg_matches(matches: &clap::ArgMatches) -> Result<Self, clap::Error> {
         let flags = RigFlags::from_arg_matches(matches)?;
-        flags.resolve().map_err(|e| {
+        let usage = |e: anyhow::Error| {
             clap::Error::raw(clap::error::ErrorKind::ValueValidation, format!("{e:#}\n"))
-        })
+        };
+        let args = flags.resolve().map_err(usage)?;
+        let given =
+            |id: &str| matches.value_source(id) == Some(clap::parser::ValueSource::CommandLine);
+        refuse_flags_without_effect(&args, &given).map_err(usage)?;
+        Ok(args)
     }
     fn update_from_arg_matches(&mut self, matches: &clap::ArgMatches) -> Result<(), clap::Error> {
         *self = Self::from_arg_matches(matches)?;

@@ -74,12 +74,7 @@ pub struct SimArgs {
 
 pub fn run(args: SimArgs) -> anyhow::Result<()> {
     let object: ObjectKind = args.object.parse()?;
-    if !(args.freq_hz.is_finite() && args.freq_hz >= 0.0) {
-        anyhow::bail!(
-            "--freq-hz must be >= 0 (got {}); reverse the drift with --spin cw",
-            args.freq_hz
-        );
-    }
+    super::rig_args::check_erm_hz("--freq-hz", args.freq_hz, true)?;
     let mut models = args
         .models
         .clone()

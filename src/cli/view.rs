@@ -50,11 +50,7 @@ pub fn run(args: ViewArgs) -> anyhow::Result<()> {
             "--duration-s must be > 0 (got {d})"
         );
     }
-    anyhow::ensure!(
-        args.freq_hz.is_finite() && (0.0..=300.0).contains(&args.freq_hz),
-        "--freq-hz must be in 0..300 Hz, the ERM's range (got {}); reverse with --spin cw",
-        args.freq_hz
-    );
+    super::rig_args::check_erm_hz("--freq-hz", args.freq_hz, true)?;
     let mut models = args.models.map(ModelSource::Dir).unwrap_or_default();
     if let Some(path) = &args.params {
         models = models.with_params_arg(path)?;
