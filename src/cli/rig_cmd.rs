@@ -335,7 +335,7 @@ fn check_homing(doctor: &mut Doctor, link: &mut Link) -> bool {
     let t0 = Instant::now();
     let result = link
         .home()
-        .and_then(|()| link.wait_homed(Duration::from_secs(10)));
+        .and_then(|_generation| link.wait_homed(Duration::from_secs(10)));
     match result {
         Ok(t) if t.homing == HomingState::Homed => doctor.report(
             "homing",

@@ -60,6 +60,15 @@ pub enum LinkError {
         /// Reply timeout per attempt.
         timeout: Duration,
     },
+    /// The finger restarted since the last telemetry (its uptime went back): homing and every
+    /// setting were lost.
+    #[error("the finger restarted (up {was_up_ms} ms before, {now_up_ms} ms now: watchdog, power or reset): home it again")]
+    FingerRestarted {
+        /// Uptime at the telemetry before.
+        was_up_ms: u32,
+        /// Uptime now.
+        now_up_ms: u32,
+    },
     /// The firmware speaks another protocol version; nothing was exchanged.
     #[error("protocol version mismatch: this host speaks v{host}, the firmware speaks v{firmware}; flash matching firmware")]
     VersionMismatch {

@@ -21,7 +21,8 @@ pub struct LinkConfig {
     /// How long to wait for the reply to one attempt. 150 ms is ~90 ping round trips at
     /// 115200 baud, yet short enough for the 500 ms host-silence watchdog to survive a retry.
     pub reply_timeout: Duration,
-    /// Attempts for idempotent requests (all but `Home`, which is sent once).
+    /// Attempts per request, each with the same sequence number: the finger answers a repeat
+    /// from its reply cache, so a retry never executes a request twice (`Home` included).
     pub attempts: u32,
     /// How often to try reopening a port that disappeared (USB re-enumeration takes ~1 s).
     pub reconnect_attempts: u32,
@@ -34,7 +35,7 @@ impl Default for LinkConfig {
         Self {
             baud_rate: 115_200,
             reply_timeout: Duration::from_millis(150),
-            attempts: 3,
+            attempts: 5,
             reconnect_attempts: 10,
             reconnect_delay: Duration::from_millis(200),
         }
@@ -74,9 +75,24 @@ pub struct Link {
     /// Set when opened by path: what a reconnect reopens.
     path: Option<String>,
     config: LinkConfig,
+    /// This connection's epoch (random): the finger orders sequence numbers within it.
+    epoch: u16,
     next_seq: u16,
     decoder: FrameDecoder<Reply>,
     stats: LinkStats,
+    /// The homing this link started last ([`Link::home`]): what [`Link::wait_homed`] waits for.
+    homing_generation: Option<u16>,
+    /// The finger's uptime at the last telemetry: a smaller one means it restarted.
+    last_uptime_ms: Option<u32>,
+}
+
+/// A connection epoch that differs between connections and host restarts (never 0).
+fn fresh_epoch() -> u16 {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.subsec_nanos() ^ (d.as_secs() as u32));
+    let mixed = nanos ^ std::process::id().rotate_left(16) ^ (nanos >> 16);
+    (mixed as u16).max(1)
 }
 
 impl std::fmt::Debug for Link {
@@ -163,9 +179,12 @@ impl Link {
             port,
             path: Some(path.to_owned()),
             config,
+            epoch: fresh_epoch(),
             next_seq: 0,
             decoder: FrameDecoder::new(),
             stats: LinkStats::default(),
+            homing_generation: None,
+            last_uptime_ms: None,
         })
     }
 
@@ -178,9 +197,12 @@ impl Link {
             port,
             path: None,
             config,
+            epoch: fresh_epoch(),
             next_seq: 0,
             decoder: FrameDecoder::new(),
             stats: LinkStats::default(),
+            homing_generation: None,
+            last_uptime_ms: None,
         }
     }
 
@@ -198,20 +220,21 @@ impl Link {
 
     /// Send `request` and return the finger's reply, NAKs included.
     ///
-    /// Idempotent requests are retried on timeout or on a CRC NAK; replies with a stale sequence
-    /// number (late answers to an earlier attempt) are dropped; a lost port is reopened.
+    /// Every attempt carries the same sequence number, and the finger answers a repeat from its
+    /// reply cache: a retry after a lost reply returns what the first execution answered, so the
+    /// outcome is known before anything is reported. A corrupted frame from the finger triggers
+    /// the retry at once; replies to other sequence numbers or epochs are dropped; a lost port is
+    /// reopened.
     pub fn request(&mut self, request: Request) -> Result<Reply, LinkError> {
-        let attempts = if request.is_idempotent() {
-            self.config.attempts.max(1)
-        } else {
-            1
-        };
+        let attempts = self.config.attempts.max(1);
+        let seq = self.next_seq;
+        self.next_seq = self.next_seq.wrapping_add(1);
         for attempt in 0..attempts {
             if attempt > 0 {
                 self.stats.retries += 1;
             }
             let sent = Instant::now();
-            match self.attempt(request)? {
+            match self.attempt(seq, request)? {
                 Attempt::Replied(reply) => {
                     self.stats.replies += 1;
                     self.stats.last_round_trip_ms = sent.elapsed().as_secs_f64() * 1e3;
@@ -234,11 +257,10 @@ impl Link {
         })
     }
 
-    fn attempt(&mut self, request: Request) -> Result<Attempt, LinkError> {
-        let seq = self.next_seq;
-        self.next_seq = self.next_seq.wrapping_add(1);
+    fn attempt(&mut self, seq: u16, request: Request) -> Result<Attempt, LinkError> {
         let mut frame = [0u8; MAX_ENCODED_FRAME_LEN];
-        let len = encode_frame(seq, &request, &mut frame).expect("every request fits a frame");
+        let len = encode_frame(self.epoch, seq, &request, &mut frame)
+            .expect("every request fits a frame");
         if let Err(error) = self
             .port
             .write_all(&frame[..len])
@@ -272,7 +294,7 @@ impl Link {
             };
             for &byte in &buffer[..read] {
                 match self.decoder.push(byte) {
-                    Some(Ok(frame)) if frame.seq == seq => {
+                    Some(Ok(frame)) if frame.seq == seq && frame.epoch == self.epoch => {
                         return Ok(match frame.message {
                             Reply::Nak(NakReason::BadCrc) => Attempt::CorruptedOnTheWay,
                             reply => Attempt::Replied(reply),
@@ -284,8 +306,14 @@ impl Link {
                             firmware: version,
                         });
                     }
+                    // A damaged frame is most likely our reply: ask again now rather than wait
+                    // out the timeout (a repeat is answered from the finger's cache).
+                    Some(Err(DecodeError::BadCrc { .. } | DecodeError::Malformed { .. })) => {
+                        self.decoder.reset();
+                        return Ok(Attempt::CorruptedOnTheWay);
+                    }
                     Some(Err(_)) => self.stats.crc_errors += 1,
-                    // Stale replies: the sequence number protects us.
+                    // Stale replies: the sequence number and the epoch protect us.
                     _ => {}
                 }
             }
@@ -363,22 +391,41 @@ impl Link {
         }
     }
 
-    /// Start homing (returns at once; see [`Link::wait_homed`]).
-    pub fn home(&mut self) -> Result<(), LinkError> {
-        self.command(Request::Home)
+    /// Start homing (returns at once; see [`Link::wait_homed`]); returns the homing's generation.
+    pub fn home(&mut self) -> Result<u16, LinkError> {
+        match self.request(Request::Home)? {
+            Reply::HomingStarted { generation } => {
+                self.homing_generation = Some(generation);
+                Ok(generation)
+            }
+            Reply::Nak(reason) => Err(LinkError::Refused {
+                request: Request::Home,
+                reason,
+            }),
+            reply => Err(LinkError::UnexpectedReply {
+                request: Request::Home,
+                reply,
+            }),
+        }
     }
 
-    /// Poll telemetry until homing finishes; fails if the finger latches a homing timeout or
-    /// `timeout` passes. Polling also keeps the host-silence watchdog fed.
+    /// Poll telemetry until the homing this link started last ([`Link::home`]; else whichever
+    /// ran, e.g. the power-up one) finishes: a finished earlier homing does not count. Fails if
+    /// the finger latches a homing timeout or `timeout` passes. Polling also keeps the
+    /// host-silence watchdog fed.
     pub fn wait_homed(&mut self, timeout: Duration) -> Result<Telemetry, LinkError> {
         let deadline = Instant::now() + timeout;
         loop {
             let telemetry = self.read_telemetry()?;
-            if telemetry.homing == HomingState::Homed {
+            let ours = self
+                .homing_generation
+                .map_or(true, |g| telemetry.homing_generation == g);
+            if ours && telemetry.homing == HomingState::Homed {
                 return Ok(telemetry);
             }
-            let given_up =
-                telemetry.faults.homing_timeout && telemetry.homing == HomingState::NotHomed;
+            let given_up = ours
+                && telemetry.faults.homing_timeout
+                && telemetry.homing == HomingState::NotHomed;
             if given_up || Instant::now() >= deadline {
                 return Err(LinkError::HomingFailed {
                     timeout,
@@ -411,9 +458,22 @@ impl Link {
     }
 
     /// Read a telemetry snapshot.
+    /// A smaller uptime than the last one means the finger restarted (its watchdog, a brown-out,
+    /// the reset button): reported once as [`LinkError::FingerRestarted`], since its homing and
+    /// every setting were lost.
     pub fn read_telemetry(&mut self) -> Result<Telemetry, LinkError> {
         match self.request(Request::ReadTelemetry)? {
-            Reply::Telemetry(telemetry) => Ok(telemetry),
+            Reply::Telemetry(telemetry) => {
+                let before = self.last_uptime_ms.replace(telemetry.uptime_ms);
+                if let Some(before) = before.filter(|&b| telemetry.uptime_ms < b) {
+                    self.homing_generation = None;
+                    return Err(LinkError::FingerRestarted {
+                        was_up_ms: before,
+                        now_up_ms: telemetry.uptime_ms,
+                    });
+                }
+                Ok(telemetry)
+            }
             Reply::Nak(reason) => Err(LinkError::Refused {
                 request: Request::ReadTelemetry,
                 reason,

@@ -148,7 +148,7 @@ fn busy_port_is_named() {
 /// A scripted firmware on the device end of a pty: `answer` maps (seq, request, call number)
 /// to the bytes to send back.
 fn fake_firmware(
-    mut answer: impl FnMut(u16, Request, usize) -> Vec<u8> + Send + 'static,
+    mut answer: impl FnMut(Id, Request, usize) -> Vec<u8> + Send + 'static,
 ) -> (TTYPort, thread::JoinHandle<usize>) {
     let (mut device, host) = TTYPort::pair().unwrap();
     device.set_timeout(Duration::from_millis(5)).unwrap();
@@ -166,7 +166,7 @@ fn fake_firmware(
             last = Instant::now();
             for &b in &buf[..n] {
                 if let Some(Ok(frame)) = decoder.push(b) {
-                    let bytes = answer(frame.seq, frame.message, calls);
+                    let bytes = answer((frame.epoch, frame.seq), frame.message, calls);
                     calls += 1;
                     let _ = device.write_all(&bytes);
                 }
@@ -177,9 +177,12 @@ fn fake_firmware(
     (host, handle)
 }
 
-fn frame(seq: u16, reply: &Reply) -> Vec<u8> {
+/// A request's (epoch, seq), which its reply echoes.
+type Id = (u16, u16);
+
+fn frame((epoch, seq): Id, reply: &Reply) -> Vec<u8> {
     let mut out = [0u8; MAX_ENCODED_FRAME_LEN];
-    let len = encode_frame(seq, reply, &mut out).unwrap();
+    let len = encode_frame(epoch, seq, reply, &mut out).unwrap();
     out[..len].to_vec()
 }
 
@@ -192,10 +195,11 @@ fn fast() -> LinkConfig {
 
 #[test]
 fn firmware_of_another_version_is_refused_clearly() {
-    let (host, _fw) = fake_firmware(|seq, _, _| {
+    let (host, _fw) = fake_firmware(|(epoch, seq), _, _| {
         let mut out = [0u8; MAX_ENCODED_FRAME_LEN];
         let len =
-            encode_frame_with_version(PROTOCOL_VERSION + 1, seq, &Reply::Ack, &mut out).unwrap();
+            encode_frame_with_version(PROTOCOL_VERSION + 1, epoch, seq, &Reply::Ack, &mut out)
+                .unwrap();
         out[..len].to_vec()
     });
     let mut link = Link::from_port(Box::new(host), fast());
@@ -212,14 +216,15 @@ fn firmware_of_another_version_is_refused_clearly() {
 
 #[test]
 fn lost_replies_are_retried_and_stale_ones_ignored() {
-    let (host, fw) = fake_firmware(|seq, _, call| match call {
+    let (host, fw) = fake_firmware(|id, _, call| match call {
         0 => Vec::new(), // first attempt lost
-        // Second attempt: a late answer to the first, garbage, a CRC NAK... then the real one.
+        // Second attempt: a late answer to an earlier request, one from another epoch... then the
+        // real one.
         _ => {
-            let mut bytes = frame(seq.wrapping_sub(1), &Reply::Ack);
-            bytes.extend_from_slice(b"\x01\x02garbage");
+            let mut bytes = frame((id.0, id.1.wrapping_sub(1)), &Reply::Ack);
+            bytes.extend(frame((id.0.wrapping_add(1), id.1), &Reply::Ack));
             bytes.extend(frame(
-                seq,
+                id,
                 &Reply::Telemetry(Telemetry {
                     uptime_ms: 77,
                     ..Telemetry::default()
@@ -237,9 +242,9 @@ fn lost_replies_are_retried_and_stale_ones_ignored() {
 
 #[test]
 fn a_crc_nak_is_retried() {
-    let (host, fw) = fake_firmware(|seq, _, call| {
+    let (host, fw) = fake_firmware(|id, _, call| {
         frame(
-            seq,
+            id,
             &if call == 0 {
                 Reply::Nak(NakReason::BadCrc)
             } else {
@@ -253,20 +258,36 @@ fn a_crc_nak_is_retried() {
     assert_eq!(fw.join().unwrap(), 2);
 }
 
+/// Silence times out after every attempt; every attempt of one request, `Home` included, carries
+/// the same (epoch, seq), so the finger can answer a repeat from its cache instead of executing it
+/// again.
 #[test]
-fn silence_times_out_and_home_is_not_retried() {
-    let (host, fw) = fake_firmware(|_, _, _| Vec::new());
+fn silence_times_out_and_retries_repeat_the_sequence_number() {
+    let seen = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    let (host, fw) = fake_firmware({
+        let seen = seen.clone();
+        move |id, request, _| {
+            seen.lock().unwrap().push((id, request));
+            Vec::new()
+        }
+    });
     let mut link = Link::from_port(Box::new(host), fast());
     match link.ping() {
-        Err(LinkError::Timeout { attempts: 3, .. }) => {}
-        other => panic!("expected 3 attempts then Timeout, got {other:?}"),
+        Err(LinkError::Timeout { attempts: 5, .. }) => {}
+        other => panic!("expected 5 attempts then Timeout, got {other:?}"),
     }
     match link.home() {
-        Err(LinkError::Timeout { attempts: 1, .. }) => {}
-        other => panic!("expected a single Home attempt, got {other:?}"),
+        Err(LinkError::Timeout { attempts: 5, .. }) => {}
+        other => panic!("expected 5 Home attempts, got {other:?}"),
     }
     drop(link);
-    assert_eq!(fw.join().unwrap(), 4);
+    assert_eq!(fw.join().unwrap(), 10);
+    let seen = seen.lock().unwrap();
+    let ids: Vec<Id> = seen.iter().map(|(id, _)| *id).collect();
+    assert!(ids[..5].iter().all(|id| *id == ids[0]), "{ids:?}");
+    assert!(ids[5..].iter().all(|id| *id == ids[5]), "{ids:?}");
+    assert_eq!(ids[5].1, ids[0].1.wrapping_add(1), "{ids:?}");
+    assert!(seen[5..].iter().all(|(_, r)| *r == Request::Home));
 }
 
 #[test]

@@ -57,6 +57,8 @@ pub struct Finger {
     last_tick_ms: Option<u32>,
     sensors: SensorInputs,
     outputs: ActuatorOutputs,
+    /// Homings started since power-up (the power-up one included).
+    homing_generation: u16,
 }
 
 impl Finger {
@@ -78,6 +80,7 @@ impl Finger {
             last_tick_ms: None,
             sensors: SensorInputs::default(),
             outputs: ActuatorOutputs::default(),
+            homing_generation: u16::from(config.home_on_power_up),
         }
     }
 
@@ -113,6 +116,12 @@ impl Finger {
         }
     }
 
+    /// A valid frame arrived at `now_ms` that is not executed (a retry answered from the cache, a
+    /// stale one): the host is alive all the same.
+    pub fn note_host(&mut self, now_ms: u32) {
+        self.watchdog.feed(now_ms);
+    }
+
     /// Act on one valid request that arrived at `now_ms`; returns the reply to send.
     pub fn handle_request(&mut self, request: Request, now_ms: u32) -> Reply {
         self.watchdog.feed(now_ms);
@@ -129,7 +138,10 @@ impl Finger {
                 self.homing_requested = true;
                 // The old reference is gone (home_count): telemetry must not report it as Homed.
                 self.homing.forget();
-                Reply::Ack
+                self.homing_generation = self.homing_generation.wrapping_add(1);
+                Reply::HomingStarted {
+                    generation: self.homing_generation,
+                }
             }
             Request::SetSteeringAngle { angle_deg } => {
                 let in_range = angle_deg.is_finite()
@@ -249,6 +261,7 @@ impl Finger {
             erm_frequency_hz: self.erm_frequency_hz,
             erm_spin: self.erm_spin,
             erm_duty: self.outputs.erm.duty,
+            homing_generation: self.homing_generation,
         }
     }
 }

@@ -104,7 +104,10 @@ fn homing_times_out_into_a_fault_when_the_switch_never_trips() {
         Reply::Nak(NakReason::NotHomed)
     );
     // A new Home clears the fault and tries again.
-    assert_eq!(rig.request(Request::Home), Reply::Ack);
+    assert!(matches!(
+        rig.request(Request::Home),
+        Reply::HomingStarted { .. }
+    ));
     assert!(!rig.telemetry().faults.homing_timeout);
 }
 
@@ -120,7 +123,10 @@ fn steering_is_refused_before_homing() {
         rig.request(Request::SetSteeringAngle { angle_deg: 10.0 }),
         Reply::Nak(NakReason::NotHomed)
     );
-    assert_eq!(rig.request(Request::Home), Reply::Ack);
+    assert!(matches!(
+        rig.request(Request::Home),
+        Reply::HomingStarted { .. }
+    ));
     rig.run_ms(5);
     // Still homing: refused too.
     assert_eq!(
@@ -140,7 +146,10 @@ fn steering_is_refused_before_homing() {
 fn rehoming_never_reports_the_previous_homing() {
     let mut rig = Rig::default();
     assert!(rig.run_until_homed(10_000));
-    assert_eq!(rig.request(Request::Home), Reply::Ack);
+    assert!(matches!(
+        rig.request(Request::Home),
+        Reply::HomingStarted { .. }
+    ));
     assert_ne!(rig.telemetry().homing, HomingState::Homed);
     assert_eq!(
         rig.request(Request::SetSteeringAngle { angle_deg: 10.0 }),
@@ -362,11 +371,11 @@ fn serve(server: &mut FingerServer, bytes: &[u8]) -> Vec<Vec<u8>> {
 fn server_answers_frames_and_refuses_another_version() {
     let mut server = FingerServer::new(Finger::new(FingerConfig::default(), 0));
     let mut frame = [0u8; MAX_ENCODED_FRAME_LEN];
-    let len = encode_frame(41, &Request::Ping, &mut frame).unwrap();
+    let len = encode_frame(9, 41, &Request::Ping, &mut frame).unwrap();
     let mut stream = b"noise".to_vec();
     stream.extend_from_slice(&frame[..len]);
     let len =
-        encode_frame_with_version(PROTOCOL_VERSION + 1, 42, &Request::Ping, &mut frame).unwrap();
+        encode_frame_with_version(PROTOCOL_VERSION + 1, 9, 42, &Request::Ping, &mut frame).unwrap();
     stream.extend_from_slice(&frame[..len]);
 
     let replies = serve(&mut server, &stream);
@@ -374,6 +383,7 @@ fn server_answers_frames_and_refuses_another_version() {
     assert!(matches!(
         decode_reply(&replies[0]),
         Ok(Frame {
+            epoch: 9,
             seq: 41,
             message: Reply::Pong { .. }
         })
@@ -381,6 +391,7 @@ fn server_answers_frames_and_refuses_another_version() {
     assert_eq!(
         decode_reply(&replies[1]),
         Ok(Frame {
+            epoch: 9,
             seq: 42,
             message: Reply::Nak(NakReason::BadVersion)
         })
@@ -395,12 +406,62 @@ fn server_answers_frames_and_refuses_another_version() {
 fn server_naks_a_corrupt_frame() {
     let mut server = FingerServer::new(Finger::new(FingerConfig::default(), 0));
     let mut frame = [0u8; MAX_ENCODED_FRAME_LEN];
-    let len = encode_frame(7, &Request::SetSteeringAngle { angle_deg: 1.0 }, &mut frame).unwrap();
+    let len = encode_frame(
+        9,
+        7,
+        &Request::SetSteeringAngle { angle_deg: 1.0 },
+        &mut frame,
+    )
+    .unwrap();
     frame[len - 2] ^= 0x01; // last CRC byte
     let replies = serve(&mut server, &frame[..len]);
     assert_eq!(replies.len(), 1);
     assert_eq!(
         decode_reply(&replies[0]).unwrap().message,
         Reply::Nak(NakReason::BadCrc)
+    );
+}
+
+/// A retry (the same epoch and sequence number) is answered from the cache and not executed again;
+/// an older sequence number is refused as stale; a new epoch (a host that connected again) starts
+/// afresh.
+#[test]
+fn server_answers_retries_from_its_cache_and_refuses_stale_frames() {
+    let mut server = FingerServer::new(Finger::new(FingerConfig::default(), 0));
+    let send = |server: &mut FingerServer, epoch: u16, seq: u16, request: Request| {
+        let mut frame = [0u8; MAX_ENCODED_FRAME_LEN];
+        let len = encode_frame(epoch, seq, &request, &mut frame).unwrap();
+        let replies = serve(server, &frame[..len]);
+        assert_eq!(replies.len(), 1);
+        let reply = decode_reply(&replies[0]).unwrap();
+        assert_eq!((reply.epoch, reply.seq), (epoch, seq));
+        reply.message
+    };
+    let first = send(&mut server, 5, 10, Request::Home);
+    assert_eq!(first, Reply::HomingStarted { generation: 2 });
+    // the reply was lost: the host repeats the frame, and homing is not restarted
+    assert_eq!(send(&mut server, 5, 10, Request::Home), first);
+    let Reply::Telemetry(t) = send(&mut server, 5, 11, Request::ReadTelemetry) else {
+        panic!("no telemetry");
+    };
+    assert_eq!(t.homing_generation, 2, "the retry started no second homing");
+    // replayed or overtaken: older than the last executed
+    assert_eq!(
+        send(&mut server, 5, 10, Request::Home),
+        Reply::Nak(NakReason::Stale)
+    );
+    assert_eq!(
+        send(&mut server, 5, 3, Request::Stop),
+        Reply::Nak(NakReason::Stale)
+    );
+    // sequence numbers wrap within an epoch
+    assert_eq!(
+        send(&mut server, 5, 11u16.wrapping_add(0x7fff), Request::Stop),
+        Reply::Ack
+    );
+    // a host that connected again, whatever its sequence numbers
+    assert_eq!(
+        send(&mut server, 6, 0, Request::Home),
+        Reply::HomingStarted { generation: 3 }
     );
 }

@@ -2,7 +2,7 @@
 
 use core::marker::PhantomData;
 
-use serde::de::DeserializeOwned;
+use serde::{de::DeserializeOwned, Serialize};
 
 use crate::frame::{decode_frame, DecodeError, Frame, MAX_ENCODED_FRAME_LEN};
 
@@ -18,13 +18,13 @@ pub struct FrameDecoder<M> {
     _message: PhantomData<fn() -> M>,
 }
 
-impl<M: DeserializeOwned> Default for FrameDecoder<M> {
+impl<M: DeserializeOwned + Serialize> Default for FrameDecoder<M> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<M: DeserializeOwned> FrameDecoder<M> {
+impl<M: DeserializeOwned + Serialize> FrameDecoder<M> {
     /// An empty decoder.
     pub const fn new() -> Self {
         Self {

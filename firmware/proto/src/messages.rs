@@ -9,7 +9,8 @@ pub enum Request {
     /// Liveness and version check; answered with [`Reply::Pong`].
     Ping,
     /// Start (or restart) homing of the steering shaft on the optical switch; answered with
-    /// [`Reply::Ack`] at once. Poll [`Request::ReadTelemetry`] until [`HomingState::Homed`].
+    /// [`Reply::HomingStarted`] at once. Poll [`Request::ReadTelemetry`] until its
+    /// `homing_generation` is that one and [`HomingState::Homed`].
     Home,
     /// Move the steering shaft (the direction of the vibration force) to an absolute angle.
     /// Refused with [`NakReason::NotHomed`] before homing has finished.
@@ -33,8 +34,9 @@ pub enum Request {
 }
 
 impl Request {
-    /// Whether sending this request twice has the same effect as sending it once, which is what
-    /// makes it safe for the host to retry after a lost reply. `Home` restarts homing, so it is not.
+    /// Whether sending this request twice has the same effect as sending it once. `Home` restarts
+    /// homing, so it is not; it is still safe to retry with the same sequence number, which the
+    /// finger answers from its reply cache instead of executing again.
     pub const fn is_idempotent(&self) -> bool {
         !matches!(self, Request::Home)
     }
@@ -56,6 +58,12 @@ pub enum Reply {
     Nak(NakReason),
     /// Answer to [`Request::ReadTelemetry`].
     Telemetry(Telemetry),
+    /// Answer to [`Request::Home`]: homing number `generation` (counted from 1 since power-up)
+    /// has started.
+    HomingStarted {
+        /// Telemetry's `homing_generation` while this homing runs and after it ends.
+        generation: u16,
+    },
 }
 
 /// Why a request was refused. Stable numeric meaning only within one protocol version.
@@ -73,6 +81,9 @@ pub enum NakReason {
     BadCrc,
     /// The frame passed its CRC but its body is not a request of this version.
     Malformed,
+    /// The frame's sequence number is older than the last one executed in its epoch (a replay or
+    /// a frame overtaken on the way): not executed.
+    Stale,
 }
 
 /// Sense of rotation of the ERM, i.e. the H-bridge polarity.
@@ -151,4 +162,6 @@ pub struct Telemetry {
     pub erm_spin: Spin,
     /// ERM PWM duty, 0..=1.
     pub erm_duty: f32,
+    /// Homings started since power-up (0: none yet); [`Reply::HomingStarted`] names each.
+    pub homing_generation: u16,
 }

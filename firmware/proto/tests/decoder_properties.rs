@@ -70,9 +70,9 @@ proptest! {
         for (garbage, request, seq) in &parts {
             stream.extend_from_slice(garbage);
             let mut out = [0u8; MAX_ENCODED_FRAME_LEN];
-            let len = encode_frame(*seq, request, &mut out).unwrap();
+            let len = encode_frame(0x5EED, *seq, request, &mut out).unwrap();
             stream.extend_from_slice(&out[..len]);
-            sent.push(Frame { seq: *seq, message: *request });
+            sent.push(Frame { epoch: 0x5EED, seq: *seq, message: *request });
         }
         let mut decoder = FrameDecoder::<Request>::new();
         let received: Vec<Frame<Request>> =
@@ -90,13 +90,13 @@ proptest! {
         flips in proptest::collection::vec((any::<prop::sample::Index>(), 1u8..=255), 1..3),
     ) {
         let mut out = [0u8; MAX_ENCODED_FRAME_LEN];
-        let len = encode_frame(seq, &request, &mut out).unwrap();
+        let len = encode_frame(0x5EED, seq, &request, &mut out).unwrap();
         let mut bytes = out[..len].to_vec();
         for (index, mask) in &flips {
             let i = 1 + index.index(len - 2);
             bytes[i] ^= mask;
         }
-        let original = Frame { seq, message: request };
+        let original = Frame { epoch: 0x5EED, seq, message: request };
         let mut decoder = FrameDecoder::<Request>::new();
         for frame in bytes.iter().filter_map(|&b| decoder.push(b)).filter_map(Result::ok) {
             // Flips that cancel out (or land on equal bytes) may leave the frame intact.

@@ -2,6 +2,9 @@
 
 use vfm_proto::*;
 
+/// The connection epoch the test frames carry.
+const EPOCH: u16 = 0x5EED;
+
 fn all_requests() -> Vec<Request> {
     vec![
         Request::Ping,
@@ -37,6 +40,7 @@ fn full_telemetry() -> Telemetry {
         erm_frequency_hz: u16::MAX,
         erm_spin: Spin::Reverse,
         erm_duty: 1.0,
+        homing_generation: u16::MAX,
     }
 }
 
@@ -51,6 +55,7 @@ fn all_replies() -> Vec<Reply> {
             },
         },
         Reply::Ack,
+        Reply::HomingStarted { generation: 7 },
         Reply::Telemetry(Telemetry::default()),
         Reply::Telemetry(full_telemetry()),
     ];
@@ -61,6 +66,7 @@ fn all_replies() -> Vec<Reply> {
         NakReason::BadVersion,
         NakReason::BadCrc,
         NakReason::Malformed,
+        NakReason::Stale,
     ] {
         replies.push(Reply::Nak(reason));
     }
@@ -69,11 +75,13 @@ fn all_replies() -> Vec<Reply> {
 
 fn encode<M: serde::Serialize>(seq: u16, message: &M) -> Vec<u8> {
     let mut out = [0u8; MAX_ENCODED_FRAME_LEN];
-    let len = encode_frame(seq, message, &mut out).expect("fits");
+    let len = encode_frame(EPOCH, seq, message, &mut out).expect("fits");
     out[..len].to_vec()
 }
 
-fn decode_all<M: serde::de::DeserializeOwned>(bytes: &[u8]) -> Vec<Result<Frame<M>, DecodeError>> {
+fn decode_all<M: serde::de::DeserializeOwned + serde::Serialize>(
+    bytes: &[u8],
+) -> Vec<Result<Frame<M>, DecodeError>> {
     let mut decoder = FrameDecoder::<M>::new();
     bytes.iter().filter_map(|&b| decoder.push(b)).collect()
 }
@@ -86,6 +94,7 @@ fn every_request_round_trips() {
         assert_eq!(
             decoded,
             vec![Ok(Frame {
+                epoch: EPOCH,
                 seq,
                 message: request
             })]
@@ -101,6 +110,7 @@ fn every_reply_round_trips() {
         assert_eq!(
             decoded,
             vec![Ok(Frame {
+                epoch: EPOCH,
                 seq,
                 message: reply
             })]
@@ -158,7 +168,10 @@ fn corrupt_crc_is_reported_with_its_sequence_number() {
     bytes.push(0);
     assert_eq!(
         decode_all::<Request>(&bytes),
-        vec![Err(DecodeError::BadCrc { seq: 0x0BAD })]
+        vec![Err(DecodeError::BadCrc {
+            epoch: EPOCH,
+            seq: 0x0BAD
+        })]
     );
 }
 
@@ -194,14 +207,17 @@ fn decoder_resynchronises_after_garbage() {
         frames,
         vec![
             Frame {
+                epoch: EPOCH,
                 seq: 1,
                 message: Request::Ping
             },
             Frame {
+                epoch: EPOCH,
                 seq: 2,
                 message: Request::Stop
             },
             Frame {
+                epoch: EPOCH,
                 seq: 3,
                 message: Request::Home
             },
@@ -217,11 +233,13 @@ fn decoder_resynchronises_after_garbage() {
 #[test]
 fn frame_of_another_version_is_refused_with_its_version() {
     let mut out = [0u8; MAX_ENCODED_FRAME_LEN];
-    let len = encode_frame_with_version(PROTOCOL_VERSION + 1, 9, &Request::Ping, &mut out).unwrap();
+    let len = encode_frame_with_version(PROTOCOL_VERSION + 1, EPOCH, 9, &Request::Ping, &mut out)
+        .unwrap();
     assert_eq!(
         decode_all::<Request>(&out[..len]),
         vec![Err(DecodeError::VersionMismatch {
             version: PROTOCOL_VERSION + 1,
+            epoch: EPOCH,
             seq: 9
         })]
     );
@@ -232,14 +250,20 @@ fn reply_bytes_are_not_a_request() {
     // A host that hears its own echo, or a wrong peer, must not act on it.
     let bytes = encode(5, &Reply::Telemetry(full_telemetry()));
     let results = decode_all::<Request>(&bytes);
-    assert_eq!(results, vec![Err(DecodeError::Malformed { seq: 5 })]);
+    assert_eq!(
+        results,
+        vec![Err(DecodeError::Malformed {
+            epoch: EPOCH,
+            seq: 5
+        })]
+    );
 }
 
 #[test]
 fn small_output_buffer_is_an_error_not_a_panic() {
     let mut out = [0u8; 4];
     assert_eq!(
-        encode_frame(0, &Request::Ping, &mut out),
+        encode_frame(0, 0, &Request::Ping, &mut out),
         Err(EncodeError::BufferTooSmall)
     );
 }
@@ -255,11 +279,139 @@ fn only_home_is_not_idempotent() {
     }
 }
 
+/// A version-1 peer (3-byte header, CRC-16) is recognised and refused by its version.
 #[test]
-fn wire_example_in_the_readme_is_what_we_send() {
-    // firmware/README.md documents this exact frame; the header and CRC must never drift.
+fn a_version_1_frame_is_refused_as_version_1() {
+    let mut out = [0u8; MAX_ENCODED_FRAME_LEN];
+    for request in all_requests() {
+        let len = encode_v1_frame(77, &request, &mut out).unwrap();
+        assert_eq!(
+            decode_all::<Request>(&out[..len]),
+            vec![Err(DecodeError::VersionMismatch {
+                version: 1,
+                epoch: 0,
+                seq: 77
+            })],
+            "{request:?}"
+        );
+    }
+}
+
+/// Postcard reads an over-long varint (0x80 0x00 for 0) as the number: a body that is not the
+/// message's one canonical encoding, or has trailing bytes, is refused even with a valid CRC.
+#[test]
+fn non_canonical_bodies_and_trailing_bytes_are_refused() {
+    let frame_of = |body: &[u8]| {
+        let mut raw = vec![PROTOCOL_VERSION];
+        raw.extend(EPOCH.to_le_bytes());
+        raw.extend(3u16.to_le_bytes());
+        raw.extend(body);
+        let crc = FRAME_CRC.checksum(&raw);
+        raw.extend(crc.to_le_bytes());
+        let mut bytes = vec![0];
+        bytes.extend(cobs::encode_vec(&raw));
+        bytes.push(0);
+        bytes
+    };
+    // SetErm is variant 3: frequency 200 (varint 0xC8 0x01), spin Forward (0)
+    let canonical = [3u8, 0xC8, 0x01, 0];
     assert_eq!(
-        encode(1, &Request::Ping),
-        [0x00, 0x03, 0x01, 0x01, 0x01, 0x03, 0x44, 0xC5, 0x00]
+        decode_all::<Request>(&frame_of(&canonical)),
+        vec![Ok(Frame {
+            epoch: EPOCH,
+            seq: 3,
+            message: Request::SetErm {
+                frequency_hz: 200,
+                spin: Spin::Forward
+            }
+        })]
     );
+    let malformed = vec![Err(DecodeError::Malformed {
+        epoch: EPOCH,
+        seq: 3,
+    })];
+    // the same frequency as an over-long varint, and the frame with a byte after its body
+    assert_eq!(
+        decode_all::<Request>(&frame_of(&[3, 0xC8, 0x81, 0x00, 0])),
+        malformed
+    );
+    assert_eq!(
+        decode_all::<Request>(&frame_of(&[3, 0xC8, 0x01, 0, 0])),
+        malformed
+    );
+    // a client that writes the frequency as two little-endian bytes (the header's convention)
+    assert_eq!(
+        decode_all::<Request>(&frame_of(&[3, 0xC8, 0x00, 0])),
+        malformed
+    );
+}
+
+#[test]
+fn wire_example_in_the_docs_is_what_we_send() {
+    // docs/protocol.md and firmware/README.md document this exact frame: the version-2 ping of
+    // epoch 0x5EED, sequence number 1.
+    let bytes = encode(1, &Request::Ping);
+    assert_eq!(bytes, WIRE_EXAMPLE_PING, "{bytes:02X?}");
+}
+
+/// CRC-32C's check value, as the docs give it.
+#[test]
+fn the_frame_crc_is_crc_32c() {
+    assert_eq!(FRAME_CRC.checksum(b"123456789"), 0xE306_9283);
+}
+
+const WIRE_EXAMPLE_PING: [u8; 13] = [
+    0x00, 0x05, 0x02, 0xED, 0x5E, 0x01, 0x01, 0x05, 0x51, 0x01, 0x4C, 0x06, 0x00,
+];
+
+/// `proto/test-vectors.txt`: every request and reply kind as it goes on the wire (epoch 0x5EED),
+/// the file docs/protocol.md points a client author to. A line is `name | hex bytes`.
+/// `VFM_BLESS=1` rewrites it after a deliberate protocol change.
+#[test]
+fn the_test_vector_file_is_what_we_send() {
+    let mut lines = vec![format!(
+        "# VFM finger protocol v{PROTOCOL_VERSION} test vectors: name | frame on the wire (hex, \
+         delimiters included). Epoch 0x5EED; the sequence number is the line's number. Checked by \
+         firmware/proto/tests/frames.rs."
+    )];
+    let mut seq = 0u16;
+    let mut add = |name: String, bytes: Vec<u8>| {
+        let hex: Vec<String> = bytes.iter().map(|b| format!("{b:02X}")).collect();
+        lines.push(format!("{name} | {}", hex.join(" ")));
+    };
+    for request in all_requests() {
+        seq += 1;
+        add(
+            format!("request seq {seq}: {request:?}"),
+            encode(seq, &request),
+        );
+    }
+    for reply in all_replies() {
+        seq += 1;
+        add(format!("reply seq {seq}: {reply:?}"), encode(seq, &reply));
+    }
+    let text = lines.join("\n") + "\n";
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("test-vectors.txt");
+    if std::env::var_os("VFM_BLESS").is_some() {
+        std::fs::write(&path, &text).unwrap();
+    }
+    let shipped = std::fs::read_to_string(&path).unwrap_or_default();
+    assert_eq!(
+        shipped, text,
+        "proto/test-vectors.txt differs from what we send (VFM_BLESS=1 after a deliberate change)"
+    );
+    // and every vector decodes back to its message
+    for line in shipped.lines().skip(1) {
+        let (name, hex) = line.split_once(" | ").unwrap();
+        let bytes: Vec<u8> = hex
+            .split(' ')
+            .map(|h| u8::from_str_radix(h, 16).unwrap())
+            .collect();
+        let ok = if name.starts_with("request") {
+            decode_all::<Request>(&bytes).iter().all(Result::is_ok)
+        } else {
+            decode_all::<Reply>(&bytes).iter().all(Result::is_ok)
+        };
+        assert!(ok, "{name} does not decode");
+    }
 }
