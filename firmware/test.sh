@@ -84,7 +84,7 @@ done
 
 export CARGO_TARGET_DIR="$cache/firmware-target"
 step "host tests: vfm-proto, vfm-logic, vfm-link"
-(cd "$here" && cargo test --workspace --locked -- --skip qemu_firmware_in_the_loop)
+(cd "$here" && cargo test --workspace --locked -- --skip qemu_firmware)
 
 step "firmware in the loop: QEMU netduinoplus2 driven by vfm-link over a pty"
 (cd "$here" && VFM_QEMU_ELF="$(elf_of qemu-netduinoplus2)" \

@@ -14,6 +14,8 @@ use std::time::{Duration, Instant};
 
 use vfm_link::{HomingState, Link, LinkConfig, Spin, PROTOCOL_VERSION};
 
+mod common;
+
 /// Kills QEMU however the test ends.
 struct Qemu(Child);
 
@@ -76,11 +78,11 @@ fn start_qemu(qemu: &str, elf: &str) -> (Qemu, String) {
     panic!("QEMU did not report a pty for USART2 within 20 s");
 }
 
-#[test]
-fn qemu_firmware_in_the_loop() {
+/// QEMU and the firmware ELF, or `None` (with the loud skip message) where they are missing.
+fn qemu_and_elf() -> Option<(String, String)> {
     let Ok(elf) = env::var("VFM_QEMU_ELF") else {
         skip("VFM_QEMU_ELF is not set (run firmware/test.sh, or point it at the built ELF)");
-        return;
+        return None;
     };
     let qemu = env::var("VFM_QEMU_BIN").unwrap_or_else(|_| "qemu-system-arm".into());
     if Command::new(&qemu)
@@ -90,13 +92,47 @@ fn qemu_firmware_in_the_loop() {
         .is_err()
     {
         skip("qemu-system-arm not found (apt-get install qemu-system-arm)");
-        return;
+        return None;
     }
     assert!(
         std::path::Path::new(&elf).exists(),
         "VFM_QEMU_ELF={elf} does not exist"
     );
+    Some((qemu, elf))
+}
 
+/// The firmware itself (its server, reply cache and logic, cross-compiled for the MCU) through
+/// the damaging relay: 3000 operations, none wrong, none reported failed that ran.
+#[test]
+fn qemu_firmware_through_a_damaging_relay() {
+    let Some((qemu, elf)) = qemu_and_elf() else {
+        return;
+    };
+    let (_qemu, pty) = start_qemu(&qemu, &elf);
+    let port = serialport::new(&pty, 115_200)
+        .timeout(Duration::from_millis(2))
+        .open_native()
+        .expect("open QEMU's pty");
+    // guest time runs unevenly in QEMU: a longer wait per attempt than on a pty
+    let outcome = common::run_through_a_damaging_relay(port, Duration::from_millis(100), 3000);
+    let summary = &outcome.summary;
+    eprintln!("{summary}");
+    assert!(
+        outcome.up_damaged > 200 && outcome.down_damaged > 200,
+        "too little damage: {summary}"
+    );
+    assert_eq!(outcome.wrong_states, 0, "wrong states: {summary}");
+    assert_eq!(
+        outcome.failed_but_executed, 0,
+        "reported failed but executed: {summary}"
+    );
+}
+
+#[test]
+fn qemu_firmware_in_the_loop() {
+    let Some((qemu, elf)) = qemu_and_elf() else {
+        return;
+    };
     let (_qemu, pty) = start_qemu(&qemu, &elf);
     let mut link = Link::open(&pty, LinkConfig::default()).expect("open QEMU's pty");
 

@@ -28,8 +28,22 @@ pub struct FingerConfig {
     /// Homing gives up (and latches a fault) after this long without finding the edge, ms.
     /// One slow shaft revolution takes about 1.6 s at the default duty.
     pub homing_timeout_ms: u32,
+    /// Homing also gives up after the shaft turned this far without the switch's edge, deg: one
+    /// turn always meets the edge, so a switch that never changes is broken.
+    pub homing_max_travel_deg: f32,
     /// Start homing at power-up, as the thesis' controller does.
     pub home_on_power_up: bool,
+    /// A steering duty at least this large (either sign)...
+    pub stall_duty: f32,
+    /// ...held this long (ms) while the encoder moves fewer than `stall_min_counts` counts the
+    /// commanded way is a stalled shaft or a dead or reversed encoder: steering is unpowered and
+    /// `faults.steering_fault` latched.
+    pub stall_time_ms: u32,
+    /// See `stall_time_ms`.
+    pub stall_min_counts: i32,
+    /// Fastest change of the ERM's signed duty, per second: a change of sense ramps through zero
+    /// (full scale in 1/this s) instead of reversing the bridge at speed.
+    pub erm_slew_per_s: f32,
     /// Lowest accepted non-zero ERM frequency, Hz: below it the ERM stalls.
     pub erm_min_hz: u16,
     /// Highest accepted ERM frequency, Hz.
@@ -51,7 +65,12 @@ impl Default for FingerConfig {
             home_angle_deg: 0.0,
             homing_seek_duty: -0.25,
             homing_timeout_ms: 6000,
+            homing_max_travel_deg: 540.0,
             home_on_power_up: true,
+            stall_duty: 0.5,
+            stall_time_ms: 300,
+            stall_min_counts: 8,
+            erm_slew_per_s: 10.0,
             erm_min_hz: 50,
             erm_max_hz: 300,
             erm_hz_at_full_duty: 320.0,

@@ -6,7 +6,7 @@ use vfm_proto::{
 
 use crate::config::FingerConfig;
 use crate::encoder::EncoderExtender;
-use crate::erm::{erm_drive, ErmDrive};
+use crate::erm::{erm_drive, BridgeDirection, ErmDrive};
 use crate::homing::{Homing, HomingCommand};
 use crate::pi::PiController;
 use crate::time::elapsed_ms;
@@ -59,6 +59,12 @@ pub struct Finger {
     outputs: ActuatorOutputs,
     /// Homings started since power-up (the power-up one included).
     homing_generation: u16,
+    /// The ERM's signed duty as ramped (+ forward, − reverse).
+    erm_signed_duty: f32,
+    /// Since when the steering has been driven hard, and the encoder count then.
+    hard_drive_since: Option<(u32, i32, f32)>,
+    /// The tick seen by the last [`Finger::control_ticked_since_last_check`].
+    last_checked_tick_ms: Option<u32>,
 }
 
 impl Finger {
@@ -81,6 +87,9 @@ impl Finger {
             sensors: SensorInputs::default(),
             outputs: ActuatorOutputs::default(),
             homing_generation: u16::from(config.home_on_power_up),
+            erm_signed_duty: 0.0,
+            hard_drive_since: None,
+            last_checked_tick_ms: None,
         }
     }
 
@@ -164,9 +173,9 @@ impl Finger {
                     || (self.config.erm_min_hz..=self.config.erm_max_hz).contains(&frequency_hz);
                 if !in_range {
                     Reply::Nak(NakReason::OutOfRange)
-                } else if frequency_hz != 0 && self.faults.host_silence {
+                } else if frequency_hz != 0 && self.faults.any() {
                     // Turning the ERM off is always allowed; turning it on needs the host to
-                    // acknowledge that it went silent.
+                    // acknowledge every latched fault first.
                     Reply::Nak(NakReason::Faulted)
                 } else {
                     self.erm_frequency_hz = frequency_hz;
@@ -205,12 +214,15 @@ impl Finger {
         if core::mem::take(&mut self.homing_requested) {
             self.homing.start(now_ms, sensors.optical_switch_blocked);
         }
+        let max_travel_counts =
+            (self.config.homing_max_travel_deg / self.config.shaft_deg_per_count()) as i32;
         let homing = self.homing.step(
             now_ms,
             sensors.optical_switch_blocked,
             count,
             self.config.homing_seek_duty,
             self.config.homing_timeout_ms,
+            max_travel_counts,
         );
         let steering_duty = match homing {
             HomingCommand::Drive { duty } => duty,
@@ -233,18 +245,97 @@ impl Finger {
             },
         };
 
+        let steering_duty = self.check_stall(now_ms, count, steering_duty);
+
         if self.erm_frequency_hz != 0 && self.watchdog.expired(now_ms) {
-            self.erm_frequency_hz = 0;
             self.faults.host_silence = true;
         }
-        let erm = erm_drive(
+        // No vibration while any fault is latched: the host must see and clear it first.
+        if self.faults.any() {
+            self.erm_frequency_hz = 0;
+        }
+        let erm = self.ramped_erm(dt_s);
+
+        self.outputs = ActuatorOutputs { steering_duty, erm };
+        self.outputs
+    }
+
+    /// A hard steering drive the encoder does not follow (the commanded way) is a stall or a
+    /// dead or reversed encoder: latch the fault and unpower the steering, or the PI would hold
+    /// the motor saturated against whatever blocks it.
+    fn check_stall(&mut self, now_ms: u32, count: i32, duty: f32) -> f32 {
+        if self.faults.steering_fault {
+            self.steering_target_deg = None;
+            return 0.0;
+        }
+        if duty.abs() < self.config.stall_duty {
+            self.hard_drive_since = None;
+            return duty;
+        }
+        let (since_ms, since_count, since_duty) =
+            *self.hard_drive_since.get_or_insert((now_ms, count, duty));
+        if since_duty.signum() != duty.signum() {
+            self.hard_drive_since = Some((now_ms, count, duty));
+            return duty;
+        }
+        if elapsed_ms(now_ms, since_ms) >= self.config.stall_time_ms as i32 {
+            // positive duty turns the shaft towards increasing counts
+            let moved = count.wrapping_sub(since_count) as f32 * duty.signum();
+            if moved < self.config.stall_min_counts as f32 {
+                self.faults.steering_fault = true;
+                self.steering_target_deg = None;
+                self.homing.abort();
+                self.hard_drive_since = None;
+                return 0.0;
+            }
+            self.hard_drive_since = Some((now_ms, count, duty));
+        }
+        duty
+    }
+
+    /// The ERM's drive with its signed duty ramped at `erm_slew_per_s`: a change of sense passes
+    /// through zero instead of reversing the bridge at speed. Off is immediate.
+    fn ramped_erm(&mut self, dt_s: f32) -> ErmDrive {
+        let target = erm_drive(
             self.erm_frequency_hz,
             self.erm_spin,
             self.config.erm_hz_at_full_duty,
         );
+        let target_signed = match target.direction {
+            BridgeDirection::Forward => target.duty,
+            BridgeDirection::Reverse => -target.duty,
+            BridgeDirection::Coast => 0.0,
+        };
+        if target_signed == 0.0 {
+            // Off is off at once (a stop, a fault): only changes of speed and sense are ramped.
+            self.erm_signed_duty = 0.0;
+            return ErmDrive::OFF;
+        }
+        let step = self.config.erm_slew_per_s * dt_s;
+        let delta = (target_signed - self.erm_signed_duty).clamp(-step, step);
+        self.erm_signed_duty += delta;
+        let duty = self.erm_signed_duty;
+        if duty > 0.0 {
+            ErmDrive {
+                duty,
+                direction: BridgeDirection::Forward,
+            }
+        } else if duty < 0.0 {
+            ErmDrive {
+                duty: -duty,
+                direction: BridgeDirection::Reverse,
+            }
+        } else {
+            ErmDrive::OFF
+        }
+    }
 
-        self.outputs = ActuatorOutputs { steering_duty, erm };
-        self.outputs
+    /// Whether the control loop ran a tick since the last call: the board feeds its hardware
+    /// watchdog only then, so a stalled tick source (not only a stalled main loop) resets it.
+    pub fn control_ticked_since_last_check(&mut self) -> bool {
+        let ticked = self.last_tick_ms != self.last_checked_tick_ms;
+        self.last_checked_tick_ms = self.last_tick_ms;
+        ticked
     }
 
     /// A snapshot for the host.

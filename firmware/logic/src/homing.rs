@@ -1,4 +1,5 @@
-//! Homing state machine: find the optical switch edge, or give up after a timeout.
+//! Homing state machine: find the optical switch edge, or give up after a timeout or a travel
+//! longer than one turn needs.
 
 use vfm_proto::HomingState;
 
@@ -32,6 +33,8 @@ pub enum HomingCommand {
 pub struct Homing {
     state: HomingState,
     started_ms: u32,
+    /// Encoder count at the homing's first tick: the travel is measured from it.
+    start_count: Option<i32>,
 }
 
 impl Default for Homing {
@@ -46,6 +49,7 @@ impl Homing {
         Self {
             state: HomingState::NotHomed,
             started_ms: 0,
+            start_count: None,
         }
     }
 
@@ -62,6 +66,7 @@ impl Homing {
     /// Begin (or restart) homing; any previous reference is forgotten.
     pub fn start(&mut self, now_ms: u32, switch_blocked: bool) {
         self.started_ms = now_ms;
+        self.start_count = None;
         self.state = if switch_blocked {
             HomingState::BackingOff
         } else {
@@ -90,11 +95,16 @@ impl Homing {
         count: i32,
         seek_duty: f32,
         timeout_ms: u32,
+        max_travel_counts: i32,
     ) -> HomingCommand {
         if !self.is_running() {
             return HomingCommand::Idle;
         }
-        if elapsed_ms(now_ms, self.started_ms) > timeout_ms as i32 {
+        let start = *self.start_count.get_or_insert(count);
+        let travelled = count.wrapping_sub(start).unsigned_abs();
+        if elapsed_ms(now_ms, self.started_ms) > timeout_ms as i32
+            || travelled > max_travel_counts.unsigned_abs()
+        {
             self.state = HomingState::NotHomed;
             return HomingCommand::TimedOut;
         }
@@ -123,20 +133,20 @@ mod tests {
         let mut h = Homing::new();
         h.start(0, true);
         assert_eq!(
-            h.step(1, true, 0, -0.25, 1000),
+            h.step(1, true, 0, -0.25, 1000, 10_000),
             HomingCommand::Drive { duty: 0.25 }
         );
         assert_eq!(
-            h.step(2, false, 5, -0.25, 1000),
+            h.step(2, false, 5, -0.25, 1000, 10_000),
             HomingCommand::Drive { duty: -0.25 }
         );
         assert_eq!(h.state(), HomingState::Seeking);
         assert_eq!(
-            h.step(3, true, 4, -0.25, 1000),
+            h.step(3, true, 4, -0.25, 1000, 10_000),
             HomingCommand::Found { count: 4 }
         );
         assert_eq!(h.state(), HomingState::Homed);
-        assert_eq!(h.step(4, true, 4, -0.25, 1000), HomingCommand::Idle);
+        assert_eq!(h.step(4, true, 4, -0.25, 1000, 10_000), HomingCommand::Idle);
     }
 
     #[test]
@@ -144,10 +154,13 @@ mod tests {
         let mut h = Homing::new();
         h.start(u32::MAX - 10, false); // across the tick wrap on purpose
         assert_eq!(
-            h.step(500, false, 0, -0.25, 1000),
+            h.step(500, false, 0, -0.25, 1000, 10_000),
             HomingCommand::Drive { duty: -0.25 }
         );
-        assert_eq!(h.step(990, false, 0, -0.25, 1000), HomingCommand::TimedOut);
+        assert_eq!(
+            h.step(990, false, 0, -0.25, 1000, 10_000),
+            HomingCommand::TimedOut
+        );
         assert_eq!(h.state(), HomingState::NotHomed);
     }
 }

@@ -465,3 +465,167 @@ fn server_answers_retries_from_its_cache_and_refuses_stale_frames() {
         Reply::HomingStarted { generation: 3 }
     );
 }
+
+impl Rig {
+    /// Like `run_ms`, with the sensors as a broken part reports them.
+    fn run_ms_with(&mut self, ms: u32, mut sensors: impl FnMut(SensorInputs) -> SensorInputs) {
+        for _ in 0..ms {
+            self.now_ms = self.now_ms.wrapping_add(1);
+            let outputs = self.finger.step(self.now_ms, sensors(self.plant.sensors()));
+            self.plant.step(1, &outputs);
+        }
+    }
+
+    fn signed_erm_duty(&self) -> f32 {
+        let erm = self.finger.outputs().erm;
+        match erm.direction {
+            BridgeDirection::Forward => erm.duty,
+            BridgeDirection::Reverse => -erm.duty,
+            BridgeDirection::Coast => 0.0,
+        }
+    }
+}
+
+/// A switch that always reads blocked (broken, or its flag stuck in the beam) backs off for
+/// ever: homing gives up after its 540° of travel, long before its 6 s timeout.
+#[test]
+fn a_switch_stuck_blocked_stops_homing_by_its_travel() {
+    let mut rig = Rig::default();
+    let start_deg = rig.plant.shaft_angle_deg();
+    let mut ms = 0;
+    while !rig.finger.faults().homing_timeout && ms < 6000 {
+        rig.run_ms_with(1, |s| SensorInputs {
+            optical_switch_blocked: true,
+            ..s
+        });
+        ms += 1;
+    }
+    let travelled = (rig.plant.shaft_angle_deg() - start_deg).abs();
+    assert!(
+        rig.finger.faults().homing_timeout,
+        "homing still running after {ms} ms"
+    );
+    assert!(ms < 5000, "gave up only after {ms} ms");
+    assert!(travelled <= 560.0, "the shaft turned {travelled:.0}°");
+    assert_eq!(rig.finger.outputs().steering_duty, 0.0);
+}
+
+/// A dead encoder (the count never changes) and a reversed one (it runs the wrong way) leave the
+/// PI saturated: the finger latches a steering fault and unpowers the motor within half a second.
+#[test]
+fn a_dead_or_reversed_encoder_latches_a_steering_fault_and_unpowers_the_motor() {
+    for reversed in [false, true] {
+        let mut rig = Rig::default();
+        assert!(rig.run_until_homed(15_000));
+        rig.run_ms(200);
+        let frozen = rig.plant.sensors().encoder_raw;
+        let broken = |s: SensorInputs| SensorInputs {
+            encoder_raw: if reversed {
+                frozen.wrapping_sub(s.encoder_raw.wrapping_sub(frozen))
+            } else {
+                frozen
+            },
+            ..s
+        };
+        assert_eq!(
+            rig.request(Request::SetSteeringAngle { angle_deg: 90.0 }),
+            Reply::Ack
+        );
+        let mut ms = 0;
+        while !rig.finger.faults().steering_fault && ms < 2000 {
+            rig.run_ms_with(1, broken);
+            ms += 1;
+        }
+        assert!(
+            rig.finger.faults().steering_fault,
+            "reversed {reversed}: no fault"
+        );
+        assert!(ms <= 500, "reversed {reversed}: fault after {ms} ms");
+        rig.run_ms_with(10, broken);
+        assert_eq!(rig.finger.outputs().steering_duty, 0.0);
+        assert_eq!(rig.telemetry().steering_target_deg, None);
+    }
+}
+
+/// While any fault is latched the ERM stays off: a running ERM stops, and turning it on is refused
+/// until the host clears the fault.
+#[test]
+fn the_erm_stays_off_while_any_fault_is_latched() {
+    let mut rig = Rig::new(
+        FingerConfig::default(),
+        PlantConfig {
+            switch_connected: false,
+            ..PlantConfig::default()
+        },
+    );
+    let on = Request::SetErm {
+        frequency_hz: 200,
+        spin: Spin::Forward,
+    };
+    assert_eq!(rig.request(on), Reply::Ack);
+    rig.run_ms(100);
+    assert!(rig.finger.outputs().erm.is_on());
+    // the unplugged switch: homing times out into a fault
+    for _ in 0..8000 {
+        rig.request(Request::ReadTelemetry); // the host is there: no silence fault
+        rig.run_ms(1);
+    }
+    assert!(rig.finger.faults().homing_timeout);
+    assert!(
+        !rig.finger.outputs().erm.is_on(),
+        "the ERM ran with a fault latched"
+    );
+    assert_eq!(rig.request(on), Reply::Nak(NakReason::Faulted));
+    assert_eq!(rig.request(Request::ClearFault), Reply::Ack);
+    assert_eq!(rig.request(on), Reply::Ack);
+}
+
+/// Reversing a running ERM ramps its drive through zero (no reversal of the bridge at speed), at
+/// most `erm_slew_per_s` per second.
+#[test]
+fn reversing_the_erm_ramps_through_zero() {
+    let mut rig = Rig::default();
+    let config = *rig.finger.config();
+    rig.request(Request::SetErm {
+        frequency_hz: 250,
+        spin: Spin::Forward,
+    });
+    rig.run_ms(300);
+    let full = rig.signed_erm_duty();
+    assert!(full > 0.7, "forward duty {full}");
+    rig.request(Request::SetErm {
+        frequency_hz: 250,
+        spin: Spin::Reverse,
+    });
+    let mut previous = full;
+    let mut passed_zero = false;
+    for _ in 0..300 {
+        rig.request(Request::ReadTelemetry);
+        rig.run_ms(1);
+        let now = rig.signed_erm_duty();
+        assert!(
+            (now - previous).abs() <= config.erm_slew_per_s * 1e-3 + 1e-6,
+            "the duty jumped {previous} -> {now}"
+        );
+        passed_zero |= now.abs() < 0.011;
+        previous = now;
+    }
+    assert!(passed_zero);
+    assert!((previous + full).abs() < 1e-3, "ended at {previous}");
+}
+
+/// The board feeds its hardware watchdog only after a control tick: a loop that spins with its
+/// tick source stopped gets no feed.
+#[test]
+fn the_hardware_watchdog_is_fed_only_after_control_ticks() {
+    let mut rig = Rig::default();
+    assert!(!rig.finger.control_ticked_since_last_check(), "no tick yet");
+    rig.run_ms(1);
+    assert!(rig.finger.control_ticked_since_last_check());
+    assert!(
+        !rig.finger.control_ticked_since_last_check(),
+        "the same tick twice"
+    );
+    rig.run_ms(1);
+    assert!(rig.finger.control_ticked_since_last_check());
+}

@@ -117,7 +117,11 @@ fn main() -> ! {
     let mut reply = [0u8; MAX_ENCODED_FRAME_LEN];
     bridge_standby.set_high();
     loop {
-        watchdog.feed();
+        // Fed only when the control loop ticked since the last pass: a stalled SysTick, not only
+        // a hung main loop, lets the IWDG reset the chip.
+        if server.finger_mut().control_ticked_since_last_check() {
+            watchdog.feed();
+        }
         // One control step per elapsed millisecond, so the loop's period stays fixed even when a
         // reply kept it busy for a few ms.
         let now_ms = MILLIS.load(Ordering::Relaxed);

@@ -115,14 +115,18 @@ pub enum HomingState {
 pub struct Faults {
     /// No valid frame arrived for the silence timeout while the ERM ran, so the ERM was stopped.
     pub host_silence: bool,
-    /// Homing did not see the optical switch within its timeout.
+    /// Homing did not see the optical switch's edge within its timeout or its travel (a broken
+    /// switch that reads blocked, a flag that fell off).
     pub homing_timeout: bool,
+    /// The steering motor was driven hard without the encoder following (a stalled shaft, a dead,
+    /// unplugged or reversed encoder): steering was unpowered.
+    pub steering_fault: bool,
 }
 
 impl Faults {
     /// Whether any fault is latched.
     pub const fn any(&self) -> bool {
-        self.host_silence || self.homing_timeout
+        self.host_silence || self.homing_timeout || self.steering_fault
     }
 }
 

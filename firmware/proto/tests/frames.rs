@@ -31,6 +31,7 @@ fn full_telemetry() -> Telemetry {
         faults: Faults {
             host_silence: true,
             homing_timeout: true,
+            steering_fault: true,
         },
         steering_angle_deg: f32::MAX,
         steering_target_deg: Some(f32::MIN),
@@ -414,4 +415,87 @@ fn the_test_vector_file_is_what_we_send() {
         };
         assert!(ok, "{name} does not decode");
     }
+}
+
+/// The fuzzer, seeded: a million corruptions of valid frames (bit flips, 2-4 replaced bytes,
+/// truncations, inserted garbage) and random byte runs never panic the decoder and never decode
+/// to a frame other than the one sent. (CRC-32C lets a random corruption through with probability
+/// 2^-32, so the expected count here is 2e-4; a longer run: `VFM_FUZZ_FRAMES=100000000`.)
+#[test]
+fn a_million_corrupted_frames_never_decode_to_another_frame() {
+    let count: u64 = std::env::var("VFM_FUZZ_FRAMES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1_000_000);
+    let mut state = 0x0123_4567_89AB_CDEFu64;
+    let mut next = move || {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        state.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    };
+    let mut requests = all_requests();
+    requests.push(Request::SetSteeringAngle { angle_deg: 12.25 });
+    let frames: Vec<(Frame<Request>, Vec<u8>)> = requests
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let seq = i as u16 * 977;
+            (
+                Frame {
+                    epoch: EPOCH,
+                    seq,
+                    message: *r,
+                },
+                encode(seq, r),
+            )
+        })
+        .collect();
+    let (mut wrong, mut accepted_unchanged) = (0u64, 0u64);
+    let mut decoder = FrameDecoder::<Request>::new();
+    for _ in 0..count {
+        let (sent, good) = &frames[(next() % frames.len() as u64) as usize];
+        let mut bad = good.clone();
+        let inner = 1..bad.len() - 1;
+        let at = |r: u64| inner.start + (r % inner.len() as u64) as usize;
+        match next() % 5 {
+            0 => {
+                let i = at(next());
+                bad[i] ^= 1 << (next() % 8);
+            }
+            1 => {
+                for _ in 0..2 + next() % 3 {
+                    let i = at(next());
+                    bad[i] = next() as u8;
+                }
+            }
+            2 => {
+                let keep = 1 + (next() % inner.len() as u64) as usize;
+                bad.truncate(keep);
+                bad.push(0);
+            }
+            3 => {
+                let i = at(next());
+                let garbage: Vec<u8> = (0..1 + next() % 6).map(|_| next() as u8).collect();
+                bad.splice(i..i, garbage);
+            }
+            _ => {
+                bad = (0..2 + next() % 80).map(|_| next() as u8).collect();
+            }
+        }
+        decoder.reset();
+        for result in bad.iter().filter_map(|&b| decoder.push(b)) {
+            match result {
+                // what was sent, where the damage missed it (a byte replaced by itself)
+                Ok(frame) if frame == *sent => accepted_unchanged += 1,
+                Ok(_) => wrong += 1,
+                Err(_) => {}
+            }
+        }
+    }
+    assert_eq!(
+        wrong, 0,
+        "{wrong} of {count} corrupted frames decoded as another frame ({accepted_unchanged} \
+         left intact)"
+    );
 }
