@@ -287,6 +287,10 @@ fn nonsense_is_refused_before_anything_runs() {
         ),
         (vec!["sim", "--duration-s", "-1"], "must be > 0"),
         (
+            vec!["sim", "--steer-deg", "400"],
+            "the finger's steering range (got 400)",
+        ),
+        (
             vec!["view", "--duration-s", "-1"],
             "--duration-s must be > 0 (got -1)",
         ),
@@ -452,4 +456,53 @@ fn experiment_with_an_unwritable_out_fails_before_it_runs() {
         "{stderr}"
     );
     std::fs::remove_file(&file).ok();
+}
+
+/// A long experiment keeps what it measured when it is stopped part-way: each trial's row is in
+/// `trials-so-far.csv` as it finishes (Ctrl-C here), and a complete run replaces it by trials.csv.
+#[test]
+fn an_experiment_stopped_part_way_keeps_its_rows() {
+    let out = std::env::temp_dir().join(format!("vfm-so-far-{}", std::process::id()));
+    std::fs::remove_dir_all(&out).ok();
+    let child = vfm()
+        .args([
+            "experiment",
+            "goals",
+            "--trials",
+            "100",
+            "--pose",
+            "truth",
+            "--out",
+        ])
+        .arg(&out)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let so_far = out.join("trials-so-far.csv");
+    let rows = || {
+        std::fs::read_to_string(&so_far)
+            .map(|t| t.lines().count().saturating_sub(1))
+            .unwrap_or(0)
+    };
+    let mut waited = 0;
+    while rows() < 2 && waited < 600 {
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        waited += 1;
+    }
+    assert!(rows() >= 2, "no rows after {} s", waited / 10);
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let ended = child.wait_with_output().unwrap();
+    assert!(!ended.status.success(), "a stopped run is not a success");
+    let kept = rows();
+    assert!(kept >= 2, "{kept} rows kept");
+    assert!(
+        !out.join("trials.csv").exists(),
+        "no complete table from a stopped run"
+    );
+    std::fs::remove_dir_all(&out).ok();
 }

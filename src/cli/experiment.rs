@@ -104,6 +104,9 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
     }
     let goals = random_goals(args.trials, args.seed, args.goal_radius_mm * 1e-3);
     let bar = super::progress_bar(2 * args.trials as u64, "goals");
+    // Each trial's row as it finishes, so a run that stops part-way (Ctrl-C, a lost object)
+    // keeps what it measured; replaced by trials.csv at the end.
+    let so_far = RowsSoFar::create(&args.out.join("trials-so-far.csv"))?;
     // The two strategies are independent chains: one rig each, in parallel.
     let chains: Vec<anyhow::Result<Vec<GoalTrial>>> = [Strategy::Direct, Strategy::ViaOrigin]
         .par_iter()
@@ -122,7 +125,10 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
                 &goals,
                 &settings,
                 &mut vfm_log::RunLogger::new(&mut recorder),
-                |_| bar.inc(1),
+                |trial| {
+                    so_far.add(&trials_csv(std::iter::once(trial)));
+                    bar.inc(1)
+                },
             )?;
             recorder.flush();
             Ok(trials)
@@ -150,12 +156,59 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
         &report,
         args.json.as_ref(),
     )?;
+    so_far.finished();
     print!("{report}");
     println!(
         "\nwrote {}/{{trials.csv,results.json,report.md}}",
         args.out.display()
     );
     Ok(())
+}
+
+/// A CSV whose rows are appended as they are produced (from any thread), removed once the
+/// complete table is written.
+struct RowsSoFar {
+    path: std::path::PathBuf,
+    file: std::sync::Mutex<(std::fs::File, bool)>,
+}
+
+impl RowsSoFar {
+    fn create(path: &std::path::Path) -> anyhow::Result<Self> {
+        if let Some(dir) = path.parent() {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("cannot create {}", dir.display()))?;
+        }
+        let file = std::fs::File::create(path)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            file: std::sync::Mutex::new((file, false)),
+        })
+    }
+
+    /// Appends `csv`'s rows (its header only the first time).
+    fn add(&self, csv: &str) {
+        use std::io::Write;
+        let Ok(mut guard) = self.file.lock() else {
+            return;
+        };
+        let (file, header_written) = &mut *guard;
+        let mut lines = csv.lines();
+        if let Some(header) = lines.next() {
+            if !*header_written {
+                let _ = writeln!(file, "{header}");
+                *header_written = true;
+            }
+        }
+        for line in lines {
+            let _ = writeln!(file, "{line}");
+        }
+        let _ = file.flush();
+    }
+
+    fn finished(self) {
+        std::fs::remove_file(&self.path).ok();
+    }
 }
 
 fn paths(args: PathsArgs) -> anyhow::Result<()> {

@@ -253,6 +253,21 @@ pub fn check_erm_hz(flag: &str, hz: f64, off_ok: bool) -> anyhow::Result<()> {
     )
 }
 
+/// Refuses a steering angle the finger would refuse (`FingerConfig`'s steering range, from the
+/// homing reference).
+pub fn check_steer_deg(flag: &str, deg: f64) -> anyhow::Result<()> {
+    let config = vfm_link::virtual_finger::FingerConfig::default();
+    let (min, max) = (
+        f64::from(config.steering_min_deg),
+        f64::from(config.steering_max_deg),
+    );
+    anyhow::ensure!(
+        deg.is_finite() && (min..=max).contains(&deg),
+        "{flag} must be {min}..{max}°, the finger's steering range (got {deg})"
+    );
+    Ok(())
+}
+
 /// A flag the chosen rig would ignore is an error, not a silent no-op: on the real rig the twin's
 /// flags, on the reduced model the camera's.
 fn refuse_flags_without_effect(args: &RigArgs, given: &dyn Fn(&str) -> bool) -> anyhow::Result<()> {

@@ -75,6 +75,7 @@ pub struct SimArgs {
 pub fn run(args: SimArgs) -> anyhow::Result<()> {
     let object: ObjectKind = args.object.parse()?;
     super::rig_args::check_erm_hz("--freq-hz", args.freq_hz, true)?;
+    super::rig_args::check_steer_deg("--steer-deg", args.steer_deg)?;
     let mut models = args
         .models
         .clone()

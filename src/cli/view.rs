@@ -51,6 +51,7 @@ pub fn run(args: ViewArgs) -> anyhow::Result<()> {
         );
     }
     super::rig_args::check_erm_hz("--freq-hz", args.freq_hz, true)?;
+    super::rig_args::check_steer_deg("--steer-deg", args.steer_deg)?;
     let mut models = args.models.map(ModelSource::Dir).unwrap_or_default();
     if let Some(path) = &args.params {
         models = models.with_params_arg(path)?;
