@@ -167,13 +167,13 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
 
 /// A CSV whose rows are appended as they are produced (from any thread), removed once the
 /// complete table is written.
-struct RowsSoFar {
+pub(super) struct RowsSoFar {
     path: std::path::PathBuf,
     file: std::sync::Mutex<(std::fs::File, bool)>,
 }
 
 impl RowsSoFar {
-    fn create(path: &std::path::Path) -> anyhow::Result<Self> {
+    pub(super) fn create(path: &std::path::Path) -> anyhow::Result<Self> {
         if let Some(dir) = path.parent() {
             std::fs::create_dir_all(dir)
                 .with_context(|| format!("cannot create {}", dir.display()))?;
@@ -187,7 +187,7 @@ impl RowsSoFar {
     }
 
     /// Appends `csv`'s rows (its header only the first time).
-    fn add(&self, csv: &str) {
+    pub(super) fn add(&self, csv: &str) {
         use std::io::Write;
         let Ok(mut guard) = self.file.lock() else {
             return;
@@ -206,7 +206,7 @@ impl RowsSoFar {
         let _ = file.flush();
     }
 
-    fn finished(self) {
+    pub(super) fn finished(self) {
         std::fs::remove_file(&self.path).ok();
     }
 }
@@ -222,6 +222,9 @@ fn paths(args: PathsArgs) -> anyhow::Result<()> {
         .flat_map(|s| (0..args.runs).map(move |r| (s, r)))
         .collect();
     let bar = super::progress_bar(jobs.len() as u64, "paths");
+    let names: Vec<&str> = shapes.iter().map(|p| p.name.as_str()).collect();
+    // each run's row as it finishes; replaced by runs.csv at the end
+    let so_far = RowsSoFar::create(&args.out.join("runs-so-far.csv"))?;
     let results: Vec<anyhow::Result<PathRun>> = jobs
         .par_iter()
         .map(|&(shape, run)| {
@@ -241,12 +244,14 @@ fn paths(args: PathsArgs) -> anyhow::Result<()> {
             )?;
             recorder.flush();
             bar.inc(1);
-            Ok(PathRun {
+            let run = PathRun {
                 shape,
                 rmse_mm: result.rmse_mm,
                 orientation_change_deg: result.orientation_change_deg,
                 completed: result.completed,
-            })
+            };
+            so_far.add(&runs_csv(std::slice::from_ref(&run), &names));
+            Ok(run)
         })
         .collect();
     bar.finish_and_clear();
@@ -256,7 +261,6 @@ fn paths(args: PathsArgs) -> anyhow::Result<()> {
         &format!("{:?}", args.rig.rig).to_lowercase(),
         &format!("{:?}", args.rig.pose).to_lowercase(),
     );
-    let names: Vec<&str> = shapes.iter().map(|p| p.name.as_str()).collect();
     let csv = runs_csv(&runs, &names);
     let report = out.report(args.runs);
     super::write_report_set(
@@ -267,6 +271,7 @@ fn paths(args: PathsArgs) -> anyhow::Result<()> {
         &report,
         args.json.as_ref(),
     )?;
+    so_far.finished();
     print!("{report}");
     Ok(())
 }

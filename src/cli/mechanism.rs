@@ -288,6 +288,8 @@ pub fn frequency(mut args: FrequencyArgs) -> anyhow::Result<()> {
     }
     args.rig.twin_config()?;
     let bar = super::progress_bar(args.freqs.len() as u64, "frequency");
+    // each point's row as it is measured; replaced by points.csv at the end
+    let so_far = super::experiment::RowsSoFar::create(&args.out.join("points-so-far.csv"))?;
     let points: Vec<anyhow::Result<FrequencyPoint>> = sweep_pool(&args.rig)?.install(|| {
         args.freqs
             .par_iter()
@@ -299,6 +301,10 @@ pub fn frequency(mut args: FrequencyArgs) -> anyhow::Result<()> {
                 .recorded(&args.rerun, &format!("{f}hz"))?;
                 let v = measure(&rig, &protocol)?;
                 bar.inc(1);
+                so_far.add(&format!(
+                    "freq_hz,velocity_mean_mm_s,velocity_std_mm_s\n{f},{:.4},{:.4}\n",
+                    v.velocity_mm_s.mean, v.velocity_mm_s.std
+                ));
                 Ok(FrequencyPoint {
                     freq_hz: f,
                     velocity_mm_s: v.velocity_mm_s,
@@ -345,6 +351,7 @@ pub fn frequency(mut args: FrequencyArgs) -> anyhow::Result<()> {
         &report,
         args.json.as_ref(),
     )?;
+    so_far.finished();
     print!("{report}");
     Ok(())
 }
