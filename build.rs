@@ -20,4 +20,29 @@ fn main() {
         );
     }
     println!("cargo::rustc-link-arg=-Wl,-rpath,{}", lib_dir.display());
+    // The commit the binary was built from, for the records it writes (`vfm bench`).
+    let manifest_dir = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default();
+    let git = |args: &[&str]| {
+        std::process::Command::new("git")
+            .arg("-C")
+            .arg(&manifest_dir)
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    let commit = git(&["rev-parse", "--short=12", "HEAD"]).unwrap_or_else(|| "unknown".into());
+    let dirty =
+        git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
+    println!(
+        "cargo::rustc-env=VFM_BUILD_COMMIT={commit}{}",
+        if dirty { "-dirty" } else { "" }
+    );
+    for watched in [".git/HEAD", ".git/refs/heads", ".git/index"] {
+        let path = std::path::Path::new(&manifest_dir).join(watched);
+        if path.exists() {
+            println!("cargo::rerun-if-changed={}", path.display());
+        }
+    }
 }

@@ -506,3 +506,51 @@ fn an_experiment_stopped_part_way_keeps_its_rows() {
     );
     std::fs::remove_dir_all(&out).ok();
 }
+
+/// `vfm bench --json` says where and from what it ran (figures of different machines or builds do
+/// not compare), and `--camera` breaks one camera frame into its stages, which add up.
+#[test]
+fn bench_records_its_machine_and_commit_and_the_camera_frames_stages() {
+    let json = std::env::temp_dir().join(format!("vfm-bench-{}.json", std::process::id()));
+    let out = vfm()
+        .args([
+            "bench",
+            "--duration-s",
+            "0.05",
+            "--repeats",
+            "1",
+            "--camera",
+            "--json",
+        ])
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bench: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let machine = &bench["machine"];
+    let commit = machine["commit"].as_str().unwrap();
+    assert!(
+        commit == "unknown" || commit.len() >= 12,
+        "commit {commit:?}"
+    );
+    assert!(machine["cores"].as_u64().unwrap() >= 1, "{machine}");
+    assert!(
+        machine["date"].as_str().unwrap().starts_with("20"),
+        "{machine}"
+    );
+    let camera = &bench["camera"];
+    let stage = |name: &str| camera[name].as_f64().unwrap();
+    let sum = stage("render_ms") + stage("degrade_ms") + stage("detect_ms") + stage("fit_ms");
+    assert!(
+        (sum - stage("total_ms")).abs() < 0.05 * stage("total_ms"),
+        "stages {sum:.2} ms against a total of {:.2} ms: {camera}",
+        stage("total_ms")
+    );
+    assert!(stage("position_error_mean_mm") < 0.5, "{camera}");
+    std::fs::remove_file(&json).ok();
+}

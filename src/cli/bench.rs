@@ -26,6 +26,10 @@ pub struct BenchArgs {
     /// poses 100 Hz).
     #[arg(long)]
     pub rerun: bool,
+    /// Also time one camera frame of the twin (640×480, webcam realism) through the tracker,
+    /// stage by stage: render and read-back, the realism, detection, the pose fit.
+    #[arg(long)]
+    pub camera: bool,
 }
 
 #[derive(Debug, Serialize)]
@@ -106,12 +110,19 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         "reduced model: {:.0}x real time ({:.0}x MuJoCo's finger scene), {:.1} s simulated",
         reduced.real_time_factor, reduced.vs_mujoco_finger, reduced.simulated_s
     );
+    let camera = if args.camera {
+        Some(bench_camera()?)
+    } else {
+        None
+    };
     if let Some(path) = &args.json {
         super::write_json_atomically(
             path,
             &BenchResults {
+                machine: Machine::this(),
                 scenes: results,
                 reduced,
+                camera,
             },
         )?;
     }
@@ -120,8 +131,100 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
 
 #[derive(Debug, Serialize)]
 struct BenchResults {
+    /// Where and from what it ran: figures of different machines do not compare.
+    machine: Machine,
     scenes: Vec<SceneBench>,
     reduced: ReducedBench,
+    camera: Option<CameraBench>,
+}
+
+/// The machine and the build a benchmark ran on.
+#[derive(Debug, Serialize)]
+struct Machine {
+    hostname: String,
+    cpu: String,
+    cores: usize,
+    /// The commit the binary was built from (`-dirty`: with uncommitted changes).
+    commit: &'static str,
+    /// When it ran (UTC, RFC 3339).
+    date: String,
+}
+
+impl Machine {
+    fn this() -> Self {
+        let read = |path: &str| std::fs::read_to_string(path).unwrap_or_default();
+        let cpu = read("/proc/cpuinfo")
+            .lines()
+            .find_map(|l| {
+                l.strip_prefix("model name")
+                    .map(|v| v.trim_start_matches([' ', '\t', ':']).to_string())
+            })
+            .unwrap_or_else(|| "unknown".into());
+        let date = std::process::Command::new("date")
+            .args(["-u", "+%Y-%m-%dT%H:%M:%SZ"])
+            .output()
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+            .unwrap_or_default();
+        Self {
+            hostname: read("/proc/sys/kernel/hostname").trim().to_string(),
+            cpu,
+            cores: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            commit: env!("VFM_BUILD_COMMIT"),
+            date,
+        }
+    }
+}
+
+/// One camera frame's cost (ms, means over the frames), stage by stage.
+#[derive(Debug, Serialize)]
+struct CameraBench {
+    frames: usize,
+    /// Sync, draw and read-back of the 640×480 frame.
+    render_ms: f64,
+    /// Blur, noise, exposure and JPEG (webcam realism).
+    degrade_ms: f64,
+    /// ArUco detection (our wrapper; OpenCV's own `detectMarkers` alone below).
+    detect_ms: f64,
+    opencv_detect_ms: f64,
+    /// The rest of the tracker: grey conversion, the markers' poses, the plane fit, frame O.
+    fit_ms: f64,
+    total_ms: f64,
+    /// The check's accuracy on these frames (the same figures `vfm camera-check` reports).
+    position_error_mean_mm: f64,
+}
+
+fn bench_camera() -> anyhow::Result<CameraBench> {
+    use vfm_experiments::camera_check::{run_camera_check, CameraCheckConfig};
+    let config = CameraCheckConfig {
+        frames: 60,
+        degradation: vfm_vision::Degradation::WEBCAM,
+        ..CameraCheckConfig::default()
+    };
+    let report = run_camera_check(&config, |_, _, _| {})?;
+    let fit_ms = (report.detect_ms - report.wrapper_detect_ms).max(0.0);
+    let bench = CameraBench {
+        frames: config.frames,
+        render_ms: report.render_ms,
+        degrade_ms: report.degrade_ms,
+        detect_ms: report.wrapper_detect_ms,
+        opencv_detect_ms: report.opencv_detect_ms,
+        fit_ms,
+        total_ms: report.render_ms + report.degrade_ms + report.detect_ms,
+        position_error_mean_mm: report.position_error_mm.mean,
+    };
+    println!(
+        "camera frame ({} frames, 640x480, webcam realism): {:.1} ms = render + read-back {:.1}, \
+         realism {:.1}, detection {:.1} (OpenCV's own {:.1}), fit {:.1}; position error {:.2} mm mean",
+        bench.frames,
+        bench.total_ms,
+        bench.render_ms,
+        bench.degrade_ms,
+        bench.detect_ms,
+        bench.opencv_detect_ms,
+        bench.fit_ms,
+        bench.position_error_mean_mm
+    );
+    Ok(bench)
 }
 
 /// The reduced-order model driving the same disk (the issue asks >= 100x real time), on one core.
