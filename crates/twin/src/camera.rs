@@ -91,13 +91,17 @@ impl TwinCamera {
     pub fn new(twin: &Twin) -> Result<Self, CameraError> {
         let model = twin.model();
         let camera_id = find(model, MjtObjBase::mjOBJ_CAMERA, "camera", OVERHEAD_CAMERA)?;
+        // The tracking frame is rendered without multisampling: a webcam does not antialias
+        // either, and 4x MSAA is most of llvmpipe's cost (the screenshot and the viewer keep it).
+        let mut tracking_model = model.clone();
+        tracking_model.vis_mut().quality.offsamples = 0;
         let renderer = MjRenderer::builder()
             .width(IMAGE_WIDTH)
             .height(IMAGE_HEIGHT)
             .rgb(true)
             .depth(false)
             .camera(MjvCamera::new_fixed(camera_id))
-            .build(model)
+            .build(&tracking_model)
             .map_err(|e| CameraError::Renderer(format!("{e:?}")))?;
         Ok(Self {
             renderer,
