@@ -371,10 +371,7 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
         ),
         None => (thesis_targets(), "the thesis' Table 5.3".to_string()),
     };
-    let source = match &args.params {
-        Some(path) => vfm_twin::ModelSource::Embedded.with_params_arg(path)?,
-        None => vfm_twin::ModelSource::Embedded,
-    };
+    let source = super::rig_args::model_source(None, args.params.as_deref())?;
     let frequency_targets = if args.frequency_targets.is_empty() {
         None
     } else {
@@ -413,9 +410,8 @@ pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
             format!("the frequency curves in {}", files.join(", ")),
         ))
     };
-    // A file that does not parse, or settings and thresholds that make no sense, are refused before
-    // any fitting starts (and before anything is written).
-    vfm_twin::ParamsFile::load(&source)?;
+    // Settings and thresholds that make no sense are refused before any fitting starts (and before
+    // anything is written), as a parameter file that does not parse was above.
     check_settings(&args)?;
     super::check_output_dir(&args.out)?;
     let thresholds = if args.no_inclination {

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 use vfm_core::Spin;
 use vfm_twin::export::{export_model, DriftStart, DRIFT_START_KEY};
-use vfm_twin::{Grip, ModelSource, ObjectKind, SceneKind, TwinConfig};
+use vfm_twin::{Grip, ObjectKind, SceneKind, TwinConfig};
 
 #[derive(Debug, Args)]
 pub struct ExportModelArgs {
@@ -46,15 +46,8 @@ pub fn run(args: ExportModelArgs) -> anyhow::Result<()> {
     let object: ObjectKind = args.object.parse()?;
     super::rig_args::check_erm_hz("--freq-hz", args.freq_hz, true)?;
     super::rig_args::check_steer_deg("--steer-deg", args.steer_deg)?;
-    let mut models = args.models.map(ModelSource::Dir).unwrap_or_default();
-    if let Some(path) = &args.params {
-        models = models.with_params_arg(path)?;
-        vfm_twin::ParamsFile::load(&models)?;
-    }
-    let newtons = match args.grip_n {
-        Some(newtons) => newtons,
-        None => vfm_twin::default_grip_n(&models)?,
-    };
+    let models = super::rig_args::model_source(args.models.as_deref(), args.params.as_deref())?;
+    let newtons = super::rig_args::grip_or_default_n(args.grip_n, &models)?;
     let config = TwinConfig {
         scene: args.scene,
         object,

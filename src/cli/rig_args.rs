@@ -188,10 +188,7 @@ impl RigFlags {
         };
         check_erm_hz("--freq-hz", self.freq_hz, false)?;
         let file = hardware.as_deref();
-        let models = match &self.params {
-            Some(path) => vfm_twin::ModelSource::Embedded.with_params_arg(path)?,
-            None => vfm_twin::ModelSource::Embedded,
-        };
+        let models = model_source(None, self.params.as_deref())?;
         let point_mm = match (&self.point_mm, file) {
             (Some(p), _) => p.clone(),
             (None, Some(f)) => f.point_mm.to_vec(),
@@ -227,6 +224,34 @@ impl RigFlags {
             recording: None,
         })
     }
+}
+
+/// The model files and parameter file the flags name: `--models DIR` (else the embedded copy) with
+/// `--params` (a file, or `uncalibrated`), which is read and checked before anything runs.
+pub fn model_source(
+    models_dir: Option<&std::path::Path>,
+    params: Option<&std::path::Path>,
+) -> anyhow::Result<vfm_twin::ModelSource> {
+    let models = models_dir
+        .map(|dir| vfm_twin::ModelSource::Dir(dir.to_path_buf()))
+        .unwrap_or_default();
+    let Some(path) = params else {
+        return Ok(models);
+    };
+    let models = models.with_params_arg(path)?;
+    vfm_twin::ParamsFile::load(&models)?;
+    Ok(models)
+}
+
+/// `--grip-n` if given, else the parameter file's default grip (N).
+pub fn grip_or_default_n(
+    grip_n: Option<f64>,
+    models: &vfm_twin::ModelSource,
+) -> anyhow::Result<f64> {
+    Ok(match grip_n {
+        Some(newtons) => newtons,
+        None => vfm_twin::default_grip_n(models)?,
+    })
 }
 
 /// The ERM frequencies the finger accepts (Hz): 0 (off) or the firmware's range, which it enforces
@@ -406,10 +431,7 @@ impl RigArgs {
         grip_n: f64,
         params: Option<std::path::PathBuf>,
     ) -> anyhow::Result<Self> {
-        let models = match &params {
-            Some(path) => vfm_twin::ModelSource::Embedded.with_params_arg(path)?,
-            None => vfm_twin::ModelSource::Embedded,
-        };
+        let models = model_source(None, params.as_deref())?;
         Ok(Self {
             object: object.to_string(),
             model,

@@ -9,7 +9,7 @@ use vfm_core::Spin;
 use vfm_experiments::drift::{run_drift_observed, DriftRun};
 use vfm_experiments::{TwinLogRates, TwinLogger};
 use vfm_log::{Clock, Layout, Recorder, RerunFlags};
-use vfm_twin::{Grip, ModelSource, ObjectKind, SceneKind, TwinConfig};
+use vfm_twin::{Grip, ObjectKind, SceneKind, TwinConfig};
 
 #[derive(Debug, Args)]
 pub struct SimArgs {
@@ -76,21 +76,11 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
     let object: ObjectKind = args.object.parse()?;
     super::rig_args::check_erm_hz("--freq-hz", args.freq_hz, true)?;
     super::rig_args::check_steer_deg("--steer-deg", args.steer_deg)?;
-    let mut models = args
-        .models
-        .clone()
-        .map(ModelSource::Dir)
-        .unwrap_or_default();
-    if let Some(path) = &args.params {
-        models = models.with_params_arg(path)?;
-        // a file that does not parse is refused before the twin is built
-        vfm_twin::ParamsFile::load(&models)?;
-    }
-    let grip = match (args.gripper_command, args.grip_n) {
-        (Some(command), _) => Grip::GripperCommand { command },
-        (None, Some(newtons)) => Grip::Force { newtons },
-        (None, None) => Grip::Force {
-            newtons: vfm_twin::default_grip_n(&models)?,
+    let models = super::rig_args::model_source(args.models.as_deref(), args.params.as_deref())?;
+    let grip = match args.gripper_command {
+        Some(command) => Grip::GripperCommand { command },
+        None => Grip::Force {
+            newtons: super::rig_args::grip_or_default_n(args.grip_n, &models)?,
         },
     };
     let config = TwinConfig {

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use vfm_core::Spin;
 use vfm_twin::view::{Controls, LiveView, KEYS, VIEWER_TITLE};
-use vfm_twin::{Grip, ModelSource, ObjectKind, SceneKind, Twin, TwinConfig, TwinError};
+use vfm_twin::{Grip, ObjectKind, SceneKind, Twin, TwinConfig, TwinError};
 
 #[derive(Debug, Args)]
 pub struct ViewArgs {
@@ -52,15 +52,8 @@ pub fn run(args: ViewArgs) -> anyhow::Result<()> {
     }
     super::rig_args::check_erm_hz("--freq-hz", args.freq_hz, true)?;
     super::rig_args::check_steer_deg("--steer-deg", args.steer_deg)?;
-    let mut models = args.models.map(ModelSource::Dir).unwrap_or_default();
-    if let Some(path) = &args.params {
-        models = models.with_params_arg(path)?;
-        vfm_twin::ParamsFile::load(&models)?;
-    }
-    let grip_n = match args.grip_n {
-        Some(newtons) => newtons,
-        None => vfm_twin::default_grip_n(&models)?,
-    };
+    let models = super::rig_args::model_source(args.models.as_deref(), args.params.as_deref())?;
+    let grip_n = super::rig_args::grip_or_default_n(args.grip_n, &models)?;
     let config = TwinConfig {
         scene: args.scene,
         object,

@@ -407,24 +407,34 @@ impl Twin {
     /// The ball's normal force (N) averaged over `GRIP_MEASURE_S`, the object held: the grip
     /// delivered (one step's force is not enough, the contact settles in small oscillations).
     fn mean_ball_force_holding(&mut self, held: &[f64]) -> Result<f64, TwinError> {
-        let steps = self.steps_for(GRIP_MEASURE_S).max(1);
-        let mut sum = 0.0;
-        for _ in 0..steps {
-            self.settle_holding(self.timestep_s, held)?;
-            sum += self.ball_normal_force_n();
-        }
-        Ok(sum / steps as f64)
+        let (mut sum, mut samples) = (0.0, 0usize);
+        self.settle_holding_observed(GRIP_MEASURE_S, held, |twin| {
+            sum += twin.ball_normal_force_n();
+            samples += 1;
+        })?;
+        Ok(sum / samples.max(1) as f64)
     }
 
     /// Steps with the object's in-plane pose held, as a hand holds it while the grip closes.
     fn settle_holding(&mut self, duration_s: f64, held: &[f64]) -> Result<(), TwinError> {
+        self.settle_holding_observed(duration_s, held, |_| {})
+    }
+
+    /// [`Self::settle_holding`], calling `after_each(self)` after every step.
+    fn settle_holding_observed(
+        &mut self,
+        duration_s: f64,
+        held: &[f64],
+        mut after_each: impl FnMut(&Self),
+    ) -> Result<(), TwinError> {
         let h = self.handles.clone();
-        for step in 0..self.steps_for(duration_s) {
+        for step in 0..self.steps_for(duration_s).max(1) {
             self.data.step();
             for (k, &i) in [0usize, 1, 3].iter().enumerate() {
                 self.data.qpos_mut()[h.object_qpos[i]] = held[k];
                 self.data.qvel_mut()[h.object_dof[i]] = 0.0;
             }
+            after_each(self);
             if step % CHECK_EVERY_STEPS == 0 {
                 self.check_health()?;
             }
