@@ -122,6 +122,13 @@ fn goto_reports_the_fields_users_script_against() {
         serde_json::json!([]),
         "tracking must not be lost on the way"
     );
+    // The webcam-like camera delivers each frame one frame after taking it, and every record
+    // says so.
+    let frames = json["run"]["frames"].as_array().expect("frames");
+    for f in frames.iter().skip(1) {
+        let latency = f["pose_latency_ms"].as_f64().unwrap();
+        assert!((latency - 1e3 / 30.0).abs() < 0.05, "latency {latency} ms");
+    }
     std::fs::remove_file(path).ok();
 }
 

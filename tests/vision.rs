@@ -990,3 +990,151 @@ fn a_camera_check_can_be_re_evaluated_offline_from_its_saved_files() {
         "offline {mean} against {saved_mean}"
     );
 }
+
+/// The camera in the loop has no hidden frame of lag: in a closed-loop run on the twin, the pose the
+/// loop reads at each record is the truth of that same record (the frame is taken at the control
+/// tick), not of the one before. (A 33.3 ms frame is 1,666.67 physics steps: a frame due between two
+/// steps must still be taken at the tick.)
+#[test]
+fn the_pose_at_each_record_is_that_record_s_truth_not_the_previous_one_s() {
+    use vfm_core::control::{GoalController, GOAL_TOLERANCE_M};
+    let twin = Twin::new(TwinConfig::default()).unwrap();
+    let mut rig = vfm_twin::TwinRig::with_camera(
+        twin,
+        vfm_twin::PoseMode::Camera,
+        30.0,
+        [0.0, 0.0],
+        Degradation::CLEAN,
+        1,
+    )
+    .unwrap();
+    let goal = [12e-3, -8e-3];
+    let report = vfm_core::run_controller(
+        &mut rig,
+        &mut GoalController::direct(goal, GOAL_TOLERANCE_M),
+        goal,
+        &vfm_core::RunSettings::default(),
+        |_| {},
+    )
+    .unwrap();
+    let (mut moving, mut same_better) = (0, 0);
+    let mut same_errors = Vec::new();
+    for pair in report.frames.windows(2) {
+        let (prev, now) = (&pair[0], &pair[1]);
+        let (Some(m), Some(t), Some(t_prev)) = (now.measured_mm, now.true_mm, prev.true_mm) else {
+            continue;
+        };
+        // the record's pose is stamped at its own tick, and its latency says so
+        assert!(
+            (now.pose_stamp_s - now.t_s).abs() < 1e-4,
+            "{} vs {}",
+            now.pose_stamp_s,
+            now.t_s
+        );
+        assert!(
+            now.pose_latency_ms.abs() < 0.02,
+            "latency {} ms",
+            now.pose_latency_ms
+        );
+        let step = (t[0] - t_prev[0]).hypot(t[1] - t_prev[1]);
+        if step < 0.3 {
+            continue;
+        }
+        moving += 1;
+        let same = (m[0] - t[0]).hypot(m[1] - t[1]);
+        let previous = (m[0] - t_prev[0]).hypot(m[1] - t_prev[1]);
+        same_errors.push(same);
+        if same < previous {
+            same_better += 1;
+        }
+    }
+    assert!(moving >= 10, "only {moving} frames moved");
+    assert!(
+        same_better as f64 >= 0.9 * moving as f64,
+        "the same record's truth is closer in {same_better} of {moving} moving frames"
+    );
+    let mean = same_errors.iter().sum::<f64>() / same_errors.len() as f64;
+    assert!(
+        mean < 0.3,
+        "mean error against the same record's truth {mean:.3} mm"
+    );
+}
+
+/// The scale does not hang on the reference marker's depth: a flag whose printed size is declared
+/// 1 % wrong (a printer's scaling) moves the tracked position by ≤ 0.1 mm on average, level and
+/// inclined, since the plane's distance is fitted from every marker's known geometry (the board's
+/// spacing the most). Anchored at the flag's own depth, 1 % moved it ~0.5 mm at 30-60 mm from it.
+#[test]
+fn a_flag_declared_one_percent_wrong_moves_the_tracked_position_by_at_most_0_1_mm() {
+    let mut rig = rig();
+    let layout = marker_layout(&rig.twin).unwrap();
+    let mut misdeclared = layout.clone();
+    misdeclared.reference.size_mm *= 1.01;
+    let mut wrong = ObjectTracker::new(
+        rig.camera.intrinsics().clone(),
+        &misdeclared,
+        "disk",
+        TrackerSettings::default(),
+    )
+    .unwrap();
+    let mut shifts_mm = Vec::new();
+    for inclination_deg in [0.0, 25.0] {
+        for (i, (x, y, yaw)) in visible_poses(&mut rig, inclination_deg, 8, 3)
+            .into_iter()
+            .enumerate()
+        {
+            pose_kinematically(&mut rig.twin, inclination_deg, x, y, yaw).unwrap();
+            let frame = rig.camera.render(&mut rig.twin).unwrap();
+            let (Observation::Tracked(a), Observation::Tracked(b)) = (
+                rig.tracker.observe(&frame, i as f64).unwrap(),
+                wrong.observe(&frame, i as f64).unwrap(),
+            ) else {
+                continue;
+            };
+            shifts_mm.push((a.pose_o.x_m - b.pose_o.x_m).hypot(a.pose_o.y_m - b.pose_o.y_m) * 1e3);
+        }
+    }
+    assert!(shifts_mm.len() >= 12, "{} poses tracked", shifts_mm.len());
+    let mean = shifts_mm.iter().sum::<f64>() / shifts_mm.len() as f64;
+    eprintln!(
+        "1 % flag size error: mean shift {mean:.3} mm over {} poses",
+        shifts_mm.len()
+    );
+    assert!(mean <= 0.1, "mean shift {mean:.3} mm: {shifts_mm:.3?}");
+}
+
+/// A pose the markers seen fix only loosely is refused, not passed on: with webcam-like frames the
+/// ID card (12 mm markers at its corners, 37 mm from its centre, often one in view past the
+/// fingers) gave single-marker poses 2-5 mm off with a residual well under the 1 mm gate (a yaw
+/// and plane-normal error times the lever arm). The tracker predicts each pose's error from the
+/// fit's geometry and reports `uncertain` where it is too large; no pose it keeps is 2 mm off.
+#[test]
+fn loosely_fixed_few_marker_poses_are_refused_and_no_kept_pose_is_2_mm_off() {
+    use vfm_experiments::camera_check::{run_camera_check, CameraCheckConfig};
+    let mut uncertain = 0;
+    let mut kept = Vec::new();
+    for seed in [1, 2] {
+        let config = CameraCheckConfig {
+            twin: TwinConfig {
+                object: ObjectKind::IdCard,
+                ..TwinConfig::default()
+            },
+            frames: 60,
+            degradation: Degradation::WEBCAM,
+            seed,
+            ..CameraCheckConfig::default()
+        };
+        let report = run_camera_check(&config, |_, _, _| {}).unwrap();
+        for f in &report.per_frame {
+            match (&f.not_tracked, f.position_error_mm) {
+                (Some(NotTracked::Uncertain { .. }), _) => uncertain += 1,
+                (None, Some(e)) => kept.push((e, f.predicted_error_mm.unwrap(), f.index)),
+                _ => {}
+            }
+        }
+    }
+    let worst = kept.iter().map(|k| k.0).fold(0.0, f64::max);
+    assert!(uncertain > 0, "no pose was refused");
+    assert!(kept.len() >= 25, "only {} poses kept", kept.len());
+    assert!(worst < 2.0, "a kept pose is {worst:.2} mm off: {kept:.2?}");
+}

@@ -99,6 +99,11 @@ pub struct RigFlags {
     /// Seed of the twin camera's sensor noise (repeated runs differ by it).
     #[arg(long, default_value_t = 1)]
     pub camera_seed: u64,
+    /// The twin camera delivers each frame this many frames after it took it [default: 1 with
+    /// webcam realism (a 30 Hz USB webcam's exposure, transfer and tracking take at least a
+    /// frame), 0 with clean frames]. Each record's `pose_latency_ms` shows it.
+    #[arg(long)]
+    pub camera_latency_frames: Option<usize>,
     /// Twin parameter file to use instead of the embedded models/vfm/params.json (the calibrated
     /// set), e.g. `vfm calibrate`'s, or `uncalibrated` for the set before calibration.
     #[arg(long)]
@@ -127,6 +132,7 @@ pub struct RigArgs {
     pub timeout_s: f64,
     pub erm_steer_tolerance_deg: f64,
     pub camera_seed: u64,
+    pub camera_latency_frames: Option<usize>,
     /// Where `--params` was read from (for records); its text is in `models`.
     pub params: Option<std::path::PathBuf>,
     /// The model files and the parameter file in force.
@@ -157,6 +163,7 @@ impl Default for RigArgs {
             timeout_s: 30.0,
             erm_steer_tolerance_deg: vfm_core::DEFAULT_ERM_STEER_TOLERANCE_DEG,
             camera_seed: 1,
+            camera_latency_frames: None,
             params: None,
             models: vfm_twin::ModelSource::Embedded,
             recording: None,
@@ -218,6 +225,7 @@ impl RigFlags {
             timeout_s: self.timeout_s,
             erm_steer_tolerance_deg: self.erm_steer_tolerance_deg,
             camera_seed: self.camera_seed,
+            camera_latency_frames: self.camera_latency_frames,
             params: self.params.clone(),
             models,
             hardware,
@@ -314,6 +322,7 @@ fn refuse_flags_without_effect(args: &RigArgs, given: &dyn Fn(&str) -> bool) -> 
                 ("scene", "--scene"),
                 ("start_mm", "--start-mm"),
                 ("camera_seed", "--camera-seed"),
+                ("camera_latency_frames", "--camera-latency-frames"),
                 ("params", "--params"),
             ],
             "set the twin, which the real rig does not run: drop them with a rig file",
@@ -322,6 +331,7 @@ fn refuse_flags_without_effect(args: &RigArgs, given: &dyn Fn(&str) -> bool) -> 
             &[
                 ("realism", "--realism"),
                 ("camera_seed", "--camera-seed"),
+                ("camera_latency_frames", "--camera-latency-frames"),
                 ("scene", "--scene"),
             ],
             "set the MuJoCo twin's camera and scene, which the reduced model does not have",
@@ -557,10 +567,14 @@ impl RigArgs {
 
     /// The twin rig these flags describe.
     pub fn twin_rig(&self) -> anyhow::Result<TwinRig> {
+        anyhow::ensure!(
+            !(self.pose == PoseMode::Truth && self.camera_latency_frames.is_some()),
+            "--camera-latency-frames sets the twin camera's delay, which --pose truth does not use"
+        );
         let twin = Twin::new(self.twin_config()?)?;
-        let degradation = match self.realism_or_default() {
-            super::camera_check::Realism::Clean => vfm_vision::Degradation::CLEAN,
-            super::camera_check::Realism::Webcam => vfm_vision::Degradation::WEBCAM,
+        let (degradation, latency_frames) = match self.realism_or_default() {
+            super::camera_check::Realism::Clean => (vfm_vision::Degradation::CLEAN, 0),
+            super::camera_check::Realism::Webcam => (vfm_vision::Degradation::WEBCAM, 1),
         };
         Ok(TwinRig::with_camera(
             twin,
@@ -569,7 +583,8 @@ impl RigArgs {
             self.point_local_m(),
             degradation,
             self.camera_seed,
-        )?)
+        )?
+        .with_camera_latency_frames(self.camera_latency_frames.unwrap_or(latency_frames)))
     }
 
     pub fn reduced_rig(&self) -> anyhow::Result<ReducedRig> {

@@ -14,6 +14,7 @@ mod rig;
 mod run;
 mod safety;
 mod scene;
+mod schedule;
 
 pub use error::RigError;
 pub use finger::{Finger, FingerTelemetry, LinkCounters, Spin};
@@ -28,3 +29,4 @@ pub use run::{
 };
 pub use safety::{SafeRig, SafetyEvent};
 pub use scene::{GeomShape, SceneBody, SceneGeom, SceneGeometry};
+pub use schedule::FrameSchedule;

@@ -29,6 +29,12 @@ pub enum NotTracked {
     /// No plane and pose explain the reference and any object marker well: a misdetected corner, a
     /// bent or partly hidden marker (a marker that disagrees with the others is dropped first).
     BadFit { residual_mm: f64 },
+    /// The markers seen fix the object's position too loosely: few corners far from its origin (a
+    /// yaw error times a long lever arm) predict a larger error than the tracker accepts.
+    Uncertain {
+        predicted_error_mm: f64,
+        markers_used: u32,
+    },
 }
 
 impl std::fmt::Display for NotTracked {
@@ -57,6 +63,13 @@ impl std::fmt::Display for NotTracked {
             NotTracked::BadFit { residual_mm } => {
                 write!(f, "bad fit (residual {residual_mm:.2} mm)")
             }
+            NotTracked::Uncertain {
+                predicted_error_mm,
+                markers_used,
+            } => write!(
+                f,
+                "uncertain pose ({markers_used} markers predict {predicted_error_mm:.2} mm)"
+            ),
         }
     }
 }
@@ -128,6 +141,12 @@ pub trait PoseSource {
     fn latest_pose(&mut self) -> Result<PoseReading, RigError>;
     /// The camera frame rate (Hz): the loop runs at it.
     fn frame_hz(&self) -> f64;
+    /// Starts the frame grid at the clock's now, with a frame taken now, so that a loop counting
+    /// frame periods from here finds each frame taken at its own tick. A simulated camera is
+    /// triggered that way; a real one runs free (the default: nothing to do).
+    fn sync_frames(&mut self) -> Result<(), RigError> {
+        Ok(())
+    }
     /// The frame the latest reading came from, where the source has a camera.
     fn camera_shot(&self) -> Option<CameraShot<'_>> {
         None

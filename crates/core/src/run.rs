@@ -71,6 +71,10 @@ pub struct FrameRecord {
     pub erm_on: bool,
     /// Time stamp of the frame the pose came from, on the run's time axis (s).
     pub pose_stamp_s: f64,
+    /// How old that frame was when the controller used it (ms): the rig's clock at the tick less
+    /// the frame's stamp. The twin takes each frame at its tick (≤ half a physics step); a webcam
+    /// adds its exposure, transfer and tracking time.
+    pub pose_latency_ms: f64,
     /// Why the pose source had no pose this frame.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub not_tracked: Option<NotTracked>,
@@ -110,17 +114,21 @@ pub struct RunReport {
 }
 
 /// The mean pose over `frames` camera frames with the ERM off (circular mean of the yaw), or None
-/// if none was tracked. The first is the latest frame now; each next one is a frame period later.
+/// if none was tracked. The first is the latest frame at `t0_s`; each next one is a frame period
+/// later, on the grid from `t0_s` (a wall clock may be past a tick: it waits for nothing then).
+/// Returns the time of the last.
 fn read_at_rest(
     rig: &mut dyn Rig,
     frames: usize,
+    t0_s: f64,
     period_s: f64,
-) -> Result<Option<(f64, f64, f64)>, RigError> {
+) -> Result<(Option<RestPose>, f64), RigError> {
     let (mut sx, mut sy, mut ss, mut sc, mut n) = (0.0, 0.0, 0.0, 0.0, 0usize);
+    let mut t = t0_s;
     for i in 0..frames.max(1) {
         if i > 0 {
-            let next = rig.now_s() + period_s;
-            rig.wait_until(next)?;
+            t = (t0_s + i as f64 * period_s).max(rig.now_s());
+            rig.wait_until(t)?;
         }
         if let Some((x, y, yaw)) = point_of(&rig.latest_pose()?) {
             sx += x;
@@ -130,8 +138,14 @@ fn read_at_rest(
             n += 1;
         }
     }
-    Ok((n > 0).then(|| (sx / n as f64, sy / n as f64, ss.atan2(sc))))
+    Ok((
+        (n > 0).then(|| (sx / n as f64, sy / n as f64, ss.atan2(sc))),
+        t,
+    ))
 }
+
+/// A mean pose at rest: x, y (m) and yaw (rad).
+type RestPose = (f64, f64, f64);
 
 fn point_of(reading: &PoseReading) -> Option<(f64, f64, f64)> {
     reading
@@ -196,8 +210,10 @@ pub fn run_controller_observed(
     let mut frame_index = 0u64;
     let period_s = 1.0 / rig.frame_hz();
     rig.stop_erm()?;
-    let start_rest = read_at_rest(rig, settings.rest_frames, period_s)?;
-    let start_s = rig.now_s();
+    // Every tick of this run lies on one grid from here: a simulated camera takes its frames there.
+    rig.sync_frames()?;
+    let synced_s = rig.now_s();
+    let (start_rest, start_s) = read_at_rest(rig, settings.rest_frames, synced_s, period_s)?;
     let start_true_yaw = rig.true_pose().map(|p| p.yaw_rad);
     let grip_n = rig.world().and_then(|w| w.grip_force_n);
     let mut frames = Vec::new();
@@ -212,6 +228,7 @@ pub fn run_controller_observed(
             break Err(RigError::Interrupted);
         }
         let reading = rig.latest_pose()?;
+        let read_at_s = rig.now_s();
         let measured = point_of(&reading);
         let observation = Observation {
             time_s: reading.stamp_s(),
@@ -249,6 +266,7 @@ pub fn run_controller_observed(
             steer_deg: command.steer_rad.to_degrees(),
             erm_on,
             pose_stamp_s: reading.stamp_s() - start_s,
+            pose_latency_ms: (read_at_s - reading.stamp_s()) * 1e3,
             not_tracked: reading.not_tracked().cloned(),
             steer_measured_deg: telemetry.steer_rad.to_degrees(),
             erm_commanded_hz: if erm_on { settings.freq_hz } else { 0.0 },
@@ -281,8 +299,11 @@ pub fn run_controller_observed(
     let stopped = rig.stop_erm();
     let reached = outcome?;
     stopped?;
-    rig.wait_until(t + settings.settle_s)?;
-    let final_rest = read_at_rest(rig, settings.rest_frames, period_s)?;
+    // The settle rounded to whole frames, so the final frames stay on the run's grid.
+    let settle_frames = (settings.settle_s / period_s - 1e-9).ceil().max(0.0);
+    let settled_s = t + settle_frames * period_s;
+    rig.wait_until(settled_s)?;
+    let (final_rest, _) = read_at_rest(rig, settings.rest_frames, settled_s, period_s)?;
     let final_point = final_rest.or_else(|| {
         frames.iter().rev().find_map(|f| {
             f.measured_mm.map(|p| {

@@ -136,6 +136,9 @@ impl<R: Rig> PoseSource for SafeRig<R> {
     fn frame_hz(&self) -> f64 {
         self.inner.frame_hz()
     }
+    fn sync_frames(&mut self) -> Result<(), RigError> {
+        self.inner.sync_frames()
+    }
 
     fn camera_shot(&self) -> Option<CameraShot<'_>> {
         self.inner.camera_shot()

@@ -63,6 +63,8 @@ pub struct CheckedFrame {
     /// How many of the board's markers the pose was fitted to, and the fit's residual (mm).
     pub markers_used: Option<u32>,
     pub residual_mm: Option<f64>,
+    /// The position error the tracker predicted for its pose (1σ, mm).
+    pub predicted_error_mm: Option<f64>,
 }
 
 /// mean, 95th percentile and maximum.
@@ -238,6 +240,7 @@ pub fn run_camera_check(
                     marker_ids,
                     markers_used: Some(t.markers_used),
                     residual_mm: Some(t.residual_mm),
+                    predicted_error_mm: Some(t.predicted_error_mm),
                 }
             }
             Observation::NotTracked { reason, .. } => CheckedFrame {
@@ -253,6 +256,7 @@ pub fn run_camera_check(
                 marker_ids,
                 markers_used: None,
                 residual_mm: None,
+                predicted_error_mm: None,
             },
         };
         let caption = match (&checked.position_error_mm, &checked.not_tracked) {

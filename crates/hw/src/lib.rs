@@ -236,6 +236,9 @@ impl<P: PoseSource> PoseSource for HardwareRig<P> {
     fn frame_hz(&self) -> f64 {
         self.poses.frame_hz()
     }
+    fn sync_frames(&mut self) -> Result<(), RigError> {
+        self.poses.sync_frames()
+    }
     fn camera_shot(&self) -> Option<CameraShot<'_>> {
         self.poses.camera_shot()
     }
@@ -383,6 +386,9 @@ impl<W: Rig> PoseSource for VirtualFingerRig<W> {
     }
     fn frame_hz(&self) -> f64 {
         self.world.frame_hz()
+    }
+    fn sync_frames(&mut self) -> Result<(), RigError> {
+        self.world.sync_frames()
     }
     fn camera_shot(&self) -> Option<CameraShot<'_>> {
         self.world.camera_shot()

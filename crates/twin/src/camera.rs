@@ -82,8 +82,8 @@ pub struct TwinCamera {
     renderer: MjRenderer,
     intrinsics: CameraIntrinsics,
     camera_id: usize,
-    period_s: f64,
-    next_frame_s: Option<f64>,
+    /// The 30 Hz grid, by physics step from the first frame.
+    schedule: Option<vfm_core::FrameSchedule>,
 }
 
 impl TwinCamera {
@@ -107,8 +107,7 @@ impl TwinCamera {
             renderer,
             intrinsics: intrinsics_of(model, OVERHEAD_CAMERA, IMAGE_WIDTH, IMAGE_HEIGHT)?,
             camera_id,
-            period_s: 1.0 / CAMERA_RATE_HZ,
-            next_frame_s: None,
+            schedule: None,
         })
     }
 
@@ -133,20 +132,19 @@ impl TwinCamera {
     }
 
     /// The 30 Hz clock in simulated time: a frame and its time stamp (the simulated time it shows)
-    /// when the twin's time has reached the next tick of the 30 Hz grid, `None` between ticks. The
-    /// first call renders and starts the grid.
+    /// when the twin has reached the step of the next frame of the 30 Hz grid (frame k at the step
+    /// nearest k/30 s from the first), `None` between frames. The first call renders and starts
+    /// the grid.
     pub fn render_if_due(&mut self, twin: &mut Twin) -> Result<Option<(Frame, f64)>, CameraError> {
         let now = twin.sim_time_s();
-        let due = self.next_frame_s.unwrap_or(now);
-        if now + 1e-12 < due {
+        let schedule = self.schedule.get_or_insert_with(|| {
+            vfm_core::FrameSchedule::new(now, twin.timestep_s(), 1.0 / CAMERA_RATE_HZ)
+        });
+        if !schedule.due(now) {
             return Ok(None);
         }
-        let frame = self.render(twin)?;
-        // Ticks stay on the grid even when the caller steps past several of them.
-        // (`now` may sit a rounding error before `due`: never count a negative tick)
-        let ticks = ((now - due) / self.period_s + 1e-9).floor().max(0.0) + 1.0;
-        self.next_frame_s = Some(due + ticks * self.period_s);
-        Ok(Some((frame, now)))
+        schedule.taken(now);
+        Ok(Some((self.render(twin)?, now)))
     }
 
     /// World pose of the camera: position and rotation with OpenCV's axes (x right, y down, z
@@ -437,6 +435,18 @@ impl TwinTracking {
         let Some((frame, t)) = self.camera.render_if_due(twin)? else {
             return Ok(None);
         };
+        self.observe(frame, t).map(Some)
+    }
+
+    /// A frame now, whatever the camera's own 30 Hz grid says: for a caller that keeps the schedule
+    /// (the twin's rig, on the run loop's ticks).
+    pub fn capture(&mut self, twin: &mut Twin) -> Result<Observation, CameraError> {
+        let t = twin.sim_time_s();
+        let frame = self.camera.render(twin)?;
+        self.observe(frame, t)
+    }
+
+    fn observe(&mut self, frame: Frame, t: f64) -> Result<Observation, CameraError> {
         self.frames += 1;
         let frame = self.degradation.apply(
             &frame,
@@ -450,7 +460,7 @@ impl TwinTracking {
             .map(vfm_core::MarkerDetection::from)
             .collect();
         self.last_frame = Some(frame);
-        Ok(Some(observation))
+        Ok(observation)
     }
 
     /// The last frame the tracker saw, if any.

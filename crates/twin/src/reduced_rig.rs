@@ -3,7 +3,8 @@
 //! camera's frame times, the object's yaw included.
 
 use vfm_core::{
-    Clock, Finger, FingerTelemetry, PlanarPose, PoseReading, PoseSource, Rig, RigError, Spin,
+    Clock, Finger, FingerTelemetry, FrameSchedule, PlanarPose, PoseReading, PoseSource, Rig,
+    RigError, Spin,
 };
 
 use crate::reduced::ReducedModel;
@@ -11,7 +12,8 @@ use crate::reduced::ReducedModel;
 pub struct ReducedRig {
     model: ReducedModel,
     frame_hz: f64,
-    next_frame_s: f64,
+    /// Frames by step index, each taken at its control tick.
+    schedule: FrameSchedule,
     latest: PoseReading,
     /// Controlled point on the object (m, object frame).
     point_local_m: [f64; 2],
@@ -20,10 +22,12 @@ pub struct ReducedRig {
 impl ReducedRig {
     pub fn new(model: ReducedModel, frame_hz: f64, point_local_m: [f64; 2]) -> Self {
         let t = model.time_s();
+        let mut schedule = FrameSchedule::new(t, model.timestep_s(), 1.0 / frame_hz);
+        schedule.taken(t);
         let mut rig = Self {
             model,
             frame_hz,
-            next_frame_s: t + 1.0 / frame_hz,
+            schedule,
             latest: PoseReading::NotTracked {
                 stamp_s: t,
                 reason: vfm_core::NotTracked::NoFrame,
@@ -76,6 +80,16 @@ impl PoseSource for ReducedRig {
     fn frame_hz(&self) -> f64 {
         self.frame_hz
     }
+    fn sync_frames(&mut self) -> Result<(), RigError> {
+        let now = self.model.time_s();
+        self.schedule = FrameSchedule::new(now, self.model.timestep_s(), 1.0 / self.frame_hz);
+        self.schedule.taken(now);
+        self.latest = PoseReading::Tracked {
+            pose: self.point(),
+            stamp_s: now,
+        };
+        Ok(())
+    }
 }
 
 impl Clock for ReducedRig {
@@ -83,15 +97,21 @@ impl Clock for ReducedRig {
         self.model.time_s()
     }
     fn wait_until(&mut self, t_s: f64) -> Result<(), RigError> {
-        let half = 0.5 * self.model.timestep_s();
-        while self.model.time_s() + half < t_s {
-            self.model.step();
-            if self.model.time_s() + half >= self.next_frame_s {
+        loop {
+            let steps = self.schedule.steps_towards(self.model.time_s(), t_s);
+            if steps == 0 {
+                break;
+            }
+            for _ in 0..steps {
+                self.model.step();
+            }
+            let now = self.model.time_s();
+            if self.schedule.due(now) {
                 self.latest = PoseReading::Tracked {
                     pose: self.point(),
-                    stamp_s: self.model.time_s(),
+                    stamp_s: now,
                 };
-                self.next_frame_s += 1.0 / self.frame_hz;
+                self.schedule.taken(now);
             }
         }
         Ok(())

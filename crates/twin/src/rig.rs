@@ -3,8 +3,8 @@
 //! MuJoCo's ground truth), and the clock is simulated time.
 
 use vfm_core::{
-    CameraShot, Clock, Finger, FingerTelemetry, NotTracked, PlanarPose, PoseReading, PoseSource,
-    Rig, RigError, SceneGeometry, Spin, WorldView,
+    CameraShot, Clock, Finger, FingerTelemetry, FrameSchedule, NotTracked, PlanarPose, PoseReading,
+    PoseSource, Rig, RigError, SceneGeometry, Spin, WorldView,
 };
 use vfm_vision::tracker::Observation;
 use vfm_vision::Degradation;
@@ -27,8 +27,13 @@ pub struct TwinRig {
     twin: Twin,
     mode: PoseMode,
     frame_hz: f64,
-    next_frame_s: f64,
+    /// Frames by step index from the rig's start, so each is taken at its control tick.
+    schedule: FrameSchedule,
     latest: PoseReading,
+    /// Readings captured but not yet delivered: a camera's latency in whole frames (a USB webcam
+    /// delivers each frame at least a frame late: exposure, transfer, tracking).
+    in_flight: std::collections::VecDeque<PoseReading>,
+    latency_frames: usize,
     /// Controlled point on the object, in the object's frame (m): what the pose readings report.
     point_local_m: [f64; 2],
     tracking: Option<TwinTracking>,
@@ -75,14 +80,16 @@ impl TwinRig {
             frame_hz
         };
         let mut rig = Self {
+            schedule: FrameSchedule::new(now, twin.timestep_s(), 1.0 / frame_hz),
             twin,
             mode,
             frame_hz,
-            next_frame_s: now,
             latest: PoseReading::NotTracked {
                 stamp_s: now,
                 reason: NotTracked::NoFrame,
             },
+            in_flight: std::collections::VecDeque::new(),
+            latency_frames: 0,
             point_local_m,
             tracking,
             scene: std::sync::OnceLock::new(),
@@ -100,6 +107,16 @@ impl TwinRig {
     pub fn attach_view(&mut self) -> Result<(), RigError> {
         self.view = Some(crate::view::LiveView::open(&self.twin, None)?);
         Ok(())
+    }
+
+    /// Delivers each camera frame `frames` frame periods after it was captured (its time stamp
+    /// stays the capture's, so the record's `pose_latency_ms` shows it); 0, the default, delivers
+    /// it at its own tick. Ground-truth poses (`PoseMode::Truth`) have none.
+    pub fn with_camera_latency_frames(mut self, frames: usize) -> Self {
+        if self.mode == PoseMode::Camera {
+            self.latency_frames = frames;
+        }
+        self
     }
 
     pub fn twin(&self) -> &Twin {
@@ -126,29 +143,30 @@ impl TwinRig {
             }
             PoseMode::Camera => {
                 let tracking = self.tracking.as_mut().expect("camera mode has a tracker");
-                let observed = tracking.poll(&mut self.twin).map_err(RigError::backend)?;
-                match observed {
-                    Some(Observation::Tracked(t)) => {
-                        self.latest = PoseReading::Tracked {
-                            pose: t.pose_o.point(self.point_local_m),
-                            stamp_s: t.timestamp_s,
-                        };
-                    }
-                    Some(Observation::NotTracked {
+                // The rig keeps the schedule: the camera renders when asked.
+                let observed = tracking
+                    .capture(&mut self.twin)
+                    .map_err(RigError::backend)?;
+                let captured = match observed {
+                    Observation::Tracked(t) => PoseReading::Tracked {
+                        pose: t.pose_o.point(self.point_local_m),
+                        stamp_s: t.timestamp_s,
+                    },
+                    Observation::NotTracked {
                         timestamp_s,
                         reason,
-                    }) => {
-                        self.latest = PoseReading::NotTracked {
-                            stamp_s: timestamp_s,
-                            reason,
-                        };
-                    }
-                    // not due yet: the last frame stands, with its own (older) time stamp
-                    None => {}
+                    } => PoseReading::NotTracked {
+                        stamp_s: timestamp_s,
+                        reason,
+                    },
+                };
+                self.in_flight.push_back(captured);
+                while self.in_flight.len() > self.latency_frames {
+                    self.latest = self.in_flight.pop_front().expect("a frame in flight");
                 }
             }
         }
-        self.next_frame_s = stamp_s + 1.0 / self.frame_hz;
+        self.schedule.taken(stamp_s);
         Ok(())
     }
 }
@@ -188,6 +206,12 @@ impl PoseSource for TwinRig {
         self.frame_hz
     }
 
+    fn sync_frames(&mut self) -> Result<(), RigError> {
+        let now = self.twin.sim_time_s();
+        self.schedule = FrameSchedule::new(now, self.twin.timestep_s(), 1.0 / self.frame_hz);
+        self.capture_frame()
+    }
+
     fn camera_shot(&self) -> Option<CameraShot<'_>> {
         let tracking = self.tracking.as_ref()?;
         let frame = tracking.last_frame()?;
@@ -210,10 +234,11 @@ impl Clock for TwinRig {
 
     /// Steps the physics to `t_s`, taking a camera frame at each frame time passed.
     fn wait_until(&mut self, t_s: f64) -> Result<(), RigError> {
-        let dt = self.twin.timestep_s();
-        while self.twin.sim_time_s() + 0.5 * dt < t_s {
-            let until = self.next_frame_s.min(t_s);
-            let steps = ((until - self.twin.sim_time_s()) / dt).round().max(1.0) as usize;
+        loop {
+            let steps = self.schedule.steps_towards(self.twin.sim_time_s(), t_s);
+            if steps == 0 {
+                break;
+            }
             // The same steps as `step_n`; every few, the forces are read for the frame's means.
             let (mut sums, mut samples, mut step) = (self.force_sums, self.force_samples, 0u64);
             self.twin.step_n_observed(steps, |twin| {
@@ -226,7 +251,7 @@ impl Clock for TwinRig {
                 }
             })?;
             (self.force_sums, self.force_samples) = (sums, samples);
-            if self.twin.sim_time_s() + 0.5 * dt >= self.next_frame_s {
+            if self.schedule.due(self.twin.sim_time_s()) {
                 self.capture_frame()?;
             }
             if let Some(view) = &mut self.view {

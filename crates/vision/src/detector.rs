@@ -147,7 +147,7 @@ impl MarkerDetector {
             }
             out.push(DetectedMarker { id, corners_px: c });
         }
-        Ok(out)
+        Ok(merge_repeated_detections(out))
     }
 
     /// Every marker of the dictionary in an RGB frame.
@@ -171,6 +171,47 @@ impl MarkerDetector {
         )?;
         Ok(ids.len())
     }
+}
+
+/// One marker found twice: OpenCV 4.6's `detectMarkers` can return the same printed marker from two
+/// nested or offset contours (both decode to its id, and the sub-pixel refinement pulls both onto
+/// the same corners), where later versions return it once. Two detections of one id are one marker
+/// when either's centre lies inside the other's quad; the larger quad is kept (the outer contour,
+/// the marker's border). Two markers of one id in different places stay two: that is a real
+/// duplicate, which the tracker refuses.
+pub fn merge_repeated_detections(detections: Vec<DetectedMarker>) -> Vec<DetectedMarker> {
+    let mut kept: Vec<DetectedMarker> = Vec::with_capacity(detections.len());
+    for d in detections {
+        match kept.iter_mut().find(|k| {
+            k.id == d.id
+                && (inside(&k.corners_px, d.centre_px()) || inside(&d.corners_px, k.centre_px()))
+        }) {
+            Some(k) if quad_area(&d.corners_px) > quad_area(&k.corners_px) => *k = d,
+            Some(_) => {}
+            None => kept.push(d),
+        }
+    }
+    kept
+}
+
+/// Shoelace area of a quad (px²).
+fn quad_area(q: &[[f32; 2]; 4]) -> f32 {
+    let mut a = 0.0;
+    for i in 0..4 {
+        let (p, n) = (q[i], q[(i + 1) % 4]);
+        a += p[0] * n[1] - n[0] * p[1];
+    }
+    (a / 2.0).abs()
+}
+
+/// Whether `p` lies inside the convex quad `q` (either winding).
+fn inside(q: &[[f32; 2]; 4], p: [f32; 2]) -> bool {
+    let side = |i: usize| {
+        let (a, b) = (q[i], q[(i + 1) % 4]);
+        (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
+    };
+    let s: Vec<f32> = (0..4).map(side).collect();
+    s.iter().all(|v| *v >= 0.0) || s.iter().all(|v| *v <= 0.0)
 }
 
 /// Both IPPE_SQUARE poses of a square marker of side `side_m`, the better (lower reprojection
@@ -276,5 +317,39 @@ impl From<&DetectedMarker> for vfm_core::MarkerDetection {
             id: marker.id,
             corners_px: marker.corners_px,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(id: i32, x: f32, y: f32, side: f32) -> DetectedMarker {
+        DetectedMarker {
+            id,
+            corners_px: [[x, y], [x + side, y], [x + side, y + side], [x, y + side]],
+        }
+    }
+
+    #[test]
+    fn one_marker_found_twice_is_one_and_two_markers_of_one_id_stay_two() {
+        // the same marker from its outer border and an inner contour 1 px in
+        let merged = merge_repeated_detections(vec![
+            square(10, 101.0, 51.0, 28.0),
+            square(10, 100.0, 50.0, 30.0),
+            square(11, 200.0, 50.0, 30.0),
+        ]);
+        assert_eq!(merged.len(), 2);
+        assert_eq!(
+            merged[0],
+            square(10, 100.0, 50.0, 30.0),
+            "the larger quad is kept"
+        );
+        // two printed markers with one id, apart: a real duplicate the tracker must see
+        let apart = merge_repeated_detections(vec![
+            square(10, 100.0, 50.0, 30.0),
+            square(10, 300.0, 50.0, 30.0),
+        ]);
+        assert_eq!(apart.len(), 2);
     }
 }

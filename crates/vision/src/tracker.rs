@@ -3,7 +3,7 @@
 //! never needed). Every failure is an explicit [`NotTracked`] result carrying the frame's
 //! timestamp: never an old pose passed off as new.
 
-use nalgebra::{Matrix3, Rotation2, Vector2, Vector3};
+use nalgebra::{Rotation2, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 use vfm_core::{wrap_pi, NotTracked, PlanarPose};
 
@@ -32,6 +32,12 @@ pub struct Tracked {
     pub residual_mm: f64,
     /// Angle between the reference marker's own normal and the plane's fitted normal (deg).
     pub normal_disagreement_deg: f64,
+    /// The position error (1σ, mm) the fit's geometry predicts for the object's origin from the
+    /// corners' scatter: the used corners' centroid, the yaw of the board's fit times its lever arm
+    /// to the origin, and the reference's yaw times the distance to it. Few markers far from the
+    /// origin predict a large one.
+    #[serde(default)]
+    pub predicted_error_mm: f64,
 }
 
 /// What one frame gave.
@@ -69,6 +75,11 @@ pub struct TrackerSettings {
     /// Frames whose best plane leaves a larger residual (mm), overall or on one marker's corners,
     /// are not tracked (after dropping the worst markers while more than one is left).
     pub max_residual_mm: f64,
+    /// Poses whose predicted position error (1σ, mm) is larger are not tracked.
+    pub max_predicted_error_mm: f64,
+    /// The corners' scatter is taken as at least this (px): the predicted error of a fit that
+    /// happens to leave no residual is not zero.
+    pub min_corner_noise_px: f64,
 }
 
 impl Default for TrackerSettings {
@@ -86,6 +97,8 @@ impl Default for TrackerSettings {
             max_normal_disagreement_deg: 20.0,
             solution_error_factor: 3.0,
             max_residual_mm: 1.0,
+            max_predicted_error_mm: 0.6,
+            min_corner_noise_px: 0.1,
         }
     }
 }
@@ -99,7 +112,15 @@ pub struct ObjectTracker {
     board: ObjectBoard,
     settings: TrackerSettings,
     last_detections: Vec<DetectedMarker>,
+    /// The corners' scatter learnt from the frames tracked so far: Σ squared misfit (m²) and Σ
+    /// degrees of freedom, each scaled to the reference's distance (the scatter is the camera's
+    /// and the image's, not the pose's).
+    corner_noise: std::cell::Cell<(f64, f64)>,
 }
+
+/// How many degrees of freedom of the learnt corner scatter a frame's own estimate is pooled with:
+/// a single marker's fit leaves only 7, and by chance a small misfit would predict a small error.
+const POOLED_NOISE_DOF: f64 = 30.0;
 
 impl ObjectTracker {
     /// A tracker for the object called `object` in `layout`.
@@ -132,6 +153,7 @@ impl ObjectTracker {
             board,
             settings,
             last_detections: Vec::new(),
+            corner_noise: std::cell::Cell::new((0.0, 0.0)),
         })
     }
 
@@ -275,6 +297,13 @@ impl ObjectTracker {
                 && worst_mm <= self.settings.max_residual_mm
             {
                 let angle = r.normal().angle(&n).to_degrees();
+                let predicted_error_mm = self.predicted_error_mm(&r, reference, &seen, &n, &fit);
+                if predicted_error_mm > self.settings.max_predicted_error_mm {
+                    return not(NotTracked::Uncertain {
+                        predicted_error_mm,
+                        markers_used: seen.len() as u32,
+                    });
+                }
                 let (first, _) = seen[0];
                 let p = fit.pose_o.point(first.offset_m);
                 return Ok(Observation::Tracked(Tracked {
@@ -288,6 +317,7 @@ impl ObjectTracker {
                     timestamp_s,
                     residual_mm: fit.residual_mm,
                     normal_disagreement_deg: angle,
+                    predicted_error_mm,
                 }));
             }
             if seen.len() == 1 {
@@ -345,11 +375,14 @@ impl ObjectTracker {
     }
 
     /// The object's pose in O's plane given the plane's normal `n` (camera frame, towards the
-    /// camera): the plane passes `height_above_object` below the reference marker; the seen object
-    /// markers' corners are back-projected onto it (so no marker's depth estimate is used beyond
-    /// the reference's), and the object's planar pose is the least-squares rigid fit of the board's
-    /// corners to them. The residual says how well that explains what was seen: the corners' RMS
-    /// misfit, and the reference's corners reprojected with normal `n`.
+    /// camera). Every marker's corners are back-projected onto planes of normal `n`: the reference's
+    /// at distance k from the camera, the object's `height_above_object` further. Back-projected
+    /// points scale with k, so k is what sets the scale; it is fitted jointly with the reference's
+    /// in-plane pose and the object's, from all the markers' known geometry (the reference's side,
+    /// the board's corners and spacing): no one marker's depth estimate, and so no one marker's
+    /// printed size, sets it. Closed form: for a given k each rigid fit is Procrustes', and the
+    /// total misfit is a quadratic in k. The residual says how well that explains what was seen:
+    /// the corners' RMS misfit, and the reference's corners reprojected with normal `n`.
     fn plane_fit(
         &self,
         reference: &MarkerPose,
@@ -365,60 +398,90 @@ impl ObjectTracker {
                 yaw_rad: 0.0,
             },
             per_marker_m: vec![0.0; seen.len()],
+            scale_spread_m2: [0.0, 0.0],
+            used_corners_o_m: Vec::new(),
+            total_squared_misfit_m2: f64::INFINITY,
+            depth_m: 0.0,
         };
         let x_ref = reference.rotation.column(0).into_owned();
         let x = (x_ref - n * n.dot(&x_ref)).normalize();
         let y = n.cross(&x);
-        let plane = Matrix3::from_columns(&[x, y, *n]);
-        let origin = reference.translation_m - n * self.reference.height_above_object_m;
-        let rot = Rotation2::new(self.reference.yaw_o_rad);
-        let base = Vector2::from(self.reference.position_o_m);
-        // (board corner in the object's frame, seen corner in O)
-        let mut pairs: Vec<(Vector2<f64>, Vector2<f64>)> = Vec::with_capacity(4 * seen.len());
+        // A corner's ray scaled to the plane n·p = -1 (the camera 1 m away along -n): its point on
+        // a plane k away is k times this.
+        let on_unit_plane = |c: &[f32; 2]| -> Option<Vector2<f64>> {
+            let ray = self
+                .intrinsics
+                .unproject([f64::from(c[0]), f64::from(c[1])]);
+            let ray = Vector3::new(ray[0], ray[1], 1.0);
+            let denom = -n.dot(&ray);
+            (denom > 1e-9).then(|| {
+                let p = ray / denom;
+                Vector2::new(x.dot(&p), y.dot(&p))
+            })
+        };
+        let reference_o = ObjectMarker {
+            id: self.reference.id,
+            size_mm: self.reference.size_mm,
+            offset_m: self.reference.position_o_m,
+            yaw_rad: self.reference.yaw_o_rad,
+        };
+        // (known corner: in O for the reference, in the object's frame for the board; measured on
+        // the unit plane)
+        let mut ref_pairs = Vec::with_capacity(4);
+        for (k, c) in ref_marker.corners_px.iter().enumerate() {
+            let Some(u) = on_unit_plane(c) else {
+                return failed();
+            };
+            ref_pairs.push((Vector2::from(reference_o.corners_m()[k]), u));
+        }
+        let mut obj_pairs = Vec::with_capacity(4 * seen.len());
         for (m, d) in seen {
             for (k, c) in d.corners_px.iter().enumerate() {
-                let ray = self
-                    .intrinsics
-                    .unproject([f64::from(c[0]), f64::from(c[1])]);
-                let ray = Vector3::new(ray[0], ray[1], 1.0);
-                let denom = n.dot(&ray);
-                if denom.abs() < 1e-9 {
+                let Some(u) = on_unit_plane(c) else {
                     return failed();
-                }
-                let p = ray * (n.dot(&origin) / denom);
-                let local = plane.transpose() * (p - origin);
-                pairs.push((
-                    Vector2::from(m.corners_m()[k]),
-                    base + rot * Vector2::new(local.x, local.y),
-                ));
+                };
+                obj_pairs.push((Vector2::from(m.corners_m()[k]), u));
             }
         }
-        let count = pairs.len() as f64;
-        let s_mean = pairs.iter().map(|p| p.0).sum::<Vector2<f64>>() / count;
-        let t_mean = pairs.iter().map(|p| p.1).sum::<Vector2<f64>>() / count;
-        let (mut dot, mut cross) = (0.0, 0.0);
-        for (s, t) in &pairs {
-            let (a, b) = (s - s_mean, t - t_mean);
-            dot += a.dot(&b);
-            cross += a.x * b.y - a.y * b.x;
+        let r = Procrustes::of(&ref_pairs);
+        let o = Procrustes::of(&obj_pairs);
+        let h = self.reference.height_above_object_m;
+        // d/dk [k²·Su_r − 2k·M_r + (k+h)²·Su_o − 2(k+h)·M_o] = 0
+        let k = (r.m + o.m - h * o.su) / (r.su + o.su);
+        if !(k.is_finite() && k > 0.0) {
+            return failed();
         }
-        let yaw = cross.atan2(dot);
-        let r = Rotation2::new(yaw);
-        let origin_o = t_mean - r * s_mean;
+        let a = r.transform(k);
+        let b = o.transform(k + h);
+        // the object's pose in O: A⁻¹∘B
+        let yaw = b.0 - a.0;
+        let origin_o = Rotation2::new(-a.0) * (b.1 - a.1);
+        let misfit =
+            |(rot, t): (f64, Vector2<f64>), scale: f64, (s, u): &(Vector2<f64>, Vector2<f64>)| {
+                (Rotation2::new(rot) * s + t - u * scale).norm_squared()
+            };
         let mut per_marker_m = vec![0.0; seen.len()];
         let mut sq = 0.0;
-        for (i, (s, t)) in pairs.iter().enumerate() {
-            let e = (r * s + origin_o - t).norm_squared();
+        for (i, pair) in obj_pairs.iter().enumerate() {
+            let e = misfit(b, k + h, pair);
             sq += e;
             per_marker_m[i / 4] += e / 4.0;
         }
         for e in &mut per_marker_m {
             *e = e.sqrt();
         }
-        let corners_rms_m = (sq / count).sqrt();
-        let ref_rms_m = self.rms_with_normal(reference, ref_marker, self.reference.size_mm, n)
-            * reference.translation_m.z
+        for pair in &ref_pairs {
+            sq += misfit(a, k, pair);
+        }
+        let corners_rms_m = (sq / (obj_pairs.len() + ref_pairs.len()) as f64).sqrt();
+        let ref_rms_m = self.rms_with_normal(reference, ref_marker, self.reference.size_mm, n) * k
             / self.intrinsics.fx;
+        // the used corners in O, for the error the pose's geometry predicts
+        let rot_o = Rotation2::new(yaw);
+        let used_corners_o_m = obj_pairs
+            .iter()
+            .map(|(s, _)| rot_o * s + origin_o)
+            .collect();
         PlaneFit {
             residual_mm: corners_rms_m.hypot(ref_rms_m) * 1e3,
             pose_o: PlanarPose {
@@ -427,7 +490,78 @@ impl ObjectTracker {
                 yaw_rad: wrap_pi(yaw),
             },
             per_marker_m,
+            scale_spread_m2: [r.sv, o.sv],
+            used_corners_o_m,
+            total_squared_misfit_m2: sq + 4.0 * ref_rms_m.powi(2),
+            depth_m: k,
         }
+    }
+
+    /// The 1σ position error (mm) of the object's origin that the corners' scatter predicts
+    /// through the fit's geometry. σ per corner coordinate is the fit's own (its squared misfit over
+    /// the degrees of freedom left: 2 per corner less the 9 fitted: scale, normal, two rigid
+    /// poses), at least `min_corner_noise_px`. Then: the centroid of the N used corners is off by
+    /// σ/√N; a rigid fit's yaw by σ/√S (S: the known corners' spread about their centroid, Σ|c −
+    /// c̄|²), which moves the origin by that times its lever arm, the board's from its used corners'
+    /// centroid and the reference's from its centre; and the plane's normal, which few small
+    /// markers fix only loosely, by as far as the misfit allows (the normal tilted until the misfit
+    /// grows by σ²), which moves the origin the more the further it is from the reference and the
+    /// more obliquely the plane is seen.
+    fn predicted_error_mm(
+        &self,
+        r: &MarkerPose,
+        reference: &DetectedMarker,
+        seen: &[(&ObjectMarker, &DetectedMarker)],
+        n: &Vector3<f64>,
+        fit: &PlaneFit,
+    ) -> f64 {
+        let corners = fit.used_corners_o_m.len() as f64;
+        let dof = (2.0 * (corners + 4.0) - 9.0).max(1.0);
+        let floor_m = self.settings.min_corner_noise_px * fit.depth_m / self.intrinsics.fx;
+        // The frame's own scatter pooled with what earlier frames showed (in units of the
+        // reference's distance, so frames at other distances compare).
+        let (learnt_sq, learnt_dof) = self.corner_noise.get();
+        let depth2 = fit.depth_m.powi(2);
+        let own = fit.total_squared_misfit_m2 / depth2;
+        let sigma2 = if learnt_dof > 0.0 {
+            let prior = learnt_sq / learnt_dof;
+            (own + POOLED_NOISE_DOF * prior) / (dof + POOLED_NOISE_DOF)
+        } else {
+            own / dof
+        }
+        .max((floor_m.powi(2)) / depth2)
+            * depth2;
+        // learn from this frame (an exponential memory of about 2000 degrees of freedom)
+        let decay = 1.0 - dof / 2000.0;
+        self.corner_noise
+            .set((learnt_sq * decay + own, learnt_dof * decay + dof));
+        let centroid = fit.used_corners_o_m.iter().sum::<Vector2<f64>>() / corners;
+        let origin = Vector2::new(fit.pose_o.x_m, fit.pose_o.y_m);
+        let lever_board_m = (origin - centroid).norm();
+        let lever_reference_m = (origin - Vector2::from(self.reference.position_o_m)).norm();
+        let [spread_ref, spread_board] = fit.scale_spread_m2;
+        let mut variance = sigma2
+            * (1.0 / corners
+                + 1.0 / 4.0
+                + lever_board_m.powi(2) / spread_board
+                + lever_reference_m.powi(2) / spread_ref);
+        // The normal, by symmetric differences about the fitted one: along each of two tilt axes
+        // the misfit's curvature h and the origin's shift J per tilt give a variance J²·σ²/h.
+        let tilt = 1f64.to_radians().tan();
+        let (u, v) = perpendiculars(n);
+        for axis in [u, v] {
+            let plus = self.plane_fit(r, reference, seen, &(n + axis * tilt).normalize());
+            let minus = self.plane_fit(r, reference, seen, &(n - axis * tilt).normalize());
+            let curvature = (plus.total_squared_misfit_m2 + minus.total_squared_misfit_m2) / 2.0
+                - fit.total_squared_misfit_m2;
+            let shift = Vector2::new(
+                plus.pose_o.x_m - minus.pose_o.x_m,
+                plus.pose_o.y_m - minus.pose_o.y_m,
+            ) / 2.0;
+            // a misfit that does not grow within the tilt leaves the normal unknown beyond it
+            variance += shift.norm_squared() * sigma2 / curvature.max(sigma2 * 1e-6);
+        }
+        variance.sqrt() * 1e3
     }
 
     /// The IPPE solutions of one marker that fit its corners nearly as well as its best one.
@@ -476,6 +610,57 @@ struct PlaneFit {
     pose_o: PlanarPose,
     /// RMS corner misfit of each seen marker (m).
     per_marker_m: Vec<f64>,
+    /// Σ|corner − centroid|² of the reference's known corners and of the used board corners (m²).
+    scale_spread_m2: [f64; 2],
+    /// The used board corners at the fitted pose, in O (m).
+    used_corners_o_m: Vec<Vector2<f64>>,
+    /// Σ of every corner's squared misfit and of the reference's reprojection misfit (m²), and the
+    /// fitted distance of the reference's plane from the camera (m).
+    total_squared_misfit_m2: f64,
+    depth_m: f64,
+}
+
+/// The sums of a 2-D rigid fit of known points `s` to measured points `k·u` whose scale k is still
+/// free: for a given k the best misfit is k²·su − 2k·m + sv.
+struct Procrustes {
+    su: f64,
+    sv: f64,
+    m: f64,
+    /// The rotation from the known points to the measured ones.
+    angle_rad: f64,
+    s_mean: Vector2<f64>,
+    u_mean: Vector2<f64>,
+}
+
+impl Procrustes {
+    fn of(pairs: &[(Vector2<f64>, Vector2<f64>)]) -> Self {
+        let count = pairs.len() as f64;
+        let s_mean = pairs.iter().map(|p| p.0).sum::<Vector2<f64>>() / count;
+        let u_mean = pairs.iter().map(|p| p.1).sum::<Vector2<f64>>() / count;
+        let (mut su, mut sv, mut dot, mut cross) = (0.0, 0.0, 0.0, 0.0);
+        for (s, u) in pairs {
+            let (a, b) = (s - s_mean, u - u_mean);
+            su += b.norm_squared();
+            sv += a.norm_squared();
+            dot += a.dot(&b);
+            cross += a.x * b.y - a.y * b.x;
+        }
+        Self {
+            su,
+            sv,
+            m: dot.hypot(cross),
+            angle_rad: cross.atan2(dot),
+            s_mean,
+            u_mean,
+        }
+    }
+
+    /// The rigid transform (rotation, translation) taking the known points onto the measured ones
+    /// at scale k.
+    fn transform(&self, k: f64) -> (f64, Vector2<f64>) {
+        let t = self.u_mean * k - Rotation2::new(self.angle_rad) * self.s_mean;
+        (self.angle_rad, t)
+    }
 }
 
 /// Two unit vectors perpendicular to `n` and to each other.
