@@ -128,6 +128,17 @@ fn goto_reports_the_fields_users_script_against() {
     for f in frames.iter().skip(1) {
         let latency = f["pose_latency_ms"].as_f64().unwrap();
         assert!((latency - 1e3 / 30.0).abs() < 0.05, "latency {latency} ms");
+        // what the tracker saw in that frame: the ids, and the fit where it gave a pose
+        let markers = &f["markers"];
+        assert!(
+            markers["ids"].as_array().is_some_and(|ids| !ids.is_empty()),
+            "{f}"
+        );
+        assert_eq!(
+            markers["residual_mm"].is_number(),
+            f["measured_mm"].is_array(),
+            "{f}"
+        );
     }
     std::fs::remove_file(path).ok();
 }

@@ -50,6 +50,8 @@ struct TrackedFrame {
     yaw_deg: Option<f64>,
     markers_used: Option<u32>,
     residual_mm: Option<f64>,
+    /// The position error the tracker predicts for the pose (1σ, mm).
+    predicted_error_mm: Option<f64>,
     /// The object plane's tilt from the camera's axis (deg), from one pose fit to every corner of
     /// the board's markers (two or more seen): the gripper's inclination with the camera looking
     /// down.
@@ -234,6 +236,7 @@ fn tracked_frame(
         yaw_deg: pose.map(|p| p.yaw_rad.to_degrees()),
         markers_used: tracked.map(|t| t.markers_used),
         residual_mm: tracked.map(|t| t.residual_mm),
+        predicted_error_mm: tracked.map(|t| t.predicted_error_mm),
         plane_tilt_deg: None,
         marker_ids,
         not_tracked,

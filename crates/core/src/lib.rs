@@ -20,7 +20,8 @@ pub use error::RigError;
 pub use finger::{Finger, FingerTelemetry, LinkCounters, Spin};
 pub use pose::{wrap_pi, PlanarPose, Pose3};
 pub use pose_source::{
-    CameraShot, MarkerDetection, NotTracked, PinholeIntrinsics, PoseReading, PoseSource,
+    CameraShot, FrameMarkers, MarkerDetection, NotTracked, PinholeIntrinsics, PoseReading,
+    PoseSource,
 };
 pub use rig::{Clock, Rig, WorldView};
 pub use run::{

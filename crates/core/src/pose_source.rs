@@ -74,6 +74,19 @@ impl std::fmt::Display for NotTracked {
     }
 }
 
+/// What the tracker made of the frame a reading came from, for the run's records: enough to judge
+/// a pose (or its absence) offline.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct FrameMarkers {
+    /// Every marker id detected in the frame.
+    pub ids: Vec<i32>,
+    /// How many of the object's markers the pose was fitted to, the fit's residual (mm) and the
+    /// position error it predicts (1σ, mm): `None` when the frame gave no pose.
+    pub markers_used: Option<u32>,
+    pub residual_mm: Option<f64>,
+    pub predicted_error_mm: Option<f64>,
+}
+
 /// The latest object pose, with the time of the frame it came from.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PoseReading {
@@ -146,6 +159,10 @@ pub trait PoseSource {
     /// triggered that way; a real one runs free (the default: nothing to do).
     fn sync_frames(&mut self) -> Result<(), RigError> {
         Ok(())
+    }
+    /// The markers of the frame the latest reading came from, where the source tracks markers.
+    fn latest_markers(&self) -> Option<FrameMarkers> {
+        None
     }
     /// The frame the latest reading came from, where the source has a camera.
     fn camera_shot(&self) -> Option<CameraShot<'_>> {

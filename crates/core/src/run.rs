@@ -85,6 +85,10 @@ pub struct FrameRecord {
     pub spin: Spin,
     /// The rotor speed the finger reports (Hz, signed: + ccw).
     pub erm_measured_hz: f64,
+    /// The ids seen in the pose's frame and the fit's quality, where the pose source tracks
+    /// markers.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub markers: Option<crate::FrameMarkers>,
     /// The link's counters, where the finger has a link.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub link: Option<LinkCounters>,
@@ -272,6 +276,7 @@ pub fn run_controller_observed(
             erm_commanded_hz: if erm_on { settings.freq_hz } else { 0.0 },
             spin: settings.spin,
             erm_measured_hz: telemetry.erm_hz,
+            markers: rig.latest_markers(),
             link: rig.link_counters(),
         };
         observer.on_frame(&record, rig);

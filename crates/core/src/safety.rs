@@ -139,6 +139,9 @@ impl<R: Rig> PoseSource for SafeRig<R> {
     fn sync_frames(&mut self) -> Result<(), RigError> {
         self.inner.sync_frames()
     }
+    fn latest_markers(&self) -> Option<crate::FrameMarkers> {
+        self.inner.latest_markers()
+    }
 
     fn camera_shot(&self) -> Option<CameraShot<'_>> {
         self.inner.camera_shot()

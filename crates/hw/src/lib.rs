@@ -239,6 +239,9 @@ impl<P: PoseSource> PoseSource for HardwareRig<P> {
     fn sync_frames(&mut self) -> Result<(), RigError> {
         self.poses.sync_frames()
     }
+    fn latest_markers(&self) -> Option<vfm_core::FrameMarkers> {
+        self.poses.latest_markers()
+    }
     fn camera_shot(&self) -> Option<CameraShot<'_>> {
         self.poses.camera_shot()
     }
@@ -389,6 +392,9 @@ impl<W: Rig> PoseSource for VirtualFingerRig<W> {
     }
     fn sync_frames(&mut self) -> Result<(), RigError> {
         self.world.sync_frames()
+    }
+    fn latest_markers(&self) -> Option<vfm_core::FrameMarkers> {
+        self.world.latest_markers()
     }
     fn camera_shot(&self) -> Option<CameraShot<'_>> {
         self.world.camera_shot()

@@ -403,6 +403,7 @@ pub struct TwinTracking {
     /// The last frame the tracker saw (after the realism knobs) and its detections, for the viewer.
     last_frame: Option<Frame>,
     last_detections: Vec<vfm_core::MarkerDetection>,
+    last_markers: vfm_core::FrameMarkers,
 }
 
 impl TwinTracking {
@@ -426,6 +427,7 @@ impl TwinTracking {
             frames: 0,
             last_frame: None,
             last_detections: Vec::new(),
+            last_markers: vfm_core::FrameMarkers::default(),
         })
     }
 
@@ -459,8 +461,14 @@ impl TwinTracking {
             .iter()
             .map(vfm_core::MarkerDetection::from)
             .collect();
+        self.last_markers = observation.frame_markers(self.tracker.last_detections());
         self.last_frame = Some(frame);
         Ok(observation)
+    }
+
+    /// The ids and fit of the last frame the tracker saw.
+    pub fn last_markers(&self) -> &vfm_core::FrameMarkers {
+        &self.last_markers
     }
 
     /// The last frame the tracker saw, if any.

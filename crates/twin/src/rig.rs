@@ -3,8 +3,8 @@
 //! MuJoCo's ground truth), and the clock is simulated time.
 
 use vfm_core::{
-    CameraShot, Clock, Finger, FingerTelemetry, FrameSchedule, NotTracked, PlanarPose, PoseReading,
-    PoseSource, Rig, RigError, SceneGeometry, Spin, WorldView,
+    CameraShot, Clock, Finger, FingerTelemetry, FrameMarkers, FrameSchedule, NotTracked,
+    PlanarPose, PoseReading, PoseSource, Rig, RigError, SceneGeometry, Spin, WorldView,
 };
 use vfm_vision::tracker::Observation;
 use vfm_vision::Degradation;
@@ -32,7 +32,9 @@ pub struct TwinRig {
     latest: PoseReading,
     /// Readings captured but not yet delivered: a camera's latency in whole frames (a USB webcam
     /// delivers each frame at least a frame late: exposure, transfer, tracking).
-    in_flight: std::collections::VecDeque<PoseReading>,
+    in_flight: std::collections::VecDeque<(PoseReading, FrameMarkers)>,
+    /// The markers of the frame `latest` came from.
+    latest_markers: Option<FrameMarkers>,
     latency_frames: usize,
     /// Controlled point on the object, in the object's frame (m): what the pose readings report.
     point_local_m: [f64; 2],
@@ -89,6 +91,7 @@ impl TwinRig {
                 reason: NotTracked::NoFrame,
             },
             in_flight: std::collections::VecDeque::new(),
+            latest_markers: None,
             latency_frames: 0,
             point_local_m,
             tracking,
@@ -160,9 +163,12 @@ impl TwinRig {
                         reason,
                     },
                 };
-                self.in_flight.push_back(captured);
+                self.in_flight
+                    .push_back((captured, tracking.last_markers().clone()));
                 while self.in_flight.len() > self.latency_frames {
-                    self.latest = self.in_flight.pop_front().expect("a frame in flight");
+                    let (reading, markers) = self.in_flight.pop_front().expect("a frame in flight");
+                    self.latest = reading;
+                    self.latest_markers = Some(markers);
                 }
             }
         }
@@ -204,6 +210,10 @@ impl PoseSource for TwinRig {
 
     fn frame_hz(&self) -> f64 {
         self.frame_hz
+    }
+
+    fn latest_markers(&self) -> Option<FrameMarkers> {
+        self.latest_markers.clone()
     }
 
     fn sync_frames(&mut self) -> Result<(), RigError> {

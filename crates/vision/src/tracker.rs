@@ -58,6 +58,17 @@ impl Observation {
             Observation::NotTracked { .. } => None,
         }
     }
+
+    /// For the run's records: the ids detected in the frame and this observation's fit.
+    pub fn frame_markers(&self, detections: &[DetectedMarker]) -> vfm_core::FrameMarkers {
+        let t = self.tracked();
+        vfm_core::FrameMarkers {
+            ids: detections.iter().map(|d| d.id).collect(),
+            markers_used: t.map(|t| t.markers_used),
+            residual_mm: t.map(|t| t.residual_mm),
+            predicted_error_mm: t.map(|t| t.predicted_error_mm),
+        }
+    }
 }
 
 /// Tuning of the flip check.

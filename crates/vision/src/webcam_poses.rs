@@ -20,6 +20,7 @@ pub struct WebcamPoses {
     /// The last frame and what was detected in it, for viewers.
     last_frame: Option<Frame>,
     last_detections: Vec<MarkerDetection>,
+    last_markers: Option<vfm_core::FrameMarkers>,
 }
 
 impl WebcamPoses {
@@ -40,6 +41,7 @@ impl WebcamPoses {
             point_local_m,
             last_frame: None,
             last_detections: Vec::new(),
+            last_markers: None,
         }
     }
 }
@@ -47,6 +49,7 @@ impl WebcamPoses {
 impl PoseSource for WebcamPoses {
     fn latest_pose(&mut self) -> Result<PoseReading, RigError> {
         let stamp_s = self.clock_start.elapsed().as_secs_f64();
+        self.last_markers = None;
         let frame = match self.source.next_frame() {
             Ok(Some((frame, _))) => frame,
             Ok(None) => {
@@ -81,6 +84,7 @@ impl PoseSource for WebcamPoses {
             .map(MarkerDetection::from)
             .collect();
         self.last_frame = Some(frame);
+        self.last_markers = Some(observed.frame_markers(self.tracker.last_detections()));
         Ok(match observed {
             Observation::Tracked(t) => PoseReading::Tracked {
                 pose: t.pose_o.point(self.point_local_m),
@@ -98,6 +102,10 @@ impl PoseSource for WebcamPoses {
 
     fn frame_hz(&self) -> f64 {
         self.frame_hz
+    }
+
+    fn latest_markers(&self) -> Option<vfm_core::FrameMarkers> {
+        self.last_markers.clone()
     }
 
     fn camera_shot(&self) -> Option<CameraShot<'_>> {
