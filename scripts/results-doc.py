@@ -97,7 +97,20 @@ def camera(j):
                    "yaw error mean / p95 / max (deg)", "no board marker in view", "markers used"], rows))
 
 
-KINDS = {"camera": camera, "goals": goals, "paths": paths, "objects": objects, "frequency": frequency, "inclination": inclination}
+def camera_bound(r):
+    rows = []
+    for run in r["runs"]:
+        p = run["position_error_mm"]
+        refused = ", ".join(f"{k} {v}" for k, v in sorted(run["not_tracked"].items())) or "—"
+        rows.append([run["object"], run["realism"], str(run["frames"]), f"{run['detection_rate'] * 100:.1f} %",
+                     f"{p['mean']:.3f} / {p['p95']:.3f} / {p['max']:.2f}", str(run["kept_over_2_mm"]), refused])
+    seeds = r["runs"][0]["seeds"]
+    return (f"seeds {seeds[0]}-{seeds[1]}, 50 frames each; the error of the poses kept",
+            table(["object", "realism", "frames", "detection", "position error mean / p95 / max (mm)",
+                   "kept poses over 2 mm", "refused (reason: frames)"], rows))
+
+
+KINDS = {"camera-bound": camera_bound, "camera": camera, "goals": goals, "paths": paths, "objects": objects, "frequency": frequency, "inclination": inclination}
 
 
 def main():
@@ -114,7 +127,7 @@ def main():
         else:
             if not source.exists():
                 continue
-            kind = "camera" if name == "camera-check" else next(
+            kind = {"camera-check": "camera", "camera-bound": "camera-bound"}.get(name) or next(
                 (k for k in KINDS if name.startswith(f"experiment-{k}")), None)
             if kind is None:
                 continue

@@ -884,8 +884,9 @@ fn reduced_model_keeps_its_drift_through_a_small_turn_of_the_shaft() {
 /// reduced model's mean speed is within 5 % of MuJoCo's at 200 and 250 Hz and 6 % at 150 Hz, turns
 /// of the shaft included. (150 Hz read 1.4 % until each frame was taken at its own tick: the frame
 /// of lag had the estimator skip one more frame of each step's transient, and there, 3-4 frames
-/// after a step, the reduced model runs 6 % fast (`research/examples/step_transient_probe`); its
-/// steady drift along θ agrees within 1 %.) At 150 Hz it read −9 % until the reduced model had the sleeve's shear along η turning
+/// after a step, the reduced model runs 6 % fast, mostly across θ
+/// (`research/examples/step_transient_probe`), while the shaft's swing itself agrees within 0.05°
+/// (`steer_step_compare`) and the steady drift along θ within 1 %: open.) At 150 Hz it read −9 % until the reduced model had the sleeve's shear along η turning
 /// with the shaft (the mode a turn rings, through the Coriolis force of the vibrating pad and
 /// eccentric mass); at 250 Hz MuJoCo's 20 µs step runs the drift ~3 % fast (straight, 0.5 N: 59.8
 /// mm/s against 58.0 at 5 µs).
