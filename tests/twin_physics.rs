@@ -306,3 +306,47 @@ fn grip_and_inclination_change_while_the_twin_runs() {
     );
     assert!(twin.set_inclination_deg(120.0).is_err());
 }
+
+/// A run at one inclination can weld the arm at its pose (`ArmMode::Fixed`: seven joints and
+/// servos fewer to step): the object plane sits where the servoed arm holds it, the disk drifts as
+/// it does on the servoed arm within 2 % at 200 and 250 Hz and 4 % at 150 Hz (measured +3.3 %:
+/// the servoed arm's joints take part in the slow stick-slip; welding only joints 1-4 gives the
+/// same +3 %, halving or doubling the servo gains moves it < 0.1 %), and a live tilt is refused,
+/// not ignored.
+#[test]
+fn an_arm_welded_at_its_pose_holds_the_plane_and_drives_the_disk_as_the_servoed_one() {
+    use vfm_twin::ArmMode;
+    for inclination in [0.0, 35.0] {
+        let servoed = Twin::new(full_scene(0.5, inclination)).unwrap();
+        let mut fixed = Twin::new(TwinConfig {
+            arm: ArmMode::Fixed,
+            ..full_scene(0.5, inclination)
+        })
+        .unwrap();
+        let (a, b) = (
+            servoed.measured_inclination_deg(),
+            fixed.measured_inclination_deg(),
+        );
+        assert!(
+            (a - b).abs() < 0.05,
+            "{inclination}°: servoed {a:.3}°, fixed {b:.3}°"
+        );
+        assert!(fixed.model().ffi().nv + 7 == servoed.model().ffi().nv);
+        assert!(fixed.set_inclination_deg(10.0).is_err());
+    }
+    // (250 Hz drives the disk out of the grasp within 1 s)
+    for (freq_hz, run_s) in [(150.0, 1.0), (200.0, 1.0), (250.0, 0.4)] {
+        let servoed = drift(full_scene(0.5, 0.0), freq_hz, Spin::Ccw, 0.0, run_s).speed_mm_s;
+        let config = TwinConfig {
+            arm: ArmMode::Fixed,
+            ..full_scene(0.5, 0.0)
+        };
+        let fixed = drift(config, freq_hz, Spin::Ccw, 0.0, run_s).speed_mm_s;
+        eprintln!("{freq_hz} Hz: servoed {servoed:.3}, fixed {fixed:.3} mm/s");
+        let bound = if freq_hz == 150.0 { 0.04 } else { 0.02 };
+        assert!(
+            (fixed / servoed - 1.0).abs() < bound,
+            "{freq_hz} Hz: servoed {servoed:.3}, fixed {fixed:.3} mm/s"
+        );
+    }
+}

@@ -8,7 +8,7 @@ use clap::Args;
 use serde::Serialize;
 
 use vfm_core::Spin;
-use vfm_twin::{SceneKind, Twin, TwinConfig};
+use vfm_twin::{ArmMode, SceneKind, Twin, TwinConfig};
 
 #[derive(Debug, Args)]
 pub struct BenchArgs {
@@ -43,6 +43,8 @@ struct SceneBench {
     real_time_factor: f64,
     /// Our loop's time over raw mj_step's, minus one (0.03 = 3 % slower).
     loop_overhead: f64,
+    /// Its cost per simulated second over the finger scene's, in this run.
+    vs_finger_scene: f64,
 }
 
 pub fn run(args: BenchArgs) -> anyhow::Result<()> {
@@ -56,9 +58,14 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         return super::bench_rerun::run(&args);
     }
     let mut results = Vec::new();
-    for scene in [SceneKind::Finger, SceneKind::Full] {
+    for (scene, arm) in [
+        (SceneKind::Finger, ArmMode::Servoed),
+        (SceneKind::Full, ArmMode::Servoed),
+        (SceneKind::Full, ArmMode::Fixed),
+    ] {
         let mut twin = Twin::new(TwinConfig {
             scene,
+            arm,
             ..TwinConfig::default()
         })?;
         twin.set_erm(200.0, Spin::Ccw);
@@ -87,21 +94,29 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         }
         twin.check_health()?;
         let result = SceneBench {
-            scene: format!("{scene:?}").to_lowercase(),
+            scene: match (scene, arm) {
+                (SceneKind::Full, ArmMode::Fixed) => "full, arm fixed".to_string(),
+                _ => format!("{scene:?}").to_lowercase(),
+            },
             timestep_s: twin.timestep_s(),
             steps,
             loop_steps_per_s: steps as f64 / best_loop,
             raw_steps_per_s: steps as f64 / best_raw,
             real_time_factor: args.duration_s / best_loop,
             loop_overhead: best_loop / best_raw - 1.0,
+            vs_finger_scene: results
+                .first()
+                .map(|f: &SceneBench| f.real_time_factor / (args.duration_s / best_loop))
+                .unwrap_or(1.0),
         };
         println!(
-            "{:>6} scene: {:>8.0} steps/s (raw mj_step {:>8.0}), {:.2}x real time, loop overhead {:+.1} %",
+            "{:>15} scene: {:>8.0} steps/s (raw mj_step {:>8.0}), {:.2}x real time, loop overhead {:+.1} %, {:.2}x the finger scene's cost",
             result.scene,
             result.loop_steps_per_s,
             result.raw_steps_per_s,
             result.real_time_factor,
-            result.loop_overhead * 100.0
+            result.loop_overhead * 100.0,
+            result.vs_finger_scene
         );
         results.push(result);
     }

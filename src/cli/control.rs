@@ -71,6 +71,11 @@ pub fn goto(args: GotoArgs) -> anyhow::Result<()> {
     let settings = args.rig.settings(Some(interrupt_flag()))?;
     // The recorder first: `--connect` to no viewer fails before the rig starts.
     let mut recorder = recorder_for(&args.rerun, &args.rig)?;
+    // MuJoCo's viewer can tilt the grasp live: the arm on its servos
+    anyhow::ensure!(
+        !(args.view && args.rig.arm == vfm_twin::ArmMode::Fixed),
+        "--view tilts the arm live, which --arm fixed welds: drop one"
+    );
     let mut rig = AnyRig::build(&args.rig)?;
     if args.view {
         rig.attach_view()?;
@@ -162,6 +167,11 @@ pub fn track(args: TrackArgs) -> anyhow::Result<()> {
     let path = Path::parse(&args.path)?;
     let settings = args.rig.settings(Some(interrupt_flag()))?;
     let mut recorder = recorder_for(&args.rerun, &args.rig)?;
+    // MuJoCo's viewer can tilt the grasp live: the arm on its servos
+    anyhow::ensure!(
+        !(args.view && args.rig.arm == vfm_twin::ArmMode::Fixed),
+        "--view tilts the arm live, which --arm fixed welds: drop one"
+    );
     let mut rig = AnyRig::build(&args.rig)?;
     if args.view {
         rig.attach_view()?;

@@ -104,6 +104,11 @@ pub struct RigFlags {
     /// frame), 0 with clean frames]. Each record's `pose_latency_ms` shows it.
     #[arg(long)]
     pub camera_latency_frames: Option<usize>,
+    /// The full scene's arm: `servoed` = the Gen3's joints on their position servos; `fixed` = its
+    /// bodies welded at the inclined pose (a step takes 30 % less time; the disk's drift moves
+    /// +0.7 % at 200 Hz, +3 % at 150 Hz; see docs/user-guide.md).
+    #[arg(long, value_enum, default_value_t = vfm_twin::ArmMode::Servoed)]
+    pub arm: vfm_twin::ArmMode,
     /// Twin parameter file to use instead of the embedded models/vfm/params.json (the calibrated
     /// set), e.g. `vfm calibrate`'s, or `uncalibrated` for the set before calibration.
     #[arg(long)]
@@ -133,6 +138,8 @@ pub struct RigArgs {
     pub erm_steer_tolerance_deg: f64,
     pub camera_seed: u64,
     pub camera_latency_frames: Option<usize>,
+    /// How the full scene's arm holds the inclination (`--arm`).
+    pub arm: vfm_twin::ArmMode,
     /// Where `--params` was read from (for records); its text is in `models`.
     pub params: Option<std::path::PathBuf>,
     /// The model files and the parameter file in force.
@@ -164,6 +171,7 @@ impl Default for RigArgs {
             erm_steer_tolerance_deg: vfm_core::DEFAULT_ERM_STEER_TOLERANCE_DEG,
             camera_seed: 1,
             camera_latency_frames: None,
+            arm: vfm_twin::ArmMode::Servoed,
             params: None,
             models: vfm_twin::ModelSource::Embedded,
             recording: None,
@@ -226,6 +234,7 @@ impl RigFlags {
             erm_steer_tolerance_deg: self.erm_steer_tolerance_deg,
             camera_seed: self.camera_seed,
             camera_latency_frames: self.camera_latency_frames,
+            arm: self.arm,
             params: self.params.clone(),
             models,
             hardware,
@@ -323,6 +332,7 @@ fn refuse_flags_without_effect(args: &RigArgs, given: &dyn Fn(&str) -> bool) -> 
                 ("start_mm", "--start-mm"),
                 ("camera_seed", "--camera-seed"),
                 ("camera_latency_frames", "--camera-latency-frames"),
+                ("arm", "--arm"),
                 ("params", "--params"),
             ],
             "set the twin, which the real rig does not run: drop them with a rig file",
@@ -332,6 +342,7 @@ fn refuse_flags_without_effect(args: &RigArgs, given: &dyn Fn(&str) -> bool) -> 
                 ("realism", "--realism"),
                 ("camera_seed", "--camera-seed"),
                 ("camera_latency_frames", "--camera-latency-frames"),
+                ("arm", "--arm"),
                 ("scene", "--scene"),
             ],
             "set the MuJoCo twin's camera and scene, which the reduced model does not have",
@@ -478,6 +489,7 @@ impl RigArgs {
             grip: Grip::Force { newtons },
             object_start_m: [self.start_mm[0] * 1e-3, self.start_mm[1] * 1e-3],
             models,
+            arm: self.arm,
             ..TwinConfig::default()
         })
     }

@@ -265,10 +265,21 @@ pub fn pose_kinematically(
     let mut adr = Vec::new();
     {
         let model = twin.model();
-        if model
+        let servoed = model
             .name_to_id(MjtObjBase::mjOBJ_JOINT, ARM_JOINTS[0])
-            .is_some()
-        {
+            .is_some();
+        let fixed_arm = !servoed
+            && model
+                .name_to_id(MjtObjBase::mjOBJ_BODY, "base_link")
+                .is_some();
+        if fixed_arm && (inclination_deg - twin.config().inclination_deg).abs() > 1e-9 {
+            return Err(CameraError::Twin(TwinError::InvalidSetting(format!(
+                "the arm is compiled rigid at {}°: posing it at {inclination_deg}° needs \
+                 ArmMode::Servoed",
+                twin.config().inclination_deg
+            ))));
+        }
+        if servoed {
             for name in ARM_JOINTS {
                 adr.push(
                     model.jnt_qposadr()[find(model, MjtObjBase::mjOBJ_JOINT, "joint", name)?]

@@ -23,7 +23,7 @@ pub use reduced_rig::ReducedRig;
 pub use rig::{PoseMode, TwinRig};
 pub use scene::{ModelSource, SceneKind};
 pub use scene_geometry::{body_poses, scene_geometry};
-pub use sim::{Grip, Twin, TwinConfig};
+pub use sim::{ArmMode, Grip, Twin, TwinConfig};
 
 /// What can go wrong building or stepping the twin.
 #[derive(Debug, thiserror::Error)]

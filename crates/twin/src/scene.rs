@@ -9,6 +9,7 @@ use mujoco_rs::prelude::*;
 use mujoco_rs::wrappers::mj_auxiliary::MjVfs;
 use std::path::{Path, PathBuf};
 
+use super::names::ARM_JOINTS;
 use super::objects::{ObjectKind, ObjectParams};
 use super::params::{MechanismParams, ParamsFile};
 use super::TwinError;
@@ -434,6 +435,65 @@ impl ParsedScene {
         self.spec
             .compile_with_vfs(&self.vfs)
             .map_err(|e| compile_error(self.kind, e))
+    }
+
+    /// Welds the Gen3 at the joint angles `joint_rad` (the full scene): each arm body takes its
+    /// joint's rotation into its own frame, and the joints and their servos are deleted. The
+    /// bodies' frames come from the scene compiled as it is, so the pose is MuJoCo's own.
+    pub fn fix_arm_at(&mut self, joint_rad: &[f64; 7]) -> Result<(), TwinError> {
+        use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
+        let model = self.compile_model()?;
+        let mut frames = Vec::with_capacity(7);
+        for (name, &q) in ARM_JOINTS.iter().zip(joint_rad) {
+            let missing =
+                || TwinError::InvalidSetting(format!("the scene has no arm joint `{name}`"));
+            let joint = model
+                .name_to_id(MjtObjBase::mjOBJ_JOINT, name)
+                .ok_or_else(missing)?;
+            let body = model.jnt_bodyid()[joint] as usize;
+            // the joints sit at their bodies' origins (a joint elsewhere would also move the body)
+            if model.jnt_pos()[joint].iter().any(|c| c.abs() > 1e-12) {
+                return Err(TwinError::InvalidSetting(format!(
+                    "arm joint `{name}` is off its body's origin: cannot weld it"
+                )));
+            }
+            let [w, x, y, z] = model.body_quat()[body];
+            let frame = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z))
+                * UnitQuaternion::from_axis_angle(
+                    &Unit::new_normalize(Vector3::from(model.jnt_axis()[joint])),
+                    q,
+                );
+            let body_name = model
+                .id_to_name(MjtObjBase::mjOBJ_BODY, body)
+                .ok_or_else(missing)?
+                .to_string();
+            frames.push((name, body_name, model.body_pos()[body], frame));
+        }
+        for (joint, body_name, pos, frame) in frames {
+            let body = self
+                .spec
+                .body_mut(&body_name)
+                .ok_or_else(|| TwinError::InvalidSetting(format!("no body `{body_name}`")))?;
+            *body.pos_mut() = pos;
+            let q = frame.quaternion();
+            *body.quat_mut() = [q.w, q.i, q.j, q.k];
+            body.alt_mut().switch_quat();
+            // SAFETY: each element is deleted once, and no handle of the spec is held across.
+            unsafe {
+                self.spec
+                    .joint_mut(joint)
+                    .ok_or_else(|| TwinError::InvalidSetting(format!("no joint `{joint}`")))?
+                    .delete()
+            }
+            .map_err(|e| TwinError::InvalidSetting(format!("deleting joint `{joint}`: {e:?}")))?;
+            if let Some(servo) = self.spec.actuator_mut(joint) {
+                // SAFETY: as above.
+                unsafe { servo.delete() }.map_err(|e| {
+                    TwinError::InvalidSetting(format!("deleting servo `{joint}`: {e:?}"))
+                })?;
+            }
+        }
+        Ok(())
     }
 
     /// Compiles the model.

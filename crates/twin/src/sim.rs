@@ -39,6 +39,23 @@ pub struct TwinConfig {
     /// Initial steering angle θ (rad).
     pub steer_start_rad: f64,
     pub models: ModelSource,
+    /// How the full scene's arm holds the inclination.
+    pub arm: ArmMode,
+}
+
+/// The Gen3 in the full scene: on its joint servos, or compiled rigid at the inclined pose.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum ArmMode {
+    /// Seven joints on their position servos (the arm can tilt the grasp while running,
+    /// [`Twin::set_inclination_deg`]; posing it kinematically works at any inclination).
+    #[default]
+    Servoed,
+    /// The arm's bodies welded at the inclined pose, the joints and servos compiled away: a run at
+    /// one inclination, as every manipulation is (the arm holds still while the finger works),
+    /// with 7 fewer degrees of freedom to step (a step takes 30 % less time; the disk's drift
+    /// moves +0.9 % at 200 Hz, +0.5 % at 250 Hz and +3 % at 150 Hz, where the servoed arm's
+    /// joints take part in the slow stick-slip).
+    Fixed,
 }
 
 impl TwinConfig {
@@ -91,6 +108,7 @@ impl Default for TwinConfig {
             object_start_yaw_rad: 0.0,
             steer_start_rad: 0.0,
             models: ModelSource::Embedded,
+            arm: ArmMode::Servoed,
         }
     }
 }
@@ -163,19 +181,25 @@ impl Handles {
         let (arm_qpos, arm_ctrl, gripper_qpos, gripper_ctrl, passive_qpos, passive_ctrl) =
             match scene {
                 SceneKind::Full => {
+                    // (a fixed arm has its joints and servos compiled away)
+                    let servoed = model
+                        .name_to_id(MjtObjBase::mjOBJ_JOINT, ARM_JOINTS[0])
+                        .is_some();
                     let mut q = [0; 7];
                     let mut c = [0; 7];
-                    for (i, name) in ARM_JOINTS.iter().enumerate() {
-                        q[i] = joint_qpos(model, name)?;
-                        c[i] = actuator(model, name)?;
+                    if servoed {
+                        for (i, name) in ARM_JOINTS.iter().enumerate() {
+                            q[i] = joint_qpos(model, name)?;
+                            c[i] = actuator(model, name)?;
+                        }
                     }
                     let mut g = [0; 6];
                     for (i, name) in GRIPPER_JOINTS.iter().enumerate() {
                         g[i] = joint_qpos(model, name)?;
                     }
                     (
-                        Some(q),
-                        Some(c),
+                        servoed.then_some(q),
+                        servoed.then_some(c),
                         Some(g),
                         Some(actuator(model, GRIPPER_ACTUATOR)?),
                         None,
@@ -251,7 +275,15 @@ impl Twin {
     /// while the grip settles, then released with the ERM off.
     pub fn new(config: TwinConfig) -> Result<Self, TwinError> {
         config.validate()?;
-        let loaded = load_scene(&config.models, config.scene, config.object)?;
+        let loaded = match (config.scene, config.arm) {
+            (SceneKind::Full, ArmMode::Fixed) => {
+                let mut parsed =
+                    super::scene::parse_scene(&config.models, config.scene, config.object, None)?;
+                parsed.fix_arm_at(&arm::inclined_pose_rad(config.inclination_deg))?;
+                parsed.compile()?
+            }
+            _ => load_scene(&config.models, config.scene, config.object)?,
+        };
         let handles = Handles::resolve(&loaded.model, config.scene)?;
         let data = MjData::new(loaded.model);
         let timestep_s = data.model_opt().timestep;
@@ -609,6 +641,13 @@ impl Twin {
             ..self.config.clone()
         };
         config.validate()?;
+        if self.config.scene == SceneKind::Full && self.handles.arm_ctrl.is_none() {
+            return Err(TwinError::InvalidSetting(format!(
+                "the arm is compiled rigid at {}° (ArmMode::Fixed): a twin that tilts while \
+                 running needs ArmMode::Servoed",
+                self.config.inclination_deg
+            )));
+        }
         self.config = config;
         match self.handles.arm_ctrl {
             Some(ctrl) => {
