@@ -44,7 +44,8 @@ fn goal_controller_stops_the_erm_within_2_mm_and_never_drives_blind() {
         c.step(&seen(0.0, 0.0)),
         Command {
             steer_rad: 0.0,
-            erm_on: true
+            erm_on: true,
+            erm_hz: None,
         }
     );
     let blind = c.step(&Observation {
@@ -348,4 +349,47 @@ fn lost_tracking_stops_the_erm_and_a_dropped_rig_leaves_it_off() {
     rig.set_erm(200.0, Spin::Ccw).unwrap();
     assert!(rig.erm_running());
     drop(rig); // Drop stops the ERM on every exit path; nothing to observe after, but it must not panic
+}
+
+/// Adaptive drive: full frequency far from the goal, easing to the lowest near it; inside the
+/// tolerance the ERM stops and the controller looks at rest before it calls the goal reached; a
+/// resting mean still outside gets a nudge at the lowest frequency, then another look.
+#[test]
+fn adaptive_drive_eases_off_checks_at_rest_and_nudges() {
+    use vfm_core::control::AdaptiveDrive;
+    let drive = AdaptiveDrive::DEFAULT;
+    assert_eq!(drive.freq_hz(20e-3), drive.full_hz);
+    assert!(drive.freq_hz(3e-3) < drive.full_hz && drive.freq_hz(3e-3) > drive.min_hz);
+    assert_eq!(drive.freq_hz(0.0), drive.min_hz);
+    let goal = [10e-3, 0.0];
+    let mut c = GoalController::direct(goal, GOAL_TOLERANCE_M).with_adaptive_drive(drive);
+    let far = c.step(&seen(0.0, 0.0));
+    assert!(far.erm_on && far.erm_hz == Some(drive.full_hz));
+    // 1.5 mm off: inside the thesis' 2 mm, still driving (slowly)
+    let near = c.step(&seen(8.5, 0.0));
+    assert!(near.erm_on && near.erm_hz.unwrap() < drive.full_hz);
+    // inside 0.5 mm: stop and look
+    assert!(!c.step(&seen(9.7, 0.0)).erm_on);
+    assert!(!c.finished());
+    // at rest it reads 0.9 mm short: after the look, a nudge towards the goal
+    let mut command = c.step(&seen(9.1, 0.0));
+    for _ in 0..10 {
+        if command.erm_on {
+            break;
+        }
+        command = c.step(&seen(9.1, 0.0));
+    }
+    assert!(
+        command.erm_on && command.erm_hz == Some(drive.min_hz),
+        "{command:?}"
+    );
+    assert!(command.steer_rad.abs() < 1e-9, "towards +x");
+    // after the nudge, at rest inside: reached
+    for _ in 0..20 {
+        if c.finished() {
+            break;
+        }
+        assert!(!c.step(&seen(9.9, 0.0)).erm_on || !c.finished());
+    }
+    assert!(c.finished());
 }

@@ -1138,3 +1138,60 @@ fn loosely_fixed_few_marker_poses_are_refused_and_no_kept_pose_is_2_mm_off() {
     assert!(kept.len() >= 25, "only {} poses kept", kept.len());
     assert!(worst < 2.0, "a kept pose is {worst:.2} mm off: {kept:.2?}");
 }
+
+/// Adaptive drive (beyond the thesis): easing the ERM off near the goal, checking at rest and
+/// nudging, the camera-in-the-loop twin (webcam frames, a frame of delay) ends well inside the
+/// thesis' 2 mm: a mean final error under 0.5 mm over a chain of goals, each starting where the
+/// last ended, where the thesis' drive stops ~1.5 mm short.
+#[test]
+fn adaptive_drive_ends_within_half_a_millimetre_through_the_webcam() {
+    use vfm_core::control::{AdaptiveDrive, GoalController, GOAL_TOLERANCE_M};
+    use vfm_core::{run_controller, RunSettings, SafeRig};
+    use vfm_twin::{PoseMode, TwinRig};
+    let twin = Twin::new(TwinConfig::default()).unwrap();
+    let mut rig = SafeRig::new(
+        TwinRig::with_camera(
+            twin,
+            PoseMode::Camera,
+            30.0,
+            [0.0, 0.0],
+            Degradation::WEBCAM,
+            1,
+        )
+        .unwrap()
+        .with_camera_latency_frames(1),
+    );
+    let settings = RunSettings {
+        timeout_s: 6.0,
+        ..RunSettings::default()
+    };
+    let goals = [[6e-3, -4e-3], [-8e-3, 5e-3], [3e-3, 12e-3], [10e-3, 2e-3]];
+    let (mut measured, mut truth) = (Vec::new(), Vec::new());
+    for goal in goals {
+        let report = run_controller(
+            &mut rig,
+            &mut GoalController::direct(goal, GOAL_TOLERANCE_M)
+                .with_adaptive_drive(AdaptiveDrive::DEFAULT),
+            goal,
+            &settings,
+            |_| {},
+        )
+        .unwrap();
+        assert!(report.reached, "goal {goal:?}: {:?}", rig.events());
+        // the drive eased off: the last frames it drove ran below the full 200 Hz
+        let last_drive = report.frames.iter().rev().find(|f| f.erm_on).unwrap();
+        assert!(
+            last_drive.erm_commanded_hz < 190.0,
+            "{}",
+            last_drive.erm_commanded_hz
+        );
+        measured.push(report.final_error_mm);
+        truth.push(report.final_true_error_mm.unwrap());
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    assert!(
+        mean(&measured) < 0.5,
+        "measured final errors {measured:.3?} mm"
+    );
+    assert!(mean(&truth) < 0.5, "true final errors {truth:.3?} mm");
+}

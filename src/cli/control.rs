@@ -23,6 +23,10 @@ pub struct GotoArgs {
     /// Go through the origin first (the force stays through the COM: less rotation).
     #[arg(long)]
     pub via_origin: bool,
+    /// Ease the drive off near the goal (the ERM from --freq-hz down to 150 Hz within 6 mm) and
+    /// stop within 0.5 mm instead of the thesis' 2 mm.
+    #[arg(long)]
+    pub adaptive: bool,
     /// Watch the run live in MuJoCo's viewer, paced to real time (the MuJoCo twin; closing the
     /// window stops the run).
     #[arg(long)]
@@ -85,6 +89,9 @@ pub fn goto(args: GotoArgs) -> anyhow::Result<()> {
     } else {
         GoalController::direct(goal, GOAL_TOLERANCE_M)
     };
+    if args.adaptive {
+        controller = controller.with_adaptive_drive(adaptive_drive(settings.freq_hz));
+    }
     let report = run_controller_observed(
         rig.as_rig(),
         &mut controller,
@@ -244,4 +251,15 @@ fn truth_note(truth: Option<f64>) -> String {
     truth
         .map(|t| format!(" (ground truth {t:.2} mm)"))
         .unwrap_or_default()
+}
+
+/// The adaptive drive for a run at `freq_hz`: from it down to 150 Hz (or it, if lower) near the
+/// goal.
+pub fn adaptive_drive(freq_hz: f64) -> vfm_core::control::AdaptiveDrive {
+    let default = vfm_core::control::AdaptiveDrive::DEFAULT;
+    vfm_core::control::AdaptiveDrive {
+        full_hz: freq_hz,
+        min_hz: default.min_hz.min(freq_hz),
+        ..default
+    }
 }

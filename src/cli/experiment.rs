@@ -36,6 +36,9 @@ pub struct GoalsArgs {
     pub trials: usize,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Ease the drive off near each goal and stop within 0.5 mm (`vfm goto --adaptive`).
+    #[arg(long)]
+    pub adaptive: bool,
     /// Goals are uniform within this radius of O (mm); the thesis does not state its workspace.
     #[arg(long, default_value_t = DEFAULT_GOAL_RADIUS_M * 1e3)]
     pub goal_radius_mm: f64,
@@ -122,6 +125,8 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
             let trials = run_goal_trials(
                 rig.as_rig(),
                 strategy,
+                args.adaptive
+                    .then(|| super::control::adaptive_drive(settings.freq_hz)),
                 &goals,
                 &settings,
                 &mut vfm_log::RunLogger::new(&mut recorder),
@@ -138,7 +143,7 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
     let mut chains = chains.into_iter();
     let direct = chains.next().unwrap().context("direct chain")?;
     let via = chains.next().unwrap().context("via-origin chain")?;
-    let results = GoalsResults::of(
+    let mut results = GoalsResults::of(
         &direct,
         &via,
         args.seed,
@@ -146,6 +151,9 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
         &format!("{:?}", args.rig.rig).to_lowercase(),
         &format!("{:?}", args.rig.pose).to_lowercase(),
     );
+    results.adaptive_drive = args
+        .adaptive
+        .then(|| super::control::adaptive_drive(settings.freq_hz).into());
     let csv = trials_csv(direct.iter().chain(&via));
     let report = results.report(settings.rest_frames);
     super::write_report_set(

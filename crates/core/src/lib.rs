@@ -26,7 +26,7 @@ pub use pose_source::{
 pub use rig::{Clock, Rig, WorldView};
 pub use run::{
     run_controller, run_controller_observed, FrameRecord, NullObserver, RunObserver, RunReport,
-    RunSettings, RunStart, DEFAULT_ERM_STEER_TOLERANCE_DEG,
+    RunSettings, RunStart, DEFAULT_ERM_STEER_TOLERANCE_DEG, MAX_ERM_HZ, MIN_ERM_HZ,
 };
 pub use safety::{SafeRig, SafetyEvent};
 pub use scene::{GeomShape, SceneBody, SceneGeom, SceneGeometry};

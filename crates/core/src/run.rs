@@ -11,6 +11,10 @@ use serde::Serialize;
 use crate::control::{distance_m, Controller, Observation};
 use crate::{wrap_pi, LinkCounters, NotTracked, PoseReading, Rig, RigError, SceneGeometry, Spin};
 
+/// The ERM frequencies a controller may ask for (Hz): the finger's range.
+pub const MIN_ERM_HZ: f64 = 50.0;
+pub const MAX_ERM_HZ: f64 = 300.0;
+
 /// The shaft must be this close to the commanded θ before the ERM runs (deg).
 pub const DEFAULT_ERM_STEER_TOLERANCE_DEG: f64 = 10.0;
 
@@ -251,8 +255,12 @@ pub fn run_controller_observed(
             _ => true,
         };
         let erm_on = command.erm_on && steering_settled;
+        // A controller may set the frequency within the finger's range; the run's otherwise.
+        let erm_hz = command
+            .erm_hz
+            .map_or(settings.freq_hz, |f| f.clamp(MIN_ERM_HZ, MAX_ERM_HZ));
         if erm_on {
-            rig.set_erm(settings.freq_hz, settings.spin)?;
+            rig.set_erm(erm_hz, settings.spin)?;
         } else {
             rig.stop_erm()?;
         }
@@ -273,7 +281,7 @@ pub fn run_controller_observed(
             pose_latency_ms: (read_at_s - reading.stamp_s()) * 1e3,
             not_tracked: reading.not_tracked().cloned(),
             steer_measured_deg: telemetry.steer_rad.to_degrees(),
-            erm_commanded_hz: if erm_on { settings.freq_hz } else { 0.0 },
+            erm_commanded_hz: if erm_on { erm_hz } else { 0.0 },
             spin: settings.spin,
             erm_measured_hz: telemetry.erm_hz,
             markers: rig.latest_markers(),

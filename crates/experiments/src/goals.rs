@@ -53,6 +53,7 @@ pub struct GoalTrial {
 pub fn run_goal_trials(
     rig: &mut dyn Rig,
     strategy: Strategy,
+    adaptive: Option<vfm_core::control::AdaptiveDrive>,
     goals: &[[f64; 2]],
     settings: &RunSettings,
     observer: &mut dyn vfm_core::RunObserver,
@@ -64,6 +65,9 @@ pub fn run_goal_trials(
             Strategy::Direct => GoalController::direct(goal, GOAL_TOLERANCE_M),
             Strategy::ViaOrigin => GoalController::via_origin(goal, GOAL_TOLERANCE_M),
         };
+        if let Some(drive) = adaptive {
+            controller = controller.with_adaptive_drive(drive);
+        }
         let report = vfm_core::run_controller_observed(
             rig,
             &mut controller,
@@ -132,6 +136,30 @@ pub struct GoalsResults {
     pub goal_radius_mm: f64,
     pub rig: String,
     pub pose: String,
+    /// The drive eased off near each goal (`--adaptive`), with its settings; `None`: the
+    /// thesis' drive and 2 mm tolerance.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub adaptive_drive: Option<AdaptiveDriveSettings>,
+}
+
+/// [`vfm_core::control::AdaptiveDrive`] as results.json records it.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct AdaptiveDriveSettings {
+    pub slow_within_mm: f64,
+    pub full_hz: f64,
+    pub min_hz: f64,
+    pub tolerance_mm: f64,
+}
+
+impl From<vfm_core::control::AdaptiveDrive> for AdaptiveDriveSettings {
+    fn from(a: vfm_core::control::AdaptiveDrive) -> Self {
+        Self {
+            slow_within_mm: a.slow_within_m * 1e3,
+            full_hz: a.full_hz,
+            min_hz: a.min_hz,
+            tolerance_mm: a.tolerance_m * 1e3,
+        }
+    }
 }
 
 impl GoalsResults {
@@ -157,6 +185,7 @@ impl GoalsResults {
             goal_radius_mm,
             rig: rig.to_string(),
             pose: pose.to_string(),
+            adaptive_drive: None,
         }
     }
 
@@ -180,9 +209,16 @@ impl GoalsResults {
                 ours.trials
             )
         };
+        let adaptive = self.adaptive_drive.map_or(String::new(), |a| {
+            format!(
+                "Adaptive drive: {:.0} Hz, easing to {:.0} Hz within {:.0} mm of each goal, reached \
+                 within {:.1} mm (the thesis: 2 mm at full drive).\n\n",
+                a.full_hz, a.min_hz, a.slow_within_mm, a.tolerance_mm
+            )
+        });
         let mut report = format!(
             "# Table 5.1 in the twin\n\n{} trials, seed {}, goals uniform within {:.0} mm of O, \
-             rig `{}`, pose `{}`.\n\n\
+             rig `{}`, pose `{}`.\n\n{adaptive}\
              | strategy | error (mm) | thesis | orientation change (deg) | thesis | path length (mm) \
              | thesis | reached |\n|---|---|---|---|---|---|---|---|\n",
             self.trials, self.seed, self.goal_radius_mm, self.rig, self.pose

@@ -28,6 +28,7 @@ impl Controller for HoldSteerController {
             return Command {
                 steer_rad: self.steer_rad,
                 erm_on: false,
+                erm_hz: None,
             };
         }
         let started = *self.started_s.get_or_insert(observation.time_s);
@@ -35,6 +36,7 @@ impl Controller for HoldSteerController {
         Command {
             steer_rad: self.steer_rad,
             erm_on: !self.done,
+            erm_hz: None,
         }
     }
 

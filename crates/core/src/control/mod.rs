@@ -6,7 +6,7 @@ mod hold;
 mod path;
 mod random_steps;
 
-pub use goal::GoalController;
+pub use goal::{AdaptiveDrive, GoalController};
 pub use hold::HoldSteerController;
 pub use path::{CarrotController, Path, PathError};
 pub use random_steps::RandomStepController;
@@ -27,6 +27,8 @@ pub struct Command {
     pub steer_rad: f64,
     /// Vibrate (drive) or stop.
     pub erm_on: bool,
+    /// The ERM frequency to drive at (Hz); `None`: the run's (`RunSettings::freq_hz`).
+    pub erm_hz: Option<f64>,
 }
 
 /// A controller of the object's position.

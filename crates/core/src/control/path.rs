@@ -179,6 +179,7 @@ impl Controller for CarrotController {
             return Command {
                 steer_rad: self.last_steer_rad,
                 erm_on: false,
+                erm_hz: None,
             };
         };
         while self.index < self.carrots.len()
@@ -190,12 +191,14 @@ impl Controller for CarrotController {
             return Command {
                 steer_rad: self.last_steer_rad,
                 erm_on: false,
+                erm_hz: None,
             };
         }
         self.last_steer_rad = steering_towards(point, self.carrots[self.index]);
         Command {
             steer_rad: self.last_steer_rad,
             erm_on: true,
+            erm_hz: None,
         }
     }
 

@@ -42,6 +42,7 @@ impl Controller for RandomStepController {
             return Command {
                 steer_rad: self.theta_rad,
                 erm_on: false,
+                erm_hz: None,
             };
         };
         let new_step = match self.step_started_s {
@@ -56,6 +57,7 @@ impl Controller for RandomStepController {
             return Command {
                 steer_rad: self.theta_rad,
                 erm_on: false,
+                erm_hz: None,
             };
         }
         if new_step {
@@ -71,6 +73,7 @@ impl Controller for RandomStepController {
         Command {
             steer_rad: self.theta_rad,
             erm_on: true,
+            erm_hz: None,
         }
     }
 
