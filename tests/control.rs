@@ -17,6 +17,7 @@ fn seen(x_mm: f64, y_mm: f64) -> Observation {
     Observation {
         time_s: 0.0,
         point_m: Some([x_mm * 1e-3, y_mm * 1e-3]),
+        yaw_rad: Some(0.0),
     }
 }
 
@@ -51,6 +52,7 @@ fn goal_controller_stops_the_erm_within_2_mm_and_never_drives_blind() {
     let blind = c.step(&Observation {
         time_s: 0.1,
         point_m: None,
+        yaw_rad: None,
     });
     assert!(!blind.erm_on, "not tracked must stop the ERM");
     assert!(c.step(&seen(7.9, 0.0)).erm_on, "2.1 mm away still drives");
@@ -280,6 +282,35 @@ fn hardware_rig_reaches_the_goal_through_the_serial_path() {
         "{:?}",
         report.final_true_error_mm
     );
+}
+
+/// The adaptive drive's frequencies travel the serial path too: the firmware runs the ERM at what
+/// the controller asks, and the goal ends within half a millimetre.
+#[test]
+fn adaptive_drive_reaches_the_goal_through_the_serial_path() {
+    use vfm_core::control::AdaptiveDrive;
+    let mut rig =
+        SafeRig::new(VirtualFingerRig::spawn(twin_rig([0.0, 0.0]), Default::default()).unwrap());
+    let goal = [6e-3, 4e-3];
+    let report = run_controller(
+        &mut rig,
+        &mut GoalController::direct(goal, GOAL_TOLERANCE_M)
+            .with_adaptive_drive(AdaptiveDrive::DEFAULT),
+        goal,
+        &settings(6.0),
+        |_| {},
+    )
+    .unwrap();
+    assert!(report.reached, "{:?}", rig.events());
+    let true_error = report.final_true_error_mm.unwrap();
+    assert!(true_error < 0.6, "{true_error:.3} mm");
+    // the eased-off frequencies went to the finger over the link
+    let slow = report
+        .frames
+        .iter()
+        .filter(|f| f.erm_on && f.erm_commanded_hz < 190.0)
+        .count();
+    assert!(slow >= 2, "{slow} frames below 190 Hz");
 }
 
 #[test]

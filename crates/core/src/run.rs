@@ -241,6 +241,7 @@ pub fn run_controller_observed(
         let observation = Observation {
             time_s: reading.stamp_s(),
             point_m: measured.map(|(x, y, _)| [x, y]),
+            yaw_rad: measured.map(|(_, _, yaw)| yaw),
         };
         let command = controller.step(&observation);
         rig.steer(command.steer_rad)?;

@@ -18,6 +18,8 @@ pub struct Observation {
     pub time_s: f64,
     /// The controlled point in frame O (m), or `None` when the object is not tracked.
     pub point_m: Option<[f64; 2]>,
+    /// The object's orientation φ in frame O (rad), with the point.
+    pub yaw_rad: Option<f64>,
 }
 
 /// What a controller asks of the finger.
