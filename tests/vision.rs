@@ -1195,3 +1195,94 @@ fn adaptive_drive_ends_within_half_a_millimetre_through_the_webcam() {
     );
     assert!(mean(&truth) < 0.5, "true final errors {truth:.3?} mm");
 }
+
+/// A camera that delivers a frame late can work on a second thread while the physics steps on: the
+/// threaded camera delivers exactly the readings the camera on the stepping thread does (the same
+/// frames, seeds and tracker), record for record.
+#[test]
+fn the_camera_on_its_own_thread_delivers_the_same_records() {
+    use vfm_core::control::{GoalController, GOAL_TOLERANCE_M};
+    use vfm_core::{run_controller, RunSettings};
+    use vfm_twin::{PoseMode, TwinRig};
+    let run = |threaded: bool| {
+        let twin = Twin::new(TwinConfig::default()).unwrap();
+        let rig = TwinRig::with_camera(
+            twin,
+            PoseMode::Camera,
+            30.0,
+            [0.0, 0.0],
+            Degradation::WEBCAM,
+            3,
+        )
+        .unwrap()
+        .with_camera_latency_frames(1);
+        let mut rig = if threaded {
+            rig.with_camera_thread().unwrap()
+        } else {
+            rig
+        };
+        let goal = [8e-3, 6e-3];
+        run_controller(
+            &mut rig,
+            &mut GoalController::direct(goal, GOAL_TOLERANCE_M),
+            goal,
+            &RunSettings::default(),
+            |_| {},
+        )
+        .unwrap()
+    };
+    let (on_one, on_two) = (run(false), run(true));
+    assert!(
+        on_one.reached && on_two.reached,
+        "{} {} {:?}",
+        on_one.reached,
+        on_two.reached,
+        on_two
+            .frames
+            .iter()
+            .take(12)
+            .map(|f| (f.measured_mm, f.not_tracked.clone(), f.erm_on))
+            .collect::<Vec<_>>()
+    );
+    assert_eq!(on_one.frames.len(), on_two.frames.len());
+    // (equal to rounding: the threads sum in another order, which the fit's search can
+    // amplify to micrometres)
+    let close = |a: Option<f64>, b: Option<f64>| match (a, b) {
+        (Some(a), Some(b)) => (a - b).abs() < 1e-6,
+        (a, b) => a.is_none() && b.is_none(),
+    };
+    for (a, b) in on_one.frames.iter().zip(&on_two.frames) {
+        let i = a.index;
+        assert_eq!(
+            a.measured_mm.is_some(),
+            b.measured_mm.is_some(),
+            "frame {i}"
+        );
+        if let (Some(p), Some(q)) = (a.measured_mm, b.measured_mm) {
+            assert!(
+                (p[0] - q[0]).hypot(p[1] - q[1]) < 1e-6,
+                "frame {i}: {p:?} {q:?}"
+            );
+        }
+        assert_eq!(a.pose_stamp_s, b.pose_stamp_s);
+        assert_eq!(
+            a.not_tracked.is_some(),
+            b.not_tracked.is_some(),
+            "frame {i}"
+        );
+        let (m, n) = (a.markers.as_ref().unwrap(), b.markers.as_ref().unwrap());
+        assert_eq!(m.ids, n.ids, "frame {i}");
+        assert!(close(m.residual_mm, n.residual_mm), "frame {i}");
+        assert!(
+            close(m.predicted_error_mm, n.predicted_error_mm),
+            "frame {i}"
+        );
+        assert!((b.pose_latency_ms - 1e3 / 30.0).abs() < 0.05 || b.index == 0);
+    }
+    assert!(
+        (on_one.final_error_mm - on_two.final_error_mm).abs() < 0.01,
+        "{} {}",
+        on_one.final_error_mm,
+        on_two.final_error_mm
+    );
+}

@@ -596,7 +596,8 @@ impl RigArgs {
             degradation,
             self.camera_seed,
         )?
-        .with_camera_latency_frames(self.camera_latency_frames.unwrap_or(latency_frames)))
+        .with_camera_latency_frames(self.camera_latency_frames.unwrap_or(latency_frames))
+        .with_camera_thread()?)
     }
 
     pub fn reduced_rig(&self) -> anyhow::Result<ReducedRig> {

@@ -89,7 +89,11 @@ pub struct TwinCamera {
 impl TwinCamera {
     /// A 640×480 renderer of the `overhead` camera for this twin's model.
     pub fn new(twin: &Twin) -> Result<Self, CameraError> {
-        let model = twin.model();
+        Self::for_model(twin.model())
+    }
+
+    /// The same for a model (a copy of the twin's, on another thread).
+    pub fn for_model(model: &MjModel) -> Result<Self, CameraError> {
         let camera_id = find(model, MjtObjBase::mjOBJ_CAMERA, "camera", OVERHEAD_CAMERA)?;
         // The tracking frame is rendered without multisampling: a webcam does not antialias
         // either, and 4x MSAA is most of llvmpipe's cost (the screenshot and the viewer keep it).
@@ -115,11 +119,20 @@ impl TwinCamera {
         &self.intrinsics
     }
 
-    /// Renders the twin's current state (its kinematics must be up to date: after a step or
-    /// `forward`).
+    /// Renders the twin's current state.
     pub fn render(&mut self, twin: &mut Twin) -> Result<Frame, CameraError> {
+        // After a step MuJoCo's poses are still those of the state before it: recompute them, so
+        // the frame shows the state at its time stamp.
+        let data = twin.data_mut();
+        data.kinematics();
+        data.camlight();
+        self.render_data(data)
+    }
+
+    /// Renders a state (its kinematics up to date).
+    pub fn render_data(&mut self, data: &mut MjData<Box<MjModel>>) -> Result<Frame, CameraError> {
         self.renderer
-            .sync_data(twin.data_mut())
+            .sync_data(data)
             .map_err(|e| CameraError::Renderer(format!("{e:?}")))?;
         self.renderer
             .render()
@@ -498,5 +511,147 @@ impl TwinTracking {
 
     pub fn tracker(&self) -> &ObjectTracker {
         &self.tracker
+    }
+}
+
+/// What the camera thread made of one frame.
+pub struct CapturedFrame {
+    pub observation: Observation,
+    pub markers: vfm_core::FrameMarkers,
+    /// The frame as the tracker saw it (after the realism knobs) and its detections.
+    pub frame: Frame,
+    pub detections: Vec<vfm_core::MarkerDetection>,
+}
+
+/// The twin's camera on a thread of its own, for a camera that delivers frames late anyway (a
+/// webcam, `latency_frames ≥ 1`): the frame taken at one tick is rendered, degraded and tracked on a
+/// second core while the physics steps to the next, where it is delivered. The thread holds a copy
+/// of the model and renders the state sent to it (the joints' positions: nothing else moves a
+/// body), with the same realism seeds and tracker as [`TwinTracking`]'s.
+pub struct CameraThread {
+    jobs: Option<std::sync::mpsc::Sender<(Vec<f64>, f64)>>,
+    done: std::sync::mpsc::Receiver<Result<CapturedFrame, String>>,
+    in_flight: usize,
+    handle: Option<std::thread::JoinHandle<()>>,
+}
+
+impl CameraThread {
+    /// A camera thread carrying on from `from` (its frame count, for the realism's seeds, and its
+    /// tracker's memory), so that it delivers what `from` would have.
+    pub fn spawn(twin: &Twin, from: &TwinTracking) -> Result<Self, CameraError> {
+        let (degradation, seed, frames_before) = (from.degradation, from.seed, from.frames);
+        let learnt = from.tracker.learnt_corner_noise();
+        degradation.validate()?;
+        let model = twin.model().clone();
+        let layout = marker_layout(twin)?;
+        let object = twin.config().object.file_stem().to_string();
+        let (job_tx, job_rx) = std::sync::mpsc::channel::<(Vec<f64>, f64)>();
+        let (done_tx, done_rx) = std::sync::mpsc::channel();
+        let (ready_tx, ready_rx) = std::sync::mpsc::channel::<Result<(), String>>();
+        let handle = std::thread::Builder::new()
+            .name("twin-camera".into())
+            .spawn(move || {
+                let setup = TwinCamera::for_model(&model).and_then(|camera| {
+                    let tracker = ObjectTracker::new(
+                        camera.intrinsics().clone(),
+                        &layout,
+                        &object,
+                        TrackerSettings::default(),
+                    )?;
+                    Ok((camera, tracker))
+                });
+                let (mut camera, mut tracker) = match setup {
+                    Ok(parts) => {
+                        let _ = ready_tx.send(Ok(()));
+                        parts
+                    }
+                    Err(e) => {
+                        let _ = ready_tx.send(Err(e.to_string()));
+                        return;
+                    }
+                };
+                tracker.set_learnt_corner_noise(learnt);
+                let mut data = MjData::new(Box::new(model));
+                // frame numbers (the realism's seeds) carry on from the tracking's
+                for (frames, (qpos, time_s)) in (frames_before + 1..).zip(job_rx) {
+                    data.qpos_mut().copy_from_slice(&qpos);
+                    // the bodies' poses, then the camera's and the lights' from them
+                    data.kinematics();
+                    data.camlight();
+                    let captured = (|| -> Result<CapturedFrame, CameraError> {
+                        let frame = camera.render_data(&mut data)?;
+                        let frame = degradation
+                            .apply(&frame, seed.wrapping_mul(1_000_003).wrapping_add(frames))?;
+                        let observation = tracker.observe(&frame, time_s)?;
+                        Ok(CapturedFrame {
+                            markers: observation.frame_markers(tracker.last_detections()),
+                            detections: tracker
+                                .last_detections()
+                                .iter()
+                                .map(vfm_core::MarkerDetection::from)
+                                .collect(),
+                            observation,
+                            frame,
+                        })
+                    })();
+                    if done_tx.send(captured.map_err(|e| e.to_string())).is_err() {
+                        break;
+                    }
+                }
+            })
+            .map_err(|e| CameraError::Renderer(format!("cannot start the camera thread: {e}")))?;
+        match ready_rx.recv() {
+            Ok(Ok(())) => {}
+            Ok(Err(reason)) => return Err(CameraError::Renderer(reason)),
+            Err(_) => return Err(CameraError::Renderer("the camera thread died".into())),
+        }
+        Ok(Self {
+            jobs: Some(job_tx),
+            done: done_rx,
+            in_flight: 0,
+            handle: Some(handle),
+        })
+    }
+
+    /// Takes a frame of the twin's state now; it is rendered and tracked while the caller goes on.
+    pub fn submit(&mut self, twin: &Twin) -> Result<(), CameraError> {
+        let job = (twin.data().qpos().to_vec(), twin.sim_time_s());
+        self.jobs
+            .as_ref()
+            .and_then(|jobs| jobs.send(job).ok())
+            .ok_or_else(|| CameraError::Renderer("the camera thread stopped".into()))?;
+        self.in_flight += 1;
+        Ok(())
+    }
+
+    /// Every frame submitted but the newest, oldest first, waiting for them.
+    pub fn collect_all_but_newest(&mut self) -> Result<Vec<CapturedFrame>, CameraError> {
+        let mut out = Vec::new();
+        while self.in_flight > 1 {
+            out.extend(self.collect()?);
+        }
+        Ok(out)
+    }
+
+    /// The oldest frame submitted and not yet collected, waiting for it (`None`: none is).
+    pub fn collect(&mut self) -> Result<Option<CapturedFrame>, CameraError> {
+        if self.in_flight == 0 {
+            return Ok(None);
+        }
+        self.in_flight -= 1;
+        match self.done.recv() {
+            Ok(Ok(captured)) => Ok(Some(captured)),
+            Ok(Err(reason)) => Err(CameraError::Renderer(reason)),
+            Err(_) => Err(CameraError::Renderer("the camera thread died".into())),
+        }
+    }
+}
+
+impl Drop for CameraThread {
+    fn drop(&mut self) {
+        self.jobs = None; // ends the thread's loop
+        if let Some(handle) = self.handle.take() {
+            let _ = handle.join();
+        }
     }
 }

@@ -36,6 +36,11 @@ pub struct TwinRig {
     /// The markers of the frame `latest` came from.
     latest_markers: Option<FrameMarkers>,
     latency_frames: usize,
+    /// The camera on its own thread (with a delay of a frame or more): a frame is rendered and
+    /// tracked while the physics steps to the tick it is delivered at.
+    camera_thread: Option<crate::camera::CameraThread>,
+    /// The last frame the camera thread delivered, for viewers.
+    thread_shot: Option<crate::camera::CapturedFrame>,
     /// Controlled point on the object, in the object's frame (m): what the pose readings report.
     point_local_m: [f64; 2],
     tracking: Option<TwinTracking>,
@@ -93,6 +98,8 @@ impl TwinRig {
             in_flight: std::collections::VecDeque::new(),
             latest_markers: None,
             latency_frames: 0,
+            camera_thread: None,
+            thread_shot: None,
             point_local_m,
             tracking,
             scene: std::sync::OnceLock::new(),
@@ -122,6 +129,19 @@ impl TwinRig {
         self
     }
 
+    /// With a delay of a frame or more, renders and tracks each frame on a second thread while the
+    /// physics steps on (the same frames, seeds and tracker: the same records, sooner).
+    pub fn with_camera_thread(mut self) -> Result<Self, RigError> {
+        if self.mode == PoseMode::Camera && self.latency_frames >= 1 {
+            let tracking = self.tracking.as_ref().expect("camera mode has a tracker");
+            self.camera_thread = Some(
+                crate::camera::CameraThread::spawn(&self.twin, tracking)
+                    .map_err(RigError::backend)?,
+            );
+        }
+        Ok(self)
+    }
+
     pub fn twin(&self) -> &Twin {
         &self.twin
     }
@@ -145,24 +165,32 @@ impl TwinRig {
                 };
             }
             PoseMode::Camera => {
+                if let Some(thread) = self.camera_thread.as_mut() {
+                    // this frame goes to the thread; the one before it comes back, a frame late
+                    thread.submit(&self.twin).map_err(RigError::backend)?;
+                    let previous = thread.collect_all_but_newest().map_err(RigError::backend)?;
+                    for captured in previous {
+                        let reading = reading_of(&captured.observation, self.point_local_m);
+                        self.in_flight
+                            .push_back((reading, captured.markers.clone()));
+                        self.thread_shot = Some(captured);
+                    }
+                    // one frame is always in the thread: the delay's first frame
+                    while self.in_flight.len() > self.latency_frames - 1 {
+                        let (reading, markers) =
+                            self.in_flight.pop_front().expect("a frame in flight");
+                        self.latest = reading;
+                        self.latest_markers = Some(markers);
+                    }
+                    self.schedule.taken(stamp_s);
+                    return Ok(());
+                }
                 let tracking = self.tracking.as_mut().expect("camera mode has a tracker");
                 // The rig keeps the schedule: the camera renders when asked.
                 let observed = tracking
                     .capture(&mut self.twin)
                     .map_err(RigError::backend)?;
-                let captured = match observed {
-                    Observation::Tracked(t) => PoseReading::Tracked {
-                        pose: t.pose_o.point(self.point_local_m),
-                        stamp_s: t.timestamp_s,
-                    },
-                    Observation::NotTracked {
-                        timestamp_s,
-                        reason,
-                    } => PoseReading::NotTracked {
-                        stamp_s: timestamp_s,
-                        reason,
-                    },
-                };
+                let captured = reading_of(&observed, self.point_local_m);
                 self.in_flight
                     .push_back((captured, tracking.last_markers().clone()));
                 while self.in_flight.len() > self.latency_frames {
@@ -174,6 +202,23 @@ impl TwinRig {
         }
         self.schedule.taken(stamp_s);
         Ok(())
+    }
+}
+
+/// The rig's reading of an observation of the controlled point.
+fn reading_of(observation: &Observation, point_local_m: [f64; 2]) -> PoseReading {
+    match observation {
+        Observation::Tracked(t) => PoseReading::Tracked {
+            pose: t.pose_o.point(point_local_m),
+            stamp_s: t.timestamp_s,
+        },
+        Observation::NotTracked {
+            timestamp_s,
+            reason,
+        } => PoseReading::NotTracked {
+            stamp_s: *timestamp_s,
+            reason: reason.clone(),
+        },
     }
 }
 
@@ -224,14 +269,17 @@ impl PoseSource for TwinRig {
 
     fn camera_shot(&self) -> Option<CameraShot<'_>> {
         let tracking = self.tracking.as_ref()?;
-        let frame = tracking.last_frame()?;
+        let (frame, detections) = match &self.thread_shot {
+            Some(shot) => (&shot.frame, shot.detections.as_slice()),
+            None => (tracking.last_frame()?, tracking.last_detections()),
+        };
         let (position, rotation) = tracking.camera().pose_world(&self.twin);
         Some(CameraShot {
             width: frame.width,
             height: frame.height,
             rgb8: &frame.rgb,
             intrinsics: tracking.camera().intrinsics().pinhole(),
-            detections: tracking.last_detections(),
+            detections,
             pose_world: Some(crate::sim::pose3(&position, &rotation)),
         })
     }

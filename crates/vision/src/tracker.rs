@@ -172,6 +172,16 @@ impl ObjectTracker {
         &self.intrinsics
     }
 
+    /// The corner scatter learnt so far (Σ squared misfit per depth², Σ degrees of freedom): to
+    /// hand a tracker's memory to another one that carries on with the same camera.
+    pub fn learnt_corner_noise(&self) -> (f64, f64) {
+        self.corner_noise.get()
+    }
+
+    pub fn set_learnt_corner_noise(&mut self, learnt: (f64, f64)) {
+        self.corner_noise.set(learnt);
+    }
+
     /// The first marker of the object's board.
     pub fn object_marker(&self) -> &ObjectMarker {
         &self.board.markers[0]
