@@ -570,5 +570,22 @@ fn bench_records_its_machine_and_commit_and_the_camera_frames_stages() {
         stage("total_ms")
     );
     assert!(stage("position_error_mean_mm") < 0.5, "{camera}");
+    // the closed loop three ways, each a cost per simulated second, and the camera's share of it
+    let closed = &bench["closed_loop"];
+    let per_s = |name: &str| closed[name].as_f64().unwrap();
+    for name in [
+        "truth_s_per_s",
+        "camera_one_thread_s_per_s",
+        "camera_two_threads_s_per_s",
+    ] {
+        assert!(per_s(name) > 0.0, "{closed}");
+    }
+    assert!(
+        (per_s("camera_cost_one_thread")
+            - (per_s("camera_one_thread_s_per_s") / per_s("truth_s_per_s") - 1.0))
+            .abs()
+            < 1e-9,
+        "{closed}"
+    );
     std::fs::remove_file(&json).ok();
 }

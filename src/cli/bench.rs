@@ -130,6 +130,11 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     } else {
         None
     };
+    let closed_loop = if args.camera {
+        Some(bench_closed_loop()?)
+    } else {
+        None
+    };
     if let Some(path) = &args.json {
         super::write_json_atomically(
             path,
@@ -138,6 +143,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
                 scenes: results,
                 reduced,
                 camera,
+                closed_loop,
             },
         )?;
     }
@@ -151,6 +157,74 @@ struct BenchResults {
     scenes: Vec<SceneBench>,
     reduced: ReducedBench,
     camera: Option<CameraBench>,
+    closed_loop: Option<ClosedLoopBench>,
+}
+
+/// One goal (to (14, −12) mm, the full scene) run three ways, wall seconds per simulated second.
+#[derive(Debug, Serialize)]
+struct ClosedLoopBench {
+    /// MuJoCo's ground truth at the frame times.
+    truth_s_per_s: f64,
+    /// The camera (webcam realism, one frame of delay) on the stepping thread.
+    camera_one_thread_s_per_s: f64,
+    /// The same with the delayed frame rendered and tracked on a second thread.
+    camera_two_threads_s_per_s: f64,
+    /// What the camera adds to a truth run, on one thread and on two (0.45 = 45 %).
+    camera_cost_one_thread: f64,
+    camera_cost_two_threads: f64,
+}
+
+fn bench_closed_loop() -> anyhow::Result<ClosedLoopBench> {
+    use vfm_core::control::{GoalController, GOAL_TOLERANCE_M};
+    use vfm_twin::{PoseMode, TwinRig};
+    let goal = [14e-3, -12e-3];
+    let run = |mode: PoseMode, threaded: bool| -> anyhow::Result<f64> {
+        let twin = Twin::new(TwinConfig::default())?;
+        let rig = TwinRig::with_camera(
+            twin,
+            mode,
+            30.0,
+            [0.0, 0.0],
+            vfm_vision::Degradation::WEBCAM,
+            1,
+        )?
+        .with_camera_latency_frames(1);
+        let mut rig = if threaded {
+            rig.with_camera_thread()?
+        } else {
+            rig
+        };
+        let t = Instant::now();
+        let report = vfm_core::run_controller(
+            &mut rig,
+            &mut GoalController::direct(goal, GOAL_TOLERANCE_M),
+            goal,
+            &vfm_core::RunSettings::default(),
+            |_| {},
+        )?;
+        // the whole run on the rig's clock: the rest frames, the drive, the settle
+        Ok(t.elapsed().as_secs_f64() / report.time_s.max(1e-9))
+    };
+    let truth = run(PoseMode::Truth, false)?;
+    let one = run(PoseMode::Camera, false)?;
+    let two = run(PoseMode::Camera, true)?;
+    let bench = ClosedLoopBench {
+        truth_s_per_s: truth,
+        camera_one_thread_s_per_s: one,
+        camera_two_threads_s_per_s: two,
+        camera_cost_one_thread: one / truth - 1.0,
+        camera_cost_two_threads: two / truth - 1.0,
+    };
+    println!(
+        "closed loop (goal (14, -12) mm, full scene): truth {:.2} s per simulated s; camera {:.2} on \
+         one thread (+{:.0} %), {:.2} with the delayed frame on a second thread (+{:.0} %)",
+        truth,
+        one,
+        bench.camera_cost_one_thread * 100.0,
+        two,
+        bench.camera_cost_two_threads * 100.0
+    );
+    Ok(bench)
 }
 
 /// The machine and the build a benchmark ran on.
