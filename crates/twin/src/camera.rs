@@ -474,20 +474,18 @@ impl TwinTracking {
 
     fn observe(&mut self, frame: Frame, t: f64) -> Result<Observation, CameraError> {
         self.frames += 1;
-        let frame = self.degradation.apply(
+        let captured = track_frame(
+            &self.degradation,
+            self.seed,
+            self.frames,
+            &mut self.tracker,
             &frame,
-            self.seed.wrapping_mul(1_000_003).wrapping_add(self.frames),
+            t,
         )?;
-        let observation = self.tracker.observe(&frame, t)?;
-        self.last_detections = self
-            .tracker
-            .last_detections()
-            .iter()
-            .map(vfm_core::MarkerDetection::from)
-            .collect();
-        self.last_markers = observation.frame_markers(self.tracker.last_detections());
-        self.last_frame = Some(frame);
-        Ok(observation)
+        self.last_detections = captured.detections;
+        self.last_markers = captured.markers;
+        self.last_frame = Some(captured.frame);
+        Ok(captured.observation)
     }
 
     /// The ids and fit of the last frame the tracker saw.
@@ -512,6 +510,33 @@ impl TwinTracking {
     pub fn tracker(&self) -> &ObjectTracker {
         &self.tracker
     }
+}
+
+/// Frame number `frame_number` of a camera with these realism knobs and seed, degraded and
+/// tracked: what [`TwinTracking`] and [`CameraThread`] both do with a rendered frame.
+fn track_frame(
+    degradation: &Degradation,
+    seed: u64,
+    frame_number: u64,
+    tracker: &mut ObjectTracker,
+    rendered: &Frame,
+    t: f64,
+) -> Result<CapturedFrame, CameraError> {
+    let frame = degradation.apply(
+        rendered,
+        seed.wrapping_mul(1_000_003).wrapping_add(frame_number),
+    )?;
+    let observation = tracker.observe(&frame, t)?;
+    Ok(CapturedFrame {
+        markers: observation.frame_markers(tracker.last_detections()),
+        detections: tracker
+            .last_detections()
+            .iter()
+            .map(vfm_core::MarkerDetection::from)
+            .collect(),
+        observation,
+        frame,
+    })
 }
 
 /// What the camera thread made of one frame.
@@ -578,22 +603,9 @@ impl CameraThread {
                     // the bodies' poses, then the camera's and the lights' from them
                     data.kinematics();
                     data.camlight();
-                    let captured = (|| -> Result<CapturedFrame, CameraError> {
-                        let frame = camera.render_data(&mut data)?;
-                        let frame = degradation
-                            .apply(&frame, seed.wrapping_mul(1_000_003).wrapping_add(frames))?;
-                        let observation = tracker.observe(&frame, time_s)?;
-                        Ok(CapturedFrame {
-                            markers: observation.frame_markers(tracker.last_detections()),
-                            detections: tracker
-                                .last_detections()
-                                .iter()
-                                .map(vfm_core::MarkerDetection::from)
-                                .collect(),
-                            observation,
-                            frame,
-                        })
-                    })();
+                    let captured = camera.render_data(&mut data).and_then(|frame| {
+                        track_frame(&degradation, seed, frames, &mut tracker, &frame, time_s)
+                    });
                     if done_tx.send(captured.map_err(|e| e.to_string())).is_err() {
                         break;
                     }

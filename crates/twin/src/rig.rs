@@ -150,6 +150,16 @@ impl TwinRig {
         &mut self.twin
     }
 
+    /// Delivers the frames in flight, oldest first, until `kept` are left: the newest delivered is
+    /// the latest reading.
+    fn deliver_keeping(&mut self, kept: usize) {
+        while self.in_flight.len() > kept {
+            let (reading, markers) = self.in_flight.pop_front().expect("a frame in flight");
+            self.latest = reading;
+            self.latest_markers = Some(markers);
+        }
+    }
+
     fn capture_frame(&mut self) -> Result<(), RigError> {
         if self.force_samples > 0 {
             let n = f64::from(self.force_samples);
@@ -176,12 +186,7 @@ impl TwinRig {
                         self.thread_shot = Some(captured);
                     }
                     // one frame is always in the thread: the delay's first frame
-                    while self.in_flight.len() > self.latency_frames - 1 {
-                        let (reading, markers) =
-                            self.in_flight.pop_front().expect("a frame in flight");
-                        self.latest = reading;
-                        self.latest_markers = Some(markers);
-                    }
+                    self.deliver_keeping(self.latency_frames - 1);
                     self.schedule.taken(stamp_s);
                     return Ok(());
                 }
@@ -193,11 +198,7 @@ impl TwinRig {
                 let captured = reading_of(&observed, self.point_local_m);
                 self.in_flight
                     .push_back((captured, tracking.last_markers().clone()));
-                while self.in_flight.len() > self.latency_frames {
-                    let (reading, markers) = self.in_flight.pop_front().expect("a frame in flight");
-                    self.latest = reading;
-                    self.latest_markers = Some(markers);
-                }
+                self.deliver_keeping(self.latency_frames);
             }
         }
         self.schedule.taken(stamp_s);

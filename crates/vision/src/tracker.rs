@@ -420,7 +420,7 @@ impl ObjectTracker {
             },
             per_marker_m: vec![0.0; seen.len()],
             scale_spread_m2: [0.0, 0.0],
-            used_corners_o_m: Vec::new(),
+            board_centroid_m: Vector2::zeros(),
             total_squared_misfit_m2: f64::INFINITY,
             depth_m: 0.0,
         };
@@ -497,12 +497,6 @@ impl ObjectTracker {
         let corners_rms_m = (sq / (obj_pairs.len() + ref_pairs.len()) as f64).sqrt();
         let ref_rms_m = self.rms_with_normal(reference, ref_marker, self.reference.size_mm, n) * k
             / self.intrinsics.fx;
-        // the used corners in O, for the error the pose's geometry predicts
-        let rot_o = Rotation2::new(yaw);
-        let used_corners_o_m = obj_pairs
-            .iter()
-            .map(|(s, _)| rot_o * s + origin_o)
-            .collect();
         PlaneFit {
             residual_mm: corners_rms_m.hypot(ref_rms_m) * 1e3,
             pose_o: PlanarPose {
@@ -512,7 +506,7 @@ impl ObjectTracker {
             },
             per_marker_m,
             scale_spread_m2: [r.sv, o.sv],
-            used_corners_o_m,
+            board_centroid_m: o.s_mean,
             total_squared_misfit_m2: sq + 4.0 * ref_rms_m.powi(2),
             depth_m: k,
         }
@@ -536,7 +530,7 @@ impl ObjectTracker {
         n: &Vector3<f64>,
         fit: &PlaneFit,
     ) -> f64 {
-        let corners = fit.used_corners_o_m.len() as f64;
+        let corners = 4.0 * seen.len() as f64;
         let dof = (2.0 * (corners + 4.0) - 9.0).max(1.0);
         let floor_m = self.settings.min_corner_noise_px * fit.depth_m / self.intrinsics.fx;
         // The frame's own scatter pooled with what earlier frames showed (in units of the
@@ -556,9 +550,8 @@ impl ObjectTracker {
         let decay = 1.0 - dof / 2000.0;
         self.corner_noise
             .set((learnt_sq * decay + own, learnt_dof * decay + dof));
-        let centroid = fit.used_corners_o_m.iter().sum::<Vector2<f64>>() / corners;
         let origin = Vector2::new(fit.pose_o.x_m, fit.pose_o.y_m);
-        let lever_board_m = (origin - centroid).norm();
+        let lever_board_m = fit.board_centroid_m.norm();
         let lever_reference_m = (origin - Vector2::from(self.reference.position_o_m)).norm();
         let [spread_ref, spread_board] = fit.scale_spread_m2;
         let mut variance = sigma2
@@ -633,8 +626,9 @@ struct PlaneFit {
     per_marker_m: Vec<f64>,
     /// Σ|corner − centroid|² of the reference's known corners and of the used board corners (m²).
     scale_spread_m2: [f64; 2],
-    /// The used board corners at the fitted pose, in O (m).
-    used_corners_o_m: Vec<Vector2<f64>>,
+    /// The used board corners' centroid in the object's frame (m): its distance from the origin is
+    /// the board fit's lever arm.
+    board_centroid_m: Vector2<f64>,
     /// Σ of every corner's squared misfit and of the reference's reprojection misfit (m²), and the
     /// fitted distance of the reference's plane from the camera (m).
     total_squared_misfit_m2: f64,

@@ -106,6 +106,32 @@ impl GoalController {
     }
 }
 
+impl GoalController {
+    /// One frame of a nudge: the ERM at the lowest frequency along its fixed θ; after its last
+    /// frame, another look at rest.
+    fn nudge_step(&mut self, drive: AdaptiveDrive) -> Command {
+        let (theta, left) = self.nudge.expect("a nudge under way");
+        self.nudge = (left > 1).then(|| (theta, left - 1));
+        if left <= 1 {
+            self.at_rest = Some(Vec::new());
+        }
+        self.last_steer_rad = theta;
+        Command {
+            steer_rad: theta,
+            erm_on: true,
+            erm_hz: Some(drive.min_hz),
+        }
+    }
+}
+
+/// The mean of some points.
+fn mean_point(points: &[[f64; 2]]) -> [f64; 2] {
+    let n = points.len() as f64;
+    points
+        .iter()
+        .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n])
+}
+
 impl Controller for GoalController {
     fn step(&mut self, observation: &Observation) -> Command {
         let Some(point) = observation.point_m else {
@@ -133,18 +159,8 @@ impl Controller for GoalController {
         if self.reached {
             return stop;
         }
-        if let Some((theta, left)) = self.nudge {
-            self.nudge = (left > 1).then(|| (theta, left - 1));
-            if left == 1 {
-                // then look again, at rest
-                self.at_rest = Some(Vec::new());
-            }
-            self.last_steer_rad = theta;
-            return Command {
-                steer_rad: theta,
-                erm_on: true,
-                erm_hz: adaptive.map(|a| a.min_hz),
-            };
+        if let (Some(a), Some(_)) = (adaptive, self.nudge) {
+            return self.nudge_step(a);
         }
         match (adaptive, self.at_rest.as_mut()) {
             (None, _) if d <= tolerance_m => {
@@ -162,11 +178,7 @@ impl Controller for GoalController {
                 if readings.len() < SETTLE_FRAMES + CHECK_FRAMES {
                     return stop;
                 }
-                let checked = &readings[SETTLE_FRAMES..];
-                let n = checked.len() as f64;
-                let mean = checked
-                    .iter()
-                    .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
+                let mean = mean_point(&readings[SETTLE_FRAMES..]);
                 self.at_rest = None;
                 let off = distance_m(mean, goal);
                 if off <= tolerance_m {
@@ -174,20 +186,9 @@ impl Controller for GoalController {
                     return stop;
                 }
                 // outside after all: nudge from where it rests, to the tolerance's middle
-                let frames = ((off - 0.5 * tolerance_m) / NUDGE_M_PER_FRAME)
-                    .ceil()
-                    .max(1.0);
-                let theta = steering_towards(mean, goal);
-                self.nudge = (frames > 1.0).then(|| (theta, frames as usize - 1));
-                if frames <= 1.0 {
-                    self.at_rest = Some(Vec::new());
-                }
-                self.last_steer_rad = theta;
-                return Command {
-                    steer_rad: theta,
-                    erm_on: true,
-                    erm_hz: adaptive.map(|a| a.min_hz),
-                };
+                let frames = ((off - 0.5 * tolerance_m) / NUDGE_M_PER_FRAME).ceil();
+                self.nudge = Some((steering_towards(mean, goal), frames.max(1.0) as usize));
+                return self.nudge_step(adaptive.expect("checks are adaptive"));
             }
         }
         let steer_from = match adaptive {
@@ -196,10 +197,7 @@ impl Controller for GoalController {
                 if self.recent.len() > STEER_MEAN_FRAMES {
                     self.recent.remove(0);
                 }
-                let n = self.recent.len() as f64;
-                self.recent
-                    .iter()
-                    .fold([0.0, 0.0], |acc, p| [acc[0] + p[0] / n, acc[1] + p[1] / n])
+                mean_point(&self.recent)
             }
             _ => {
                 self.recent.clear();
