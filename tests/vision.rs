@@ -1286,3 +1286,70 @@ fn the_camera_on_its_own_thread_delivers_the_same_records() {
         on_two.final_error_mm
     );
 }
+
+/// The corners refined from the markers' whole border edges (`vision::edges`) fix a pose far more
+/// tightly than ArUco's sub-pixel corners on webcam-like frames: the same view under 24 draws of
+/// the webcam's noise and JPEG scatters less than half as much, and lands no further from the
+/// truth.
+#[test]
+fn corners_from_the_whole_border_halve_the_webcam_pose_scatter() {
+    let mut rig = rig();
+    let (x, y, yaw) = visible_poses(&mut rig, 20.0, 1, 11)[0];
+    pose_kinematically(&mut rig.twin, 20.0, x, y, yaw).unwrap();
+    let truth = rig.twin.object_pose_o();
+    let clean = rig.camera.render(&mut rig.twin).unwrap();
+    let layout = marker_layout(&rig.twin).unwrap();
+    let tracker = |refine_edges| {
+        ObjectTracker::new(
+            rig.camera.intrinsics().clone(),
+            &layout,
+            "disk",
+            TrackerSettings {
+                refine_edges,
+                // the scatter itself is measured here, not the gate's choice of frames
+                max_predicted_error_mm: f64::INFINITY,
+                ..TrackerSettings::default()
+            },
+        )
+        .unwrap()
+    };
+    let (mut refined, mut subpixel) = (tracker(true), tracker(false));
+    let (mut with, mut without) = (Vec::new(), Vec::new());
+    for seed in 0..24 {
+        let frame = Degradation::WEBCAM.apply(&clean, seed).unwrap();
+        for (tracker, poses) in [(&mut refined, &mut with), (&mut subpixel, &mut without)] {
+            if let Observation::Tracked(t) = tracker.observe(&frame, seed as f64).unwrap() {
+                poses.push((t.pose_o.x_m * 1e3, t.pose_o.y_m * 1e3));
+            }
+        }
+    }
+    let spread = |poses: &[(f64, f64)]| {
+        let n = poses.len() as f64;
+        let (mx, my) = poses
+            .iter()
+            .fold((0.0, 0.0), |a, p| (a.0 + p.0 / n, a.1 + p.1 / n));
+        let sd = (poses
+            .iter()
+            .map(|p| (p.0 - mx).powi(2) + (p.1 - my).powi(2))
+            .sum::<f64>()
+            / n)
+            .sqrt();
+        let bias = (mx - truth.x_m * 1e3).hypot(my - truth.y_m * 1e3);
+        (sd, bias)
+    };
+    assert!(
+        with.len() >= 20 && without.len() >= 12,
+        "{} / {}",
+        with.len(),
+        without.len()
+    );
+    let ((sd_with, bias_with), (sd_without, bias_without)) = (spread(&with), spread(&without));
+    assert!(
+        sd_with < 0.5 * sd_without,
+        "scatter {sd_with:.3} mm refined against {sd_without:.3} mm sub-pixel"
+    );
+    assert!(
+        bias_with < bias_without.max(0.15),
+        "mean off by {bias_with:.3} mm refined against {bias_without:.3} mm"
+    );
+}

@@ -6,6 +6,7 @@ pub mod calibrate;
 pub mod checks;
 pub mod degrade;
 pub mod detector;
+pub mod edges;
 pub mod frame;
 pub mod intrinsics;
 pub mod layout;

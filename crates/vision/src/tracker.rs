@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use vfm_core::{wrap_pi, NotTracked, PlanarPose};
 
 use super::detector::{marker_poses, DetectedMarker, DetectorSettings, MarkerDetector, MarkerPose};
+use super::edges::{refine_corners, GrayView};
 use super::frame::Frame;
 use super::intrinsics::CameraIntrinsics;
 use super::layout::{MarkerLayout, ObjectBoard, ObjectMarker, ReferenceMarker};
@@ -91,6 +92,9 @@ pub struct TrackerSettings {
     /// The corners' scatter is taken as at least this (px): the predicted error of a fit that
     /// happens to leave no residual is not zero.
     pub min_corner_noise_px: f64,
+    /// Refine each detected marker's corners from its four border edges
+    /// ([`crate::edges::refine_corners`]) before fitting.
+    pub refine_edges: bool,
 }
 
 impl Default for TrackerSettings {
@@ -110,6 +114,7 @@ impl Default for TrackerSettings {
             max_residual_mm: 1.0,
             max_predicted_error_mm: 0.6,
             min_corner_noise_px: 0.1,
+            refine_edges: true,
         }
     }
 }
@@ -227,6 +232,14 @@ impl ObjectTracker {
             let again = fallback.detect_gray(&gray)?;
             if usable(&again) {
                 self.last_detections = again;
+            }
+        }
+        if self.settings.refine_edges {
+            let view = GrayView::of(&gray)?;
+            for marker in &mut self.last_detections {
+                if let Some(corners) = refine_corners(&view, marker, &self.intrinsics) {
+                    marker.corners_px = corners;
+                }
             }
         }
         let detections = self.last_detections.clone();
