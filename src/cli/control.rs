@@ -5,7 +5,9 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use vfm_core::control::{GoalController, Path, GOAL_TOLERANCE_M};
+use vfm_core::control::{
+    Controller, FullStateController, FullStateSettings, GoalController, Path, GOAL_TOLERANCE_M,
+};
 use vfm_core::{run_controller_observed, RunReport};
 use vfm_experiments::paths::track_path;
 use vfm_log::RunLogger;
@@ -21,8 +23,13 @@ pub struct GotoArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub y_mm: f64,
     /// Go through the origin first (the force stays through the COM: less rotation).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "phi_deg")]
     pub via_origin: bool,
+    /// Also turn the object to this orientation φ in frame O (deg; beyond the thesis): the COM is
+    /// circled about the contact until φ is within 1°, then brought to the goal through O; reached
+    /// within 2 mm and 2°.
+    #[arg(long, allow_negative_numbers = true)]
+    pub phi_deg: Option<f64>,
     /// Ease the drive off near the goal (the ERM from --freq-hz down to 150 Hz within 6 mm) and
     /// stop within 0.5 mm instead of the thesis' 2 mm.
     #[arg(long)]
@@ -60,9 +67,17 @@ pub struct TrackArgs {
 struct GotoOutput<'a> {
     goal_mm: [f64; 2],
     via_origin: bool,
+    /// The goal orientation, with `--phi-deg` (deg).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    goal_phi_deg: Option<f64>,
     reached: bool,
     final_error_mm: f64,
     final_true_error_mm: Option<f64>,
+    /// With `--phi-deg`: |φ at rest − goal|, as measured and from ground truth (deg).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    final_orientation_error_deg: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    final_true_orientation_error_deg: Option<f64>,
     path_length_mm: f64,
     orientation_change_deg: f64,
     time_s: f64,
@@ -84,17 +99,37 @@ pub fn goto(args: GotoArgs) -> anyhow::Result<()> {
     if args.view {
         rig.attach_view()?;
     }
-    let mut controller = if args.via_origin {
-        GoalController::via_origin(goal, GOAL_TOLERANCE_M)
-    } else {
-        GoalController::direct(goal, GOAL_TOLERANCE_M)
-    };
-    if args.adaptive {
-        controller = controller.with_adaptive_drive(adaptive_drive(settings.freq_hz));
+    if let Some(phi) = args.phi_deg {
+        anyhow::ensure!(
+            phi.is_finite(),
+            "--phi-deg must be a finite angle, got {phi}"
+        );
     }
+    let drive = args.adaptive.then(|| adaptive_drive(settings.freq_hz));
+    let mut controller: Box<dyn Controller> = match args.phi_deg {
+        Some(phi) => {
+            let mut c =
+                FullStateController::new(goal, phi.to_radians(), FullStateSettings::DEFAULT);
+            if let Some(drive) = drive {
+                c = c.with_adaptive_drive(drive);
+            }
+            Box::new(c)
+        }
+        None => {
+            let mut c = if args.via_origin {
+                GoalController::via_origin(goal, GOAL_TOLERANCE_M)
+            } else {
+                GoalController::direct(goal, GOAL_TOLERANCE_M)
+            };
+            if let Some(drive) = drive {
+                c = c.with_adaptive_drive(drive);
+            }
+            Box::new(c)
+        }
+    };
     let report = run_controller_observed(
         rig.as_rig(),
-        &mut controller,
+        controller.as_mut(),
         goal,
         &settings,
         &mut RunLogger::new(&mut recorder),
@@ -102,12 +137,22 @@ pub fn goto(args: GotoArgs) -> anyhow::Result<()> {
     )
     .map_err(|e| args.rig.explain(e))?;
     vfm_log::log_run_end(&mut recorder, report.reached, &rig.safety_events());
+    let orientation_error = |yaw: Option<f64>| {
+        args.phi_deg.zip(yaw).map(|(goal, yaw)| {
+            vfm_core::wrap_pi((yaw - goal).to_radians())
+                .abs()
+                .to_degrees()
+        })
+    };
     let output = GotoOutput {
         goal_mm: [args.x_mm, args.y_mm],
         via_origin: args.via_origin,
+        goal_phi_deg: args.phi_deg,
         reached: report.reached,
         final_error_mm: report.final_error_mm,
         final_true_error_mm: report.final_true_error_mm,
+        final_orientation_error_deg: orientation_error(report.final_yaw_deg),
+        final_true_orientation_error_deg: orientation_error(report.final_true_yaw_deg),
         path_length_mm: report.path_length_mm,
         orientation_change_deg: report.orientation_change_deg,
         time_s: report.time_s,
@@ -131,6 +176,15 @@ pub fn goto(args: GotoArgs) -> anyhow::Result<()> {
         report.final_error_mm,
         truth_note(report.final_true_error_mm)
     );
+    if let (Some(phi), Some(error)) = (args.phi_deg, output.final_orientation_error_deg) {
+        println!(
+            "orientation error {error:.2}° from φ = {phi:.1}°{}",
+            output
+                .final_true_orientation_error_deg
+                .map(|t| format!(" (ground truth {t:.2}°)"))
+                .unwrap_or_default()
+        );
+    }
     println!("path length       {:.1} mm", report.path_length_mm);
     println!(
         "orientation       {:.2}° change",

@@ -7,7 +7,8 @@ use anyhow::Context;
 use clap::{Args, Subcommand};
 use rayon::prelude::*;
 
-use vfm_core::control::Path;
+use vfm_core::control::{FullStateSettings, Path};
+use vfm_experiments::full_state;
 use vfm_experiments::goals::{
     random_goals, run_goal_trials, trials_csv, GoalTrial, GoalsResults, Strategy,
     DEFAULT_GOAL_RADIUS_M,
@@ -22,6 +23,9 @@ pub enum ExperimentCommand {
     Goals(GoalsArgs),
     /// Table 5.2: tracking the rectangle and the circle.
     Paths(PathsArgs),
+    /// Beyond the thesis: random goals of position and orientation (x, y within 15 mm, φ within
+    /// ±45°); success rate, final errors and time.
+    FullState(FullStateArgs),
     /// Fig. 5.4: velocity over random steps against ERM frequency.
     Frequency(super::mechanism::FrequencyArgs),
     /// Fig. 5.5: velocity against gripper inclination (low grip up to 25°, higher above).
@@ -56,6 +60,40 @@ pub struct GoalsArgs {
 }
 
 #[derive(Debug, Args)]
+pub struct FullStateArgs {
+    #[arg(long, default_value_t = 50)]
+    pub trials: usize,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Positions are uniform within this radius of O (mm).
+    #[arg(long, default_value_t = full_state::DEFAULT_GOAL_RADIUS_M * 1e3)]
+    pub goal_radius_mm: f64,
+    /// Orientations are uniform within ± this (deg).
+    #[arg(long, default_value_t = full_state::DEFAULT_MAX_PHI_RAD.to_degrees())]
+    pub max_phi_deg: f64,
+    /// The circle the COM is driven round about O to turn the object (mm).
+    #[arg(long, default_value_t = FullStateSettings::DEFAULT.orbit_radius_m * 1e3)]
+    pub orbit_radius_mm: f64,
+    /// Ease the drive off near each position goal and stop within 0.5 mm.
+    #[arg(long)]
+    pub adaptive: bool,
+    /// Independent chains of trials run side by side, one rig each (each from the rig's start).
+    #[arg(long, default_value_t = 2)]
+    pub chains: usize,
+    /// Directory for trials.csv, results.json and report.md.
+    #[arg(long, default_value = "out/experiment-full-state")]
+    pub out: PathBuf,
+    /// Also write the results JSON here.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub rig: RigArgs,
+    /// A Rerun recording per chain (`--save X.rrd` writes `X-<chain>.rrd`).
+    #[command(flatten)]
+    pub rerun: vfm_log::RerunFlags,
+}
+
+#[derive(Debug, Args)]
 pub struct PathsArgs {
     /// Runs per path.
     #[arg(long, default_value_t = 5)]
@@ -76,6 +114,7 @@ pub fn run(command: ExperimentCommand) -> anyhow::Result<()> {
     super::check_output_dir(match &command {
         ExperimentCommand::Goals(args) => &args.out,
         ExperimentCommand::Paths(args) => &args.out,
+        ExperimentCommand::FullState(args) => &args.out,
         ExperimentCommand::Frequency(args) => &args.out,
         ExperimentCommand::Inclination(args) => &args.out,
         ExperimentCommand::Objects(args) => &args.out,
@@ -83,6 +122,7 @@ pub fn run(command: ExperimentCommand) -> anyhow::Result<()> {
     match command {
         ExperimentCommand::Goals(args) => goals(args),
         ExperimentCommand::Paths(args) => paths(args),
+        ExperimentCommand::FullState(args) => full_state_goals(args),
         ExperimentCommand::Frequency(args) => super::mechanism::frequency(args),
         ExperimentCommand::Inclination(args) => super::mechanism::inclination(args),
         ExperimentCommand::Objects(args) => super::mechanism::objects(args),
@@ -160,6 +200,105 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
         &args.out,
         "trials.csv",
         &csv,
+        &results,
+        &report,
+        args.json.as_ref(),
+    )?;
+    so_far.finished();
+    print!("{report}");
+    println!(
+        "\nwrote {}/{{trials.csv,results.json,report.md}}",
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn full_state_goals(args: FullStateArgs) -> anyhow::Result<()> {
+    anyhow::ensure!(args.trials > 0, "--trials must be at least 1");
+    anyhow::ensure!(
+        (1..=args.trials).contains(&args.chains),
+        "--chains must be 1..=--trials, got {}",
+        args.chains
+    );
+    anyhow::ensure!(
+        args.max_phi_deg.is_finite() && (0.0..=180.0).contains(&args.max_phi_deg),
+        "--max-phi-deg must be within 0..180, got {}",
+        args.max_phi_deg
+    );
+    let settings = args.rig.settings(Some(interrupt_flag()))?;
+    let object = args.rig.twin_config()?.object;
+    let reach_mm = vfm_twin::scene::grasp_reach_m(&args.rig.model_source()?, object)? * 1e3;
+    for (name, value) in [
+        ("--goal-radius-mm", args.goal_radius_mm),
+        ("--orbit-radius-mm", args.orbit_radius_mm),
+    ] {
+        anyhow::ensure!(
+            value.is_finite() && value > 0.0 && value <= reach_mm,
+            "{name} {value} is outside 0..{reach_mm:.1} mm: further out the pad would leave the {object}'s contact face"
+        );
+    }
+    let goals = full_state::random_full_state_goals(
+        args.trials,
+        args.seed,
+        args.goal_radius_mm * 1e-3,
+        args.max_phi_deg.to_radians(),
+    );
+    let controller_settings = FullStateSettings {
+        orbit_radius_m: args.orbit_radius_mm * 1e-3,
+        ..FullStateSettings::DEFAULT
+    };
+    let adaptive = args
+        .adaptive
+        .then(|| super::control::adaptive_drive(settings.freq_hz));
+    // consecutive runs of the goal list, one chain each
+    let per_chain = args.trials.div_ceil(args.chains);
+    let indexed: Vec<(usize, full_state::FullStateGoal)> = goals.into_iter().enumerate().collect();
+    let chunks: Vec<&[(usize, full_state::FullStateGoal)]> = indexed.chunks(per_chain).collect();
+    let bar = super::progress_bar(args.trials as u64, "full-state goals");
+    let so_far = RowsSoFar::create(&args.out.join("trials-so-far.csv"))?;
+    let chains: Vec<anyhow::Result<Vec<full_state::FullStateTrial>>> = chunks
+        .par_iter()
+        .enumerate()
+        .map(|(chain, goals)| {
+            let rig_args = args.rig.recorded(&args.rerun, &format!("chain{chain}"))?;
+            let mut recorder = rig_args.recorder()?;
+            let mut rig = AnyRig::build(&rig_args)?;
+            let trials = full_state::run_full_state_trials(
+                rig.as_rig(),
+                goals,
+                controller_settings,
+                adaptive,
+                &settings,
+                &mut vfm_log::RunLogger::new(&mut recorder),
+                |trial| {
+                    so_far.add(&full_state::full_state_csv(std::iter::once(trial)));
+                    bar.inc(1)
+                },
+            )?;
+            recorder.flush();
+            Ok(trials)
+        })
+        .collect();
+    bar.finish_and_clear();
+    let mut trials = Vec::with_capacity(args.trials);
+    for (chain, result) in chains.into_iter().enumerate() {
+        trials.extend(result.with_context(|| format!("chain {chain}"))?);
+    }
+    let results = full_state::FullStateResults::of(
+        &trials,
+        args.seed,
+        args.goal_radius_mm,
+        args.max_phi_deg,
+        args.orbit_radius_mm,
+        chunks.len(),
+        &format!("{:?}", args.rig.rig).to_lowercase(),
+        &format!("{:?}", args.rig.pose).to_lowercase(),
+    );
+    let report = results.report();
+    super::write_report_set(
+        &args.out,
+        "trials.csv",
+        &full_state::full_state_csv(&trials),
         &results,
         &report,
         args.json.as_ref(),

@@ -113,6 +113,10 @@ pub struct RunReport {
     pub orientation_change_deg: f64,
     /// The same from ground truth, where known (deg).
     pub true_orientation_change_deg: Option<f64>,
+    /// The object's orientation φ in frame O at the end, at rest: as measured and, where known,
+    /// from ground truth (deg).
+    pub final_yaw_deg: Option<f64>,
+    pub final_true_yaw_deg: Option<f64>,
     pub time_s: f64,
     /// Frames whose work ran past the next frame's time (wall-clock rigs; 0 on simulated time).
     pub late_frames: u64,
@@ -356,6 +360,8 @@ pub fn run_controller_observed(
         true_orientation_change_deg: start_true_yaw
             .zip(rig.true_pose())
             .map(|(a, end)| wrap_pi(end.yaw_rad - a).abs().to_degrees()),
+        final_yaw_deg: final_point.map(|(_, _, yaw)| yaw.to_degrees()),
+        final_true_yaw_deg: rig.true_pose().map(|p| p.yaw_rad.to_degrees()),
         time_s: rig.now_s() - start_s,
         late_frames,
         grip_n,

@@ -7,6 +7,7 @@ pub mod calibrate;
 pub mod camera_check;
 pub mod drift;
 mod drift_log;
+pub mod full_state;
 pub mod goals;
 pub mod mechanism;
 pub mod paths;

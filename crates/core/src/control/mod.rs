@@ -1,11 +1,13 @@
 //! Pure controllers (thesis §4.1.3, §5.3.2): observation in, command out, no I/O. They never see
 //! the twin or a rig; the run loop (`crate::run_controller`) feeds them.
 
+mod full_state;
 mod goal;
 mod hold;
 mod path;
 mod random_steps;
 
+pub use full_state::{FullStateController, FullStateSettings};
 pub use goal::{AdaptiveDrive, GoalController};
 pub use hold::HoldSteerController;
 pub use path::{CarrotController, Path, PathError};
