@@ -424,3 +424,93 @@ fn adaptive_drive_eases_off_checks_at_rest_and_nudges() {
     }
     assert!(c.finished());
 }
+
+/// The twin's rotation mechanism, which full-state control is built on: the drive acts at the
+/// contact (O), so the object turns with the area its COM sweeps about O. Circling O one way turns
+/// it one way, the other way the other, by nearly the same amount for the same area; a move along a
+/// line through O barely turns it.
+#[test]
+fn the_object_turns_with_the_area_its_com_sweeps_about_the_contact() {
+    let circle = |ccw: bool| {
+        // a 10 mm circle about O from (10, 0), then back to its start
+        let points: Vec<[f64; 2]> = (1..=24)
+            .map(|k| {
+                let a = f64::from(k) * std::f64::consts::TAU / 24.0 * if ccw { 1.0 } else { -1.0 };
+                [10e-3 * a.cos(), 10e-3 * a.sin()]
+            })
+            .collect();
+        let path = Path {
+            name: "circle".into(),
+            points_m: points,
+            closed: false,
+        };
+        let mut rig = SafeRig::new(twin_rig([10.0, 0.0]));
+        let report = run_controller(
+            &mut rig,
+            &mut CarrotController::new(&path, GOAL_TOLERANCE_M),
+            [10e-3, 0.0],
+            &settings(12.0),
+            |_| {},
+        )
+        .unwrap();
+        let frames = &report.frames;
+        let (first, last) = (frames.first().unwrap(), frames.last().unwrap());
+        let area_mm2: f64 = frames
+            .windows(2)
+            .map(|w| {
+                let (a, b) = (w[0].true_mm.unwrap(), w[1].true_mm.unwrap());
+                0.5 * (a[0] * b[1] - a[1] * b[0])
+            })
+            .sum();
+        let turn_deg = last.true_yaw_deg.unwrap() - first.true_yaw_deg.unwrap();
+        (area_mm2, turn_deg)
+    };
+    let (ccw_area, ccw_turn) = circle(true);
+    let (cw_area, cw_turn) = circle(false);
+    assert!(ccw_area > 200.0 && cw_area < -200.0, "{ccw_area} / {cw_area} mm²");
+    assert!(
+        ccw_turn > 5.0 && cw_turn < -5.0,
+        "the turn follows the sweep's sense: {ccw_turn:.2}° / {cw_turn:.2}°"
+    );
+    let (ccw_gain, cw_gain) = (ccw_turn / ccw_area, cw_turn / cw_area);
+    assert!(
+        (ccw_gain / cw_gain - 1.0).abs() < 0.35,
+        "turn per area {ccw_gain:.4} / {cw_gain:.4} °/mm²"
+    );
+    // straight out from O and back along the same line: no area, (almost) no turn
+    let mut rig = SafeRig::new(twin_rig([0.0, 0.0]));
+    let mut out = GoalController::via_origin([14e-3, 0.0], GOAL_TOLERANCE_M);
+    let report = run_controller(&mut rig, &mut out, [14e-3, 0.0], &settings(6.0), |_| {}).unwrap();
+    let radial_turn = report.true_orientation_change_deg.unwrap();
+    assert!(
+        radial_turn < 0.2 * ccw_turn.abs(),
+        "{radial_turn:.2}° along a line through O"
+    );
+}
+
+/// Full-state goals (beyond the thesis) through the serial path: the firmware logic on a pty drives
+/// the twin's finger, and the controller brings the object to (x, y, φ).
+#[test]
+fn a_full_state_goal_is_reached_through_the_serial_path() {
+    use vfm_core::control::{FullStateController, FullStateSettings};
+    let mut rig =
+        SafeRig::new(VirtualFingerRig::spawn(twin_rig([0.0, 0.0]), Default::default()).unwrap());
+    let goal = [7e-3, -6e-3];
+    let phi = (-30f64).to_radians();
+    let report = run_controller(
+        &mut rig,
+        &mut FullStateController::new(goal, phi, FullStateSettings::DEFAULT),
+        goal,
+        &settings(20.0),
+        |_| {},
+    )
+    .unwrap();
+    assert!(report.reached, "{:?}", rig.events());
+    let position = report.final_true_error_mm.unwrap();
+    let orientation = vfm_core::wrap_pi(report.final_true_yaw_deg.unwrap().to_radians() - phi)
+        .abs()
+        .to_degrees();
+    assert!(position <= 2.0, "{position:.2} mm");
+    assert!(orientation <= 3.0, "{orientation:.2}°");
+    assert!(!rig.erm_running());
+}
