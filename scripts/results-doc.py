@@ -97,6 +97,19 @@ def camera(j):
                    "yaw error mean / p95 / max (deg)", "no board marker in view", "markers used"], rows))
 
 
+def full_state(j):
+    truth = lambda k: ms(j.get(k)) if j.get(k) else "—"
+    rows = [["position error (mm)", ms(j["position_error_mm"]), truth("true_position_error_mm")],
+            ["orientation error (deg)", ms(j["orientation_error_deg"]), truth("true_orientation_error_deg")],
+            ["time (s)", ms(j["time_s"]), ""],
+            ["path length (mm)", ms(j["path_length_mm"]), ""],
+            ["success", f"{j['successes']}/{j['trials']} ({j['success_rate'] * 100:.0f} %)", ""]]
+    note = (f"rig {j.get('rig')}, poses {j.get('pose')}, seed {j.get('seed')}, goals within {j.get('goal_radius_mm')} mm "
+            f"of O and ±{j.get('max_phi_deg')}°, success within {j.get('success_position_mm')} mm and "
+            f"{j.get('success_orientation_deg')}° (by ground truth where known)")
+    return note, table(["", "measured", "ground truth"], rows)
+
+
 def camera_bound(r):
     rows = []
     for run in r["runs"]:
@@ -110,7 +123,7 @@ def camera_bound(r):
                    "kept poses over 2 mm", "refused (reason: frames)"], rows))
 
 
-KINDS = {"camera-bound": camera_bound, "camera": camera, "goals": goals, "paths": paths, "objects": objects, "frequency": frequency, "inclination": inclination}
+KINDS = {"full-state": full_state, "camera-bound": camera_bound, "camera": camera, "goals": goals, "paths": paths, "objects": objects, "frequency": frequency, "inclination": inclination}
 
 
 def main():
