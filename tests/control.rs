@@ -47,6 +47,7 @@ fn goal_controller_stops_the_erm_within_2_mm_and_never_drives_blind() {
             steer_rad: 0.0,
             erm_on: true,
             erm_hz: None,
+            erm_duty_cycle: None,
         }
     );
     let blind = c.step(&Observation {
@@ -467,7 +468,10 @@ fn the_object_turns_with_the_area_its_com_sweeps_about_the_contact() {
     };
     let (ccw_area, ccw_turn) = circle(true);
     let (cw_area, cw_turn) = circle(false);
-    assert!(ccw_area > 200.0 && cw_area < -200.0, "{ccw_area} / {cw_area} mm²");
+    assert!(
+        ccw_area > 200.0 && cw_area < -200.0,
+        "{ccw_area} / {cw_area} mm²"
+    );
     assert!(
         ccw_turn > 5.0 && cw_turn < -5.0,
         "the turn follows the sweep's sense: {ccw_turn:.2}° / {cw_turn:.2}°"
@@ -513,4 +517,51 @@ fn a_full_state_goal_is_reached_through_the_serial_path() {
     assert!(position <= 2.0, "{position:.2} mm");
     assert!(orientation <= 3.0, "{orientation:.2}°");
     assert!(!rig.erm_running());
+}
+
+/// The ERM's duty cycle (protocol v3): pulsed at half duty over 400 ms the disk drifts markedly
+/// slower than driven continuously, the records carry the duty cycle, and through the serial path
+/// the firmware's pulses reach the twin's rotor. (Over 100 ms the rotor, with its 40 ms spin-up,
+/// hardly reaches the speeds that drive the disk: it barely moves.)
+#[test]
+fn a_pulsed_erm_drives_the_disk_slower_on_the_twin_and_through_the_serial_path() {
+    use vfm_core::control::HoldSteerController;
+    fn travel_mm(rig: &mut dyn vfm_core::Rig, duty_cycle: f64) -> f64 {
+        let settings = RunSettings {
+            erm_duty_cycle: duty_cycle,
+            erm_pulse_period_s: 0.4,
+            ..settings(3.0)
+        };
+        let report = run_controller(
+            rig,
+            &mut HoldSteerController::new(0.0, 1.6),
+            [0.0, 0.0],
+            &settings,
+            |_| {},
+        )
+        .unwrap();
+        assert!(report
+            .frames
+            .iter()
+            .all(|f| (f.erm_duty_cycle - duty_cycle).abs() < 1e-12));
+        let (first, last) = (
+            report.frames.first().unwrap().true_mm.unwrap(),
+            report.frames.last().unwrap().true_mm.unwrap(),
+        );
+        last[0] - first[0]
+    }
+    let continuous = travel_mm(&mut SafeRig::new(twin_rig([-14.0, 0.0])), 1.0);
+    let pulsed = travel_mm(&mut SafeRig::new(twin_rig([-14.0, 0.0])), 0.5);
+    assert!(continuous > 5.0, "{continuous:.2} mm continuous");
+    assert!(
+        pulsed > 0.15 * continuous && pulsed < 0.75 * continuous,
+        "{pulsed:.2} mm pulsed at half duty against {continuous:.2} mm continuous"
+    );
+    let mut serial =
+        SafeRig::new(VirtualFingerRig::spawn(twin_rig([-14.0, 0.0]), Default::default()).unwrap());
+    let through_firmware = travel_mm(&mut serial, 0.5);
+    assert!(
+        through_firmware > 0.15 * continuous && through_firmware < 0.75 * continuous,
+        "{through_firmware:.2} mm pulsed through the firmware against {continuous:.2} mm continuous"
+    );
 }

@@ -80,6 +80,14 @@ pub struct RigFlags {
     pub freq_hz: f64,
     #[arg(long, value_enum, default_value_t = Spin::Ccw)]
     pub spin: Spin,
+    /// Pulse the ERM: drive it for this fraction of every `--pulse-period-ms` and let it coast the
+    /// rest (0 < d ≤ 1; 1 = continuous). The serial finger carries it (protocol v3) and the MuJoCo
+    /// twin simulates it; the reduced model cannot.
+    #[arg(long, default_value_t = 1.0)]
+    pub duty_cycle: f64,
+    /// The ERM's pulse period with `--duty-cycle` below 1 (ms, 10..1000).
+    #[arg(long, default_value_t = 100.0)]
+    pub pulse_period_ms: f64,
     /// Initial COM position in frame O (mm), twin only.
     #[arg(long, num_args = 2, value_names = ["X", "Y"], default_values_t = [0.0, 0.0], allow_negative_numbers = true)]
     pub start_mm: Vec<f64>,
@@ -131,6 +139,9 @@ pub struct RigArgs {
     pub inclination_deg: f64,
     pub freq_hz: f64,
     pub spin: Spin,
+    /// The ERM's duty cycle and pulse period (`--duty-cycle`, `--pulse-period-ms`).
+    pub duty_cycle: f64,
+    pub pulse_period_ms: f64,
     pub start_mm: Vec<f64>,
     pub point_mm: Vec<f64>,
     pub frame_hz: f64,
@@ -164,6 +175,8 @@ impl Default for RigArgs {
             inclination_deg: 0.0,
             freq_hz: Self::DEFAULT_FREQ_HZ,
             spin: Spin::Ccw,
+            duty_cycle: 1.0,
+            pulse_period_ms: 100.0,
             start_mm: vec![0.0, 0.0],
             point_mm: vec![0.0, 0.0],
             frame_hz: 30.0,
@@ -227,6 +240,8 @@ impl RigFlags {
                 .unwrap_or(0.0),
             freq_hz: self.freq_hz,
             spin: self.spin,
+            duty_cycle: self.duty_cycle,
+            pulse_period_ms: self.pulse_period_ms,
             start_mm: self.start_mm.clone(),
             point_mm,
             frame_hz: self.frame_hz.or(file.map(|f| f.frame_hz)).unwrap_or(30.0),
@@ -567,9 +582,22 @@ impl RigArgs {
         }
         let erm_steer_tolerance_deg =
             (self.erm_steer_tolerance_deg < 180.0).then_some(self.erm_steer_tolerance_deg);
+        let pulse_period_s = self.pulse_period_ms * 1e-3;
+        vfm_core::check_erm_duty_cycle(self.duty_cycle, pulse_period_s).map_err(|e| {
+            anyhow::anyhow!(
+                "--duty-cycle {} / --pulse-period-ms {}: {e}",
+                self.duty_cycle,
+                self.pulse_period_ms
+            )
+        })?;
+        if self.duty_cycle < 1.0 && self.model == PhysicsModel::Reduced {
+            anyhow::bail!("--duty-cycle below 1 needs the MuJoCo twin or the serial finger: the reduced model's ERM cannot pulse");
+        }
         Ok(RunSettings {
             freq_hz: self.freq_hz,
             spin: self.spin,
+            erm_duty_cycle: self.duty_cycle,
+            erm_pulse_period_s: pulse_period_s,
             timeout_s: self.timeout_s,
             interrupt,
             erm_steer_tolerance_deg,

@@ -17,7 +17,10 @@ mod scene;
 mod schedule;
 
 pub use error::RigError;
-pub use finger::{Finger, FingerTelemetry, LinkCounters, Spin};
+pub use finger::{
+    check_erm_duty_cycle, Finger, FingerTelemetry, LinkCounters, Spin, MAX_ERM_PULSE_PERIOD_S,
+    MIN_ERM_PULSE_PERIOD_S,
+};
 pub use pose::{wrap_pi, PlanarPose, Pose3};
 pub use pose_source::{
     CameraShot, FrameMarkers, MarkerDetection, NotTracked, PinholeIntrinsics, PoseReading,

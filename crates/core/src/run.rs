@@ -23,6 +23,10 @@ pub const DEFAULT_ERM_STEER_TOLERANCE_DEG: f64 = 10.0;
 pub struct RunSettings {
     pub freq_hz: f64,
     pub spin: Spin,
+    /// The ERM's duty cycle (0 < d ≤ 1; 1: continuous) and pulse period (s), unless a command
+    /// asks for another duty cycle.
+    pub erm_duty_cycle: f64,
+    pub erm_pulse_period_s: f64,
     /// Give up after this long (s).
     pub timeout_s: f64,
     /// After the controller finishes, wait this long with the ERM off before the final measurement
@@ -46,6 +50,8 @@ impl Default for RunSettings {
         Self {
             freq_hz: 200.0,
             spin: Spin::Ccw,
+            erm_duty_cycle: 1.0,
+            erm_pulse_period_s: 0.1,
             timeout_s: 30.0,
             settle_s: 0.1,
             rest_frames: 5,
@@ -86,6 +92,8 @@ pub struct FrameRecord {
     pub steer_measured_deg: f64,
     /// The ERM frequency commanded this frame (Hz; 0 while off) and its spin.
     pub erm_commanded_hz: f64,
+    /// The ERM's duty cycle in force this frame (1: continuous).
+    pub erm_duty_cycle: f64,
     pub spin: Spin,
     /// The rotor speed the finger reports (Hz, signed: + ccw).
     pub erm_measured_hz: f64,
@@ -221,7 +229,10 @@ pub fn run_controller_observed(
     });
     let mut frame_index = 0u64;
     let period_s = 1.0 / rig.frame_hz();
+    crate::check_erm_duty_cycle(settings.erm_duty_cycle, settings.erm_pulse_period_s)?;
     rig.stop_erm()?;
+    rig.set_erm_duty_cycle(settings.erm_duty_cycle, settings.erm_pulse_period_s)?;
+    let mut duty_cycle = settings.erm_duty_cycle;
     // Every tick of this run lies on one grid from here: a simulated camera takes its frames there.
     rig.sync_frames()?;
     let synced_s = rig.now_s();
@@ -264,6 +275,14 @@ pub fn run_controller_observed(
         let erm_hz = command
             .erm_hz
             .map_or(settings.freq_hz, |f| f.clamp(MIN_ERM_HZ, MAX_ERM_HZ));
+        // and the duty cycle likewise (sent when it changes)
+        let asked_duty = command
+            .erm_duty_cycle
+            .map_or(settings.erm_duty_cycle, |d| d.clamp(0.05, 1.0));
+        if asked_duty != duty_cycle {
+            rig.set_erm_duty_cycle(asked_duty, settings.erm_pulse_period_s)?;
+            duty_cycle = asked_duty;
+        }
         if erm_on {
             rig.set_erm(erm_hz, settings.spin)?;
         } else {
@@ -287,6 +306,7 @@ pub fn run_controller_observed(
             not_tracked: reading.not_tracked().cloned(),
             steer_measured_deg: telemetry.steer_rad.to_degrees(),
             erm_commanded_hz: if erm_on { erm_hz } else { 0.0 },
+            erm_duty_cycle: duty_cycle,
             spin: settings.spin,
             erm_measured_hz: telemetry.erm_hz,
             markers: rig.latest_markers(),
@@ -313,8 +333,12 @@ pub fn run_controller_observed(
         }
         rig.wait_until(t)?;
     };
-    // Every exit stops the ERM; an error while stopping must not hide the first one.
+    // Every exit stops the ERM; an error while stopping must not hide the first one. The next run
+    // starts continuous unless it says otherwise.
     let stopped = rig.stop_erm();
+    if duty_cycle < 1.0 {
+        let _ = rig.set_erm_duty_cycle(1.0, settings.erm_pulse_period_s);
+    }
     let reached = outcome?;
     stopped?;
     // The settle rounded to whole frames, so the final frames stay on the run's grid.

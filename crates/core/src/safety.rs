@@ -94,6 +94,12 @@ impl<R: Rig> Finger for SafeRig<R> {
         self.inner.stop_erm()
     }
 
+    /// Pulsing never starts the ERM: no pose is needed to change it.
+    fn set_erm_duty_cycle(&mut self, duty_cycle: f64, period_s: f64) -> Result<(), RigError> {
+        crate::check_erm_duty_cycle(duty_cycle, period_s)?;
+        self.inner.set_erm_duty_cycle(duty_cycle, period_s)
+    }
+
     fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
         let telemetry = self.inner.telemetry()?;
         if telemetry.faulted {

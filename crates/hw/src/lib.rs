@@ -92,6 +92,13 @@ impl Finger for SerialFinger {
             .map_err(link_error)
     }
 
+    fn set_erm_duty_cycle(&mut self, duty_cycle: f64, period_s: f64) -> Result<(), RigError> {
+        let period_ms = (period_s * 1e3).round().clamp(1.0, f64::from(u16::MAX)) as u16;
+        self.link
+            .set_erm_duty_cycle(duty_cycle as f32, period_ms)
+            .map_err(link_error)
+    }
+
     fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
         let t = self.link.read_telemetry().map_err(link_error)?;
         let sign = if t.erm_spin == vfm_link::Spin::Forward {
@@ -221,6 +228,9 @@ impl<P: PoseSource> Finger for HardwareRig<P> {
     fn stop_erm(&mut self) -> Result<(), RigError> {
         self.finger.stop_erm()
     }
+    fn set_erm_duty_cycle(&mut self, duty_cycle: f64, period_s: f64) -> Result<(), RigError> {
+        self.finger.set_erm_duty_cycle(duty_cycle, period_s)
+    }
     fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
         self.finger.telemetry()
     }
@@ -273,6 +283,15 @@ pub fn follow_plant(
     plant: &virtual_finger::PlantSnapshot,
 ) -> Result<(), RigError> {
     world.steer(f64::from(plant.shaft_angle_deg).to_radians())?;
+    // A pulsing ERM is sampled here once a frame, at some phase of its pulses: the world runs the
+    // firmware's pulses in its own time at the frequency the firmware commands.
+    let duty_cycle = f64::from(plant.erm_duty_cycle);
+    if duty_cycle < 1.0 {
+        world.set_erm_duty_cycle(duty_cycle, f64::from(plant.erm_pulse_period_ms) * 1e-3)?;
+        let hz = f64::from(plant.erm_commanded_hz);
+        return world.set_erm(hz.abs(), if hz >= 0.0 { Spin::Ccw } else { Spin::Cw });
+    }
+    world.set_erm_duty_cycle(1.0, 0.1)?;
     let hz = f64::from(plant.erm_hz);
     world.set_erm(hz.abs(), if hz >= 0.0 { Spin::Ccw } else { Spin::Cw })
 }
@@ -373,6 +392,12 @@ impl<W: Rig> Finger for VirtualFingerRig<W> {
     fn stop_erm(&mut self) -> Result<(), RigError> {
         self.last_sent = Instant::now();
         self.finger.stop_erm().map_err(|e| self.lost_link(e))
+    }
+    fn set_erm_duty_cycle(&mut self, duty_cycle: f64, period_s: f64) -> Result<(), RigError> {
+        self.last_sent = Instant::now();
+        self.finger
+            .set_erm_duty_cycle(duty_cycle, period_s)
+            .map_err(|e| self.lost_link(e))
     }
     fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
         self.last_sent = Instant::now();

@@ -239,6 +239,12 @@ impl Finger for TwinRig {
         Ok(())
     }
 
+    fn set_erm_duty_cycle(&mut self, duty_cycle: f64, period_s: f64) -> Result<(), RigError> {
+        self.twin
+            .set_erm_duty_cycle(duty_cycle, period_s)
+            .map_err(|e| RigError::Setup(e.to_string()))
+    }
+
     fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
         Ok(FingerTelemetry {
             steer_rad: self.twin.steer_rad(),

@@ -268,6 +268,25 @@ pub struct Twin {
     /// The grip (N) a live change asked for ([`Twin::set_grip_n`]): from then on the sleeve's
     /// preload follows the ball's force to it, as a force-controlled gripper would.
     grip_servo_n: Option<f64>,
+    /// The ERM's commanded speed (rad/s, signed) and its pulsing, if any
+    /// ([`Twin::set_erm_duty_cycle`]): while pulsing, the speed command is switched on and off
+    /// at every step.
+    erm_command_rad_s: f64,
+    erm_pulse: Option<ErmPulse>,
+}
+
+/// The ERM driven for `duty_cycle` of every `period_s`, counted from `start_s` (simulated time).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ErmPulse {
+    duty_cycle: f64,
+    period_s: f64,
+    start_s: f64,
+}
+
+impl ErmPulse {
+    fn on_at(&self, time_s: f64) -> bool {
+        ((time_s - self.start_s) / self.period_s).rem_euclid(1.0) < self.duty_cycle
+    }
 }
 
 impl Twin {
@@ -295,6 +314,8 @@ impl Twin {
             timestep_s,
             static_grip_n: 0.0,
             grip_servo_n: None,
+            erm_command_rad_s: 0.0,
+            erm_pulse: None,
         };
         if finger_scene {
             twin.tilt_gravity();
@@ -532,6 +553,9 @@ impl Twin {
         while left > 0 {
             let chunk = left.min(CHECK_EVERY_STEPS);
             for _ in 0..chunk {
+                if self.erm_pulse.is_some() {
+                    self.gate_erm();
+                }
                 self.data.step();
             }
             left -= chunk;
@@ -553,6 +577,9 @@ impl Twin {
         while left > 0 {
             let chunk = left.min(CHECK_EVERY_STEPS);
             for _ in 0..chunk {
+                if self.erm_pulse.is_some() {
+                    self.gate_erm();
+                }
                 self.data.step();
                 after_each(self);
             }
@@ -597,7 +624,46 @@ impl Twin {
     /// Spins the ERM at `freq_hz` in the given direction (0 stops it); the rotor follows with its
     /// spin-up lag.
     pub fn set_erm(&mut self, freq_hz: f64, spin: Spin) {
-        self.data.ctrl_mut()[self.handles.erm_ctrl] = spin.sign() * freq_hz * std::f64::consts::TAU;
+        self.erm_command_rad_s = spin.sign() * freq_hz * std::f64::consts::TAU;
+        self.gate_erm();
+    }
+
+    /// Pulses the ERM: while it runs, its speed is commanded for `duty_cycle` of every `period_s`
+    /// and zero for the rest (the rotor spins down and up with its lag, as a real ERM's does); 1
+    /// runs it continuously. The same setting again keeps the pulses' phase.
+    pub fn set_erm_duty_cycle(&mut self, duty_cycle: f64, period_s: f64) -> Result<(), TwinError> {
+        if !(duty_cycle > 0.0 && duty_cycle <= 1.0 && period_s > 0.0 && period_s.is_finite()) {
+            return Err(TwinError::InvalidSetting(format!(
+                "ERM duty cycle {duty_cycle} over {period_s} s: the duty cycle must be in (0, 1] and the period positive"
+            )));
+        }
+        let same = self
+            .erm_pulse
+            .is_some_and(|p| p.duty_cycle == duty_cycle && p.period_s == period_s);
+        if duty_cycle >= 1.0 {
+            self.erm_pulse = None;
+        } else if !same {
+            self.erm_pulse = Some(ErmPulse {
+                duty_cycle,
+                period_s,
+                start_s: self.data.time(),
+            });
+        }
+        self.gate_erm();
+        Ok(())
+    }
+
+    /// The ERM's duty cycle and pulse period (1 and 0: continuous).
+    pub fn erm_duty_cycle(&self) -> (f64, f64) {
+        self.erm_pulse
+            .map_or((1.0, 0.0), |p| (p.duty_cycle, p.period_s))
+    }
+
+    /// The ERM's speed command for the present step: the commanded speed, or zero in a pulse's
+    /// coasting part.
+    fn gate_erm(&mut self) {
+        let on = self.erm_pulse.is_none_or(|p| p.on_at(self.data.time()));
+        self.data.ctrl_mut()[self.handles.erm_ctrl] = if on { self.erm_command_rad_s } else { 0.0 };
     }
 
     /// Changes the grip preload f_b while running (N): the sleeve's rest offset moves by the change

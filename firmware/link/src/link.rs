@@ -447,6 +447,15 @@ impl Link {
         self.command(Request::SetErm { frequency_hz, spin })
     }
 
+    /// Pulse the ERM: driven for `duty_cycle` (0 < d ≤ 1) of every `period_ms`, coasting the rest
+    /// (1: continuous). It never starts the ERM.
+    pub fn set_erm_duty_cycle(&mut self, duty_cycle: f32, period_ms: u16) -> Result<(), LinkError> {
+        self.command(Request::SetErmDutyCycle {
+            duty_cycle,
+            period_ms,
+        })
+    }
+
     /// ERM off, steering unpowered, homing aborted.
     pub fn stop(&mut self) -> Result<(), LinkError> {
         self.command(Request::Stop)

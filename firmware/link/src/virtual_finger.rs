@@ -13,7 +13,7 @@ use serialport::{SerialPort, TTYPort};
 /// The parameter and output types of a virtual finger, re-exported for convenience.
 pub use vfm_logic::{ActuatorOutputs, FingerConfig, PlantConfig};
 use vfm_logic::{Finger, FingerServer, SimPlant};
-use vfm_proto::MAX_ENCODED_FRAME_LEN;
+use vfm_proto::{Spin, MAX_ENCODED_FRAME_LEN};
 
 use crate::error::LinkError;
 use crate::link::{Link, LinkConfig};
@@ -36,6 +36,12 @@ pub struct PlantSnapshot {
     pub erm_hz: f32,
     /// What the firmware logic commanded last.
     pub outputs: ActuatorOutputs,
+    /// The ERM frequency the firmware was asked for, Hz (negative in reverse).
+    pub erm_commanded_hz: f32,
+    /// The ERM's duty cycle (1: continuous).
+    pub erm_duty_cycle: f32,
+    /// The ERM's pulse period, ms.
+    pub erm_pulse_period_ms: u16,
     /// Simulated milliseconds since spawn.
     pub sim_ms: u32,
 }
@@ -104,10 +110,19 @@ fn serve(
             plant.step(1, &outputs);
         }
         if let Ok(mut s) = snapshot.lock() {
+            let t = server.finger().telemetry(sim_ms);
+            let sign = if t.erm_spin == Spin::Forward {
+                1.0
+            } else {
+                -1.0
+            };
             *s = PlantSnapshot {
                 shaft_angle_deg: plant.shaft_angle_deg(),
                 erm_hz: plant.erm_hz(),
                 outputs: server.finger().outputs(),
+                erm_commanded_hz: sign * f32::from(t.erm_frequency_hz),
+                erm_duty_cycle: t.erm_duty_cycle,
+                erm_pulse_period_ms: t.erm_pulse_period_ms,
                 sim_ms,
             };
         }

@@ -50,6 +50,11 @@ pub struct FingerConfig {
     pub erm_max_hz: u16,
     /// ERM frequency reached at 100 % duty (free-running speed at the supply voltage), Hz.
     pub erm_hz_at_full_duty: f32,
+    /// Shortest accepted ERM pulse period (`SetErmDutyCycle`), ms: shorter than the motor's
+    /// spin-up, pulses only lower its speed.
+    pub erm_pulse_period_min_ms: u16,
+    /// Longest accepted ERM pulse period, ms (1 s: a slow burst).
+    pub erm_pulse_period_max_ms: u16,
     /// Without a valid frame for this long, a running ERM is stopped and a fault latched, ms.
     pub host_silence_timeout_ms: u32,
 }
@@ -74,6 +79,8 @@ impl Default for FingerConfig {
             erm_min_hz: 50,
             erm_max_hz: 300,
             erm_hz_at_full_duty: 320.0,
+            erm_pulse_period_min_ms: 10,
+            erm_pulse_period_max_ms: 1000,
             host_silence_timeout_ms: 500,
         }
     }

@@ -31,6 +31,9 @@ pub struct ActuatorOutputs {
     pub erm: ErmDrive,
 }
 
+/// The ERM's pulse period until a `SetErmDutyCycle` sets one, ms (unused at duty cycle 1).
+const DEFAULT_PULSE_PERIOD_MS: u16 = 100;
+
 /// Longest tick gap the integrator accepts, ms: a stalled loop (debugger, flash write) must not
 /// turn into one huge integral step.
 const MAX_TICK_MS: i32 = 20;
@@ -51,6 +54,11 @@ pub struct Finger {
     pi: PiController,
     erm_frequency_hz: u16,
     erm_spin: Spin,
+    /// The ERM's pulsing: the fraction of each period it is driven, the period, and since when
+    /// the pulses count (the request that set them).
+    erm_duty_cycle: f32,
+    erm_pulse_period_ms: u16,
+    erm_pulse_start_ms: u32,
     faults: Faults,
     watchdog: HostWatchdog,
     boot_ms: u32,
@@ -80,6 +88,9 @@ impl Finger {
             pi: PiController::new(config.steering_pi),
             erm_frequency_hz: 0,
             erm_spin: Spin::Forward,
+            erm_duty_cycle: 1.0,
+            erm_pulse_period_ms: DEFAULT_PULSE_PERIOD_MS,
+            erm_pulse_start_ms: now_ms,
             faults: Faults::default(),
             watchdog: HostWatchdog::new(now_ms, config.host_silence_timeout_ms),
             boot_ms: now_ms,
@@ -183,8 +194,28 @@ impl Finger {
                     Reply::Ack
                 }
             }
+            Request::SetErmDutyCycle {
+                duty_cycle,
+                period_ms,
+            } => {
+                let in_range = duty_cycle.is_finite()
+                    && duty_cycle > 0.0
+                    && duty_cycle <= 1.0
+                    && (self.config.erm_pulse_period_min_ms..=self.config.erm_pulse_period_max_ms)
+                        .contains(&period_ms);
+                if !in_range {
+                    Reply::Nak(NakReason::OutOfRange)
+                } else {
+                    self.erm_duty_cycle = duty_cycle;
+                    self.erm_pulse_period_ms = period_ms;
+                    self.erm_pulse_start_ms = now_ms;
+                    Reply::Ack
+                }
+            }
             Request::Stop => {
                 self.erm_frequency_hz = 0;
+                self.erm_duty_cycle = 1.0;
+                self.erm_pulse_period_ms = DEFAULT_PULSE_PERIOD_MS;
                 self.steering_target_deg = None;
                 self.homing_requested = false;
                 self.homing.abort();
@@ -255,9 +286,28 @@ impl Finger {
             self.erm_frequency_hz = 0;
         }
         let erm = self.ramped_erm(dt_s);
+        // In a pulse's off part the bridge coasts; the ramped duty is kept (the next on part
+        // resumes in the same sense, no reversal).
+        let erm = if self.pulse_on(now_ms) {
+            erm
+        } else {
+            ErmDrive::OFF
+        };
 
         self.outputs = ActuatorOutputs { steering_duty, erm };
         self.outputs
+    }
+
+    /// Whether the ERM's pulse is in its driven part at `now_ms` (always, at a duty cycle of 1).
+    fn pulse_on(&self, now_ms: u32) -> bool {
+        if self.erm_duty_cycle >= 1.0 {
+            return true;
+        }
+        let period = u32::from(self.erm_pulse_period_ms.max(1));
+        let phase = now_ms.wrapping_sub(self.erm_pulse_start_ms) % period;
+        // whole milliseconds on (0.3 of 100 ms is 30 ms, not 31 by f32 rounding), at least one
+        let on_ms = ((self.erm_duty_cycle * period as f32 + 0.5) as u32).max(1);
+        phase < on_ms
     }
 
     /// A hard steering drive the encoder does not follow (the commanded way) is a stall or a
@@ -353,6 +403,8 @@ impl Finger {
             erm_spin: self.erm_spin,
             erm_duty: self.outputs.erm.duty,
             homing_generation: self.homing_generation,
+            erm_duty_cycle: self.erm_duty_cycle,
+            erm_pulse_period_ms: self.erm_pulse_period_ms,
         }
     }
 }

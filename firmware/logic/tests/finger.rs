@@ -629,3 +629,76 @@ fn the_hardware_watchdog_is_fed_only_after_control_ticks() {
     rig.run_ms(1);
     assert!(rig.finger.control_ticked_since_last_check());
 }
+
+/// `SetErmDutyCycle`: the running ERM is driven for the duty cycle of each period and coasts for
+/// the rest, at the frequency's PWM duty; out-of-range settings are refused and change nothing;
+/// `Stop` returns it to continuous.
+#[test]
+fn the_erm_pulses_at_its_duty_cycle_and_stop_makes_it_continuous_again() {
+    let mut rig = Rig::default();
+    for (duty_cycle, period_ms) in [
+        (0.0, 100),
+        (1.5, 100),
+        (f32::NAN, 100),
+        (0.5, 5),
+        (0.5, 2000),
+    ] {
+        assert_eq!(
+            rig.request(Request::SetErmDutyCycle {
+                duty_cycle,
+                period_ms
+            }),
+            Reply::Nak(NakReason::OutOfRange),
+            "{duty_cycle} {period_ms}"
+        );
+    }
+    assert_eq!(rig.telemetry().erm_duty_cycle, 1.0);
+    assert_eq!(
+        rig.request(Request::SetErm {
+            frequency_hz: 160,
+            spin: Spin::Forward
+        }),
+        Reply::Ack
+    );
+    rig.run_ms(300);
+    assert_eq!(
+        rig.request(Request::SetErmDutyCycle {
+            duty_cycle: 0.3,
+            period_ms: 100
+        }),
+        Reply::Ack
+    );
+    let mut on_ms = 0;
+    for ms in 0..1000 {
+        if ms % 200 == 0 {
+            rig.request(Request::Ping); // the host keeps talking
+        }
+        rig.run_ms(1);
+        let erm = rig.finger.outputs().erm;
+        if erm.is_on() {
+            assert_eq!(erm.duty, 0.5, "the frequency's PWM duty while on");
+            on_ms += 1;
+        }
+    }
+    assert!((295..=305).contains(&on_ms), "{on_ms} ms of 1000 on");
+    let t = rig.telemetry();
+    assert_eq!((t.erm_duty_cycle, t.erm_pulse_period_ms), (0.3, 100));
+    assert_eq!(
+        t.erm_frequency_hz, 160,
+        "pulsing keeps the frequency commanded"
+    );
+    assert_eq!(rig.request(Request::Stop), Reply::Ack);
+    assert_eq!(rig.telemetry().erm_duty_cycle, 1.0);
+    rig.request(Request::SetErm {
+        frequency_hz: 160,
+        spin: Spin::Forward,
+    });
+    rig.run_ms(200);
+    let on = (0..100)
+        .filter(|_| {
+            rig.run_ms(1);
+            rig.finger.outputs().erm.is_on()
+        })
+        .count();
+    assert_eq!(on, 100, "continuous after a stop");
+}

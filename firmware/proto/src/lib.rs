@@ -30,5 +30,6 @@ pub use messages::{
 /// Version 1: header `version | seq`, CRC-16. Version 2: the connection epoch in the header,
 /// CRC-32C, canonical bodies only; the finger answers a repeated `(epoch, seq)` with its cached reply
 /// and refuses older ones (`NakReason::Stale`); `Home` answers `HomingStarted` with the homing's
-/// generation, which telemetry reports.
-pub const PROTOCOL_VERSION: u8 = 2;
+/// generation, which telemetry reports. Version 3: `SetErmDutyCycle`, and telemetry's
+/// `erm_duty_cycle` and `erm_pulse_period_ms`.
+pub const PROTOCOL_VERSION: u8 = 3;

@@ -31,6 +31,16 @@ pub enum Request {
     ClearFault,
     /// Read a [`Telemetry`] snapshot.
     ReadTelemetry,
+    /// Pulse the ERM: while it runs, drive it for `duty_cycle` of every `period_ms` and let it coast
+    /// for the rest. 1.0, the power-up default, runs it continuously. It applies to the running ERM
+    /// and to later [`Request::SetErm`]s until changed; [`Request::Stop`] resets it to 1.0. It
+    /// never starts the ERM, so it is accepted with faults latched.
+    SetErmDutyCycle {
+        /// Fraction of each period the ERM is driven, in (0, 1].
+        duty_cycle: f32,
+        /// The pulse period, ms (10..=1000).
+        period_ms: u16,
+    },
 }
 
 impl Request {
@@ -168,4 +178,8 @@ pub struct Telemetry {
     pub erm_duty: f32,
     /// Homings started since power-up (0: none yet); [`Reply::HomingStarted`] names each.
     pub homing_generation: u16,
+    /// The ERM's duty cycle ([`Request::SetErmDutyCycle`]; 1.0: continuous).
+    pub erm_duty_cycle: f32,
+    /// The ERM's pulse period, ms.
+    pub erm_pulse_period_ms: u16,
 }

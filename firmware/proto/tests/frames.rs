@@ -21,6 +21,10 @@ fn all_requests() -> Vec<Request> {
         Request::Stop,
         Request::ClearFault,
         Request::ReadTelemetry,
+        Request::SetErmDutyCycle {
+            duty_cycle: 0.4,
+            period_ms: 100,
+        },
     ]
 }
 
@@ -42,6 +46,8 @@ fn full_telemetry() -> Telemetry {
         erm_spin: Spin::Reverse,
         erm_duty: 1.0,
         homing_generation: u16::MAX,
+        erm_duty_cycle: 0.25,
+        erm_pulse_period_ms: u16::MAX,
     }
 }
 
@@ -349,7 +355,7 @@ fn non_canonical_bodies_and_trailing_bytes_are_refused() {
 
 #[test]
 fn wire_example_in_the_docs_is_what_we_send() {
-    // docs/protocol.md and firmware/README.md document this exact frame: the version-2 ping of
+    // docs/protocol.md and firmware/README.md document this exact frame: the version-3 ping of
     // epoch 0x5EED, sequence number 1.
     let bytes = encode(1, &Request::Ping);
     assert_eq!(bytes, WIRE_EXAMPLE_PING, "{bytes:02X?}");
@@ -362,7 +368,7 @@ fn the_frame_crc_is_crc_32c() {
 }
 
 const WIRE_EXAMPLE_PING: [u8; 13] = [
-    0x00, 0x05, 0x02, 0xED, 0x5E, 0x01, 0x01, 0x05, 0x51, 0x01, 0x4C, 0x06, 0x00,
+    0x00, 0x05, 0x03, 0xED, 0x5E, 0x01, 0x01, 0x05, 0x48, 0x6A, 0x7C, 0xE9, 0x00,
 ];
 
 /// `proto/test-vectors.txt`: every request and reply kind as it goes on the wire (epoch 0x5EED),

@@ -124,6 +124,7 @@ impl FullStateController {
             steer_rad: self.last_steer_rad,
             erm_on: false,
             erm_hz: None,
+            erm_duty_cycle: None,
         }
     }
 
@@ -134,6 +135,7 @@ impl FullStateController {
             steer_rad: self.last_steer_rad,
             erm_on: true,
             erm_hz: hz,
+            erm_duty_cycle: None,
         }
     }
 

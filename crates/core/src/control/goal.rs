@@ -120,6 +120,7 @@ impl GoalController {
             steer_rad: theta,
             erm_on: true,
             erm_hz: Some(drive.min_hz),
+            erm_duty_cycle: None,
         }
     }
 }
@@ -140,6 +141,7 @@ impl Controller for GoalController {
                 steer_rad: self.last_steer_rad,
                 erm_on: false,
                 erm_hz: None,
+                erm_duty_cycle: None,
             };
         };
         // Intermediate waypoints are passed through without stopping.
@@ -155,6 +157,7 @@ impl Controller for GoalController {
             steer_rad: self.last_steer_rad,
             erm_on: false,
             erm_hz: None,
+            erm_duty_cycle: None,
         };
         if self.reached {
             return stop;
@@ -209,6 +212,7 @@ impl Controller for GoalController {
             steer_rad: self.last_steer_rad,
             erm_on: true,
             erm_hz: adaptive.map(|a| a.freq_hz(d)),
+            erm_duty_cycle: None,
         }
     }
 

@@ -29,6 +29,7 @@ impl Controller for HoldSteerController {
                 steer_rad: self.steer_rad,
                 erm_on: false,
                 erm_hz: None,
+                erm_duty_cycle: None,
             };
         }
         let started = *self.started_s.get_or_insert(observation.time_s);
@@ -37,6 +38,7 @@ impl Controller for HoldSteerController {
             steer_rad: self.steer_rad,
             erm_on: !self.done,
             erm_hz: None,
+            erm_duty_cycle: None,
         }
     }
 

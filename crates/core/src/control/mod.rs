@@ -33,6 +33,9 @@ pub struct Command {
     pub erm_on: bool,
     /// The ERM frequency to drive at (Hz); `None`: the run's (`RunSettings::freq_hz`).
     pub erm_hz: Option<f64>,
+    /// The fraction of each pulse period the ERM is driven (0 < d ≤ 1); `None`: the run's
+    /// (`RunSettings::erm_duty_cycle`).
+    pub erm_duty_cycle: Option<f64>,
 }
 
 /// A controller of the object's position.

@@ -180,6 +180,7 @@ impl Controller for CarrotController {
                 steer_rad: self.last_steer_rad,
                 erm_on: false,
                 erm_hz: None,
+                erm_duty_cycle: None,
             };
         };
         while self.index < self.carrots.len()
@@ -192,6 +193,7 @@ impl Controller for CarrotController {
                 steer_rad: self.last_steer_rad,
                 erm_on: false,
                 erm_hz: None,
+                erm_duty_cycle: None,
             };
         }
         self.last_steer_rad = steering_towards(point, self.carrots[self.index]);
@@ -199,6 +201,7 @@ impl Controller for CarrotController {
             steer_rad: self.last_steer_rad,
             erm_on: true,
             erm_hz: None,
+            erm_duty_cycle: None,
         }
     }
 

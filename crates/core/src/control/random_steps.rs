@@ -43,6 +43,7 @@ impl Controller for RandomStepController {
                 steer_rad: self.theta_rad,
                 erm_on: false,
                 erm_hz: None,
+                erm_duty_cycle: None,
             };
         };
         let new_step = match self.step_started_s {
@@ -58,6 +59,7 @@ impl Controller for RandomStepController {
                 steer_rad: self.theta_rad,
                 erm_on: false,
                 erm_hz: None,
+                erm_duty_cycle: None,
             };
         }
         if new_step {
@@ -74,6 +76,7 @@ impl Controller for RandomStepController {
             steer_rad: self.theta_rad,
             erm_on: true,
             erm_hz: None,
+            erm_duty_cycle: None,
         }
     }
 
