@@ -143,6 +143,51 @@ fn goto_reports_the_fields_users_script_against() {
     std::fs::remove_file(path).ok();
 }
 
+/// `vfm goto --phi-deg` (beyond the thesis): the object is turned as well, and the JSON says by how
+/// much it ended off the orientation asked for.
+#[test]
+fn goto_with_an_orientation_reports_its_final_orientation_error() {
+    let path = std::env::temp_dir().join(format!("vfm-goto-phi-{}.json", std::process::id()));
+    let out = vfm()
+        .args([
+            "goto",
+            "--x-mm",
+            "-6",
+            "--y-mm",
+            "5",
+            "--phi-deg",
+            "-25",
+            "--pose",
+            "truth",
+            "--json",
+        ])
+        .arg(&path)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("orientation error"), "{stdout}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(json["goal_phi_deg"], -25.0);
+    assert_eq!(json["reached"], true);
+    let orientation = json["final_orientation_error_deg"].as_f64().unwrap();
+    let position = json["final_error_mm"].as_f64().unwrap();
+    assert!(
+        orientation <= 3.0 && position <= 2.0,
+        "{orientation}° {position} mm"
+    );
+    assert!(json["final_true_orientation_error_deg"].is_number());
+    // the object was turned, not left as it started
+    let last_yaw = json["run"]["final_true_yaw_deg"].as_f64().unwrap();
+    assert!((last_yaw + 25.0).abs() <= 3.0, "{last_yaw}");
+    std::fs::remove_file(path).ok();
+}
+
 #[test]
 fn rig_commands_fail_clearly_on_bad_input() {
     let cases: [(&[&str], &str); 8] = [
@@ -343,6 +388,55 @@ fn nonsense_is_refused_before_anything_runs() {
                 "goto", "--x-mm", "5", "--y-mm", "0", "--model", "reduced", "--view",
             ],
             "--view shows the MuJoCo twin",
+        ),
+        (
+            vec!["goto", "--x-mm", "5", "--y-mm", "0", "--duty-cycle", "0"],
+            "ERM duty cycle 0 is outside (0, 1]",
+        ),
+        (
+            vec![
+                "goto",
+                "--x-mm",
+                "5",
+                "--y-mm",
+                "0",
+                "--duty-cycle",
+                "0.5",
+                "--pulse-period-ms",
+                "5000",
+            ],
+            "pulse period 5000 ms is outside 10..1000 ms",
+        ),
+        (
+            vec![
+                "goto",
+                "--x-mm",
+                "5",
+                "--y-mm",
+                "0",
+                "--duty-cycle",
+                "0.5",
+                "--model",
+                "reduced",
+            ],
+            "the reduced model's ERM cannot pulse",
+        ),
+        (
+            vec![
+                "goto",
+                "--x-mm",
+                "5",
+                "--y-mm",
+                "0",
+                "--phi-deg",
+                "30",
+                "--via-origin",
+            ],
+            "cannot be used with",
+        ),
+        (
+            vec!["experiment", "full-state", "--orbit-radius-mm", "40"],
+            "--orbit-radius-mm 40 is outside 0..27.3 mm",
         ),
     ];
     for (args, message) in cases {
