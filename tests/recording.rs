@@ -206,6 +206,7 @@ fn run_loop_recording(rig: Rig) -> RowCounts {
             pad_normal_force_n: (rig == Rig::Twin).then_some(0.6),
             sleeve_force_n: (rig == Rig::Twin).then_some(0.65),
             object_velocity_mm_s: Some([5.0, 0.0]),
+            ..Signals::default()
         });
         if rig == Rig::Hardware {
             recorder.log_link_stats(&LinkCounters {
@@ -513,6 +514,7 @@ fn world_only(path: &str) -> bool {
         && !path.starts_with(paths::FRAME_O)
         && !path.starts_with(paths::CAMERA))
         || path.starts_with(paths::OBJECT_TRUTH)
+        || path == paths::YAW_TRUE_DEG
         // forces: a simulated world computes them
         || path.starts_with("plots/force/")
 }
@@ -925,4 +927,49 @@ fn a_sweep_records_each_point_on_its_own() {
         .unwrap();
     assert!(!refused.status.success());
     assert!(String::from_utf8_lossy(&refused.stderr).contains("--save FILE.rrd"));
+}
+
+/// A full-state goal's recording plots the object's orientation against the goal's (beyond the
+/// thesis): φ measured and true each frame, the goal's φ as asked, and the true φ ending at it.
+#[test]
+fn a_full_state_goal_s_recording_plots_the_orientation_against_its_goal() {
+    let rrd = std::env::temp_dir().join(format!("vfm-full-state-{}.rrd", std::process::id()));
+    let out = Command::new(env!("CARGO_BIN_EXE_vfm"))
+        .args([
+            "goto",
+            "--x-mm",
+            "4",
+            "--y-mm",
+            "3",
+            "--phi-deg",
+            "20",
+            "--pose",
+            "truth",
+            "--save",
+        ])
+        .arg(&rrd)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows = rows_per_entity(&std::fs::read(&rrd).unwrap()).unwrap();
+    let goal = &rows.scalars[paths::YAW_GOAL_DEG];
+    assert!(
+        !goal.is_empty() && goal.iter().all(|g| (g - 20.0).abs() < 1e-9),
+        "{goal:?}"
+    );
+    let truth = &rows.scalars[paths::YAW_TRUE_DEG];
+    assert_eq!(truth.len(), rows.scalars[paths::YAW_MEASURED_DEG].len());
+    let last = *truth.last().unwrap();
+    assert!((last - 20.0).abs() < 3.0, "φ ends at {last:.2}°");
+    assert!(
+        rows.scalars[paths::ERM_DUTY_CYCLE]
+            .iter()
+            .all(|d| *d == 1.0),
+        "the run was continuous"
+    );
+    std::fs::remove_file(rrd).ok();
 }

@@ -76,6 +76,9 @@ pub struct FrameRecord {
     pub true_mm: Option<[f64; 2]>,
     pub true_yaw_deg: Option<f64>,
     pub goal_mm: Option<[f64; 2]>,
+    /// The goal's orientation φ (deg), for full-state goals.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub goal_yaw_deg: Option<f64>,
     /// Commanded steering angle θ (deg).
     pub steer_deg: f64,
     pub erm_on: bool,
@@ -299,6 +302,7 @@ pub fn run_controller_observed(
             goal_mm: controller
                 .current_goal_m()
                 .map(|g| [g[0] * 1e3, g[1] * 1e3]),
+            goal_yaw_deg: controller.current_goal_yaw_rad().map(f64::to_degrees),
             steer_deg: command.steer_rad.to_degrees(),
             erm_on,
             pose_stamp_s: reading.stamp_s() - start_s,

@@ -277,6 +277,7 @@ impl DriftObserver for TwinLogger<'_> {
                 sleeve_force_n: self.sleeve_force.value(),
                 object_velocity_mm_s: velocity,
                 position_error_mm: None,
+                ..Signals::default()
             });
         }
     }

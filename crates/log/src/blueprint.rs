@@ -11,8 +11,9 @@ use super::paths;
 use super::recorder::Clock;
 
 /// Time series plots: (title, the folder under `plots/` it shows).
-const PLOTS: [(&str, &str); 6] = [
+const PLOTS: [(&str, &str); 7] = [
     ("position error", "plots/error"),
+    ("orientation φ", "plots/orientation"),
     ("θ", "plots/theta"),
     ("ERM", "plots/erm"),
     ("forces", "plots/force"),
@@ -86,7 +87,7 @@ impl Layout {
 
     fn shows(&self, plot: &str) -> bool {
         match plot {
-            "plots/error" => self.control,
+            "plots/error" | "plots/orientation" => self.control,
             "plots/theta" | "plots/erm" => self.control || self.forces,
             "plots/force" => self.forces,
             "plots/link" => self.link,

@@ -110,6 +110,13 @@ pub mod paths {
     pub const ERM_MEASURED_HZ: &str = "plots/erm/measured_hz";
     /// +1 ccw, −1 cw, 0 off.
     pub const ERM_SPIN: &str = "plots/erm/spin";
+    /// The fraction of each pulse period the ERM is driven (1: continuous).
+    pub const ERM_DUTY_CYCLE: &str = "plots/erm/duty_cycle";
+    /// The object's orientation φ in frame O: measured, true (the twin) and the goal's (full-state
+    /// goals).
+    pub const YAW_MEASURED_DEG: &str = "plots/orientation/measured_deg";
+    pub const YAW_TRUE_DEG: &str = "plots/orientation/true_deg";
+    pub const YAW_GOAL_DEG: &str = "plots/orientation/goal_deg";
     /// f_b, the grip preload: the ball's normal force on the object at rest (ERM off).
     pub const GRIP_FORCE_N: &str = "plots/force/grip_n";
     /// The ball's normal force on the object while it runs (averaged: mean over each control frame,

@@ -102,6 +102,12 @@ pub struct Signals {
     pub sleeve_force_n: Option<f64>,
     /// Object velocity in frame O (mm/s); the speed is logged with it.
     pub object_velocity_mm_s: Option<[f64; 2]>,
+    /// The ERM's duty cycle (1: continuous).
+    pub erm_duty_cycle: Option<f64>,
+    /// The object's orientation φ in frame O (deg): measured, true and the goal's.
+    pub yaw_measured_deg: Option<f64>,
+    pub yaw_true_deg: Option<f64>,
+    pub yaw_goal_deg: Option<f64>,
 }
 
 /// One camera frame (rendered on the twin, webcam on hardware).
@@ -360,6 +366,10 @@ impl Recorder {
             (paths::VELOCITY_X_MM_S, "v_x in O (mm/s)"),
             (paths::VELOCITY_Y_MM_S, "v_y in O (mm/s)"),
             (paths::SPEED_MM_S, "speed (mm/s)"),
+            (paths::ERM_DUTY_CYCLE, "ERM duty cycle (1 = continuous)"),
+            (paths::YAW_MEASURED_DEG, "φ measured (deg)"),
+            (paths::YAW_TRUE_DEG, "φ true (deg)"),
+            (paths::YAW_GOAL_DEG, "φ goal (deg)"),
             (paths::ROUND_TRIP_MS, "round trip (ms)"),
             (paths::CRC_ERRORS, "CRC errors"),
             (paths::RETRIES, "retries"),
@@ -506,6 +516,10 @@ impl Recorder {
                 signals.object_velocity_mm_s.map(|v| v[1]),
             ),
             (paths::SPEED_MM_S, speed),
+            (paths::ERM_DUTY_CYCLE, signals.erm_duty_cycle),
+            (paths::YAW_MEASURED_DEG, signals.yaw_measured_deg),
+            (paths::YAW_TRUE_DEG, signals.yaw_true_deg),
+            (paths::YAW_GOAL_DEG, signals.yaw_goal_deg),
         ];
         for (path, value) in values {
             if let Some(v) = value {

@@ -201,6 +201,10 @@ impl RunObserver for RunLogger<'_> {
             pad_normal_force_n: world.as_ref().and_then(|w| w.pad_normal_force_n),
             sleeve_force_n: world.as_ref().and_then(|w| w.sleeve_force_n),
             object_velocity_mm_s: velocity,
+            erm_duty_cycle: Some(record.erm_duty_cycle),
+            yaw_measured_deg: record.measured_yaw_deg,
+            yaw_true_deg: record.true_yaw_deg,
+            yaw_goal_deg: record.goal_yaw_deg,
         });
         if let Some(link) = &record.link {
             recorder.log_link_stats(link);

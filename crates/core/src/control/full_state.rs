@@ -259,6 +259,10 @@ impl Controller for FullStateController {
         }
     }
 
+    fn current_goal_yaw_rad(&self) -> Option<f64> {
+        Some(self.goal_yaw_rad)
+    }
+
     fn finished(&self) -> bool {
         matches!(self.phase, Phase::Reached)
     }

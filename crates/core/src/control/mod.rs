@@ -43,6 +43,10 @@ pub trait Controller: Send {
     fn step(&mut self, observation: &Observation) -> Command;
     /// The goal it is driving to now (for logging), if any.
     fn current_goal_m(&self) -> Option<[f64; 2]>;
+    /// The orientation φ it is turning the object to (rad), where it controls it.
+    fn current_goal_yaw_rad(&self) -> Option<f64> {
+        None
+    }
     /// True once the final goal has been reached.
     fn finished(&self) -> bool;
 }
