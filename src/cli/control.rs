@@ -30,7 +30,7 @@ pub struct GotoArgs {
     /// within 2 mm and 2°.
     #[arg(long, allow_negative_numbers = true)]
     pub phi_deg: Option<f64>,
-    /// Ease the drive off near the goal (the ERM from --freq-hz down to 150 Hz within 6 mm) and
+    /// Ease the drive off near the goal (the ERM from --freq-hz down to 175 Hz within 6 mm) and
     /// stop within 0.5 mm instead of the thesis' 2 mm.
     #[arg(long)]
     pub adaptive: bool,
@@ -307,7 +307,7 @@ fn truth_note(truth: Option<f64>) -> String {
         .unwrap_or_default()
 }
 
-/// The adaptive drive for a run at `freq_hz`: from it down to 150 Hz (or it, if lower) near the
+/// The adaptive drive for a run at `freq_hz`: from it down to 175 Hz (or it, if lower) near the
 /// goal.
 pub fn adaptive_drive(freq_hz: f64) -> vfm_core::control::AdaptiveDrive {
     let default = vfm_core::control::AdaptiveDrive::DEFAULT;

@@ -28,8 +28,7 @@ const NUDGE_M_PER_FRAME: f64 = 0.3e-3;
 
 impl AdaptiveDrive {
     /// Slow within 6 mm, from the run's 200 Hz to 175 Hz (the disk drifts ~0.3 mm a frame there;
-    /// at 150-160 Hz short bursts from rest no longer start it)
-    /// mm a frame), reached within 0.5 mm.
+    /// at 150-160 Hz short bursts from rest no longer start it), reached within 0.5 mm.
     pub const DEFAULT: AdaptiveDrive = AdaptiveDrive {
         slow_within_m: 6e-3,
         full_hz: 200.0,
