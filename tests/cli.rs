@@ -438,6 +438,32 @@ fn nonsense_is_refused_before_anything_runs() {
             vec!["experiment", "full-state", "--orbit-radius-mm", "40"],
             "--orbit-radius-mm 40 is outside 0..27.3 mm",
         ),
+        (
+            vec![
+                "goto",
+                "--x-mm",
+                "5",
+                "--y-mm",
+                "0",
+                "--pose-noise-mm",
+                "1.5",
+            ],
+            "add noise to --pose truth",
+        ),
+        (
+            vec![
+                "goto",
+                "--x-mm",
+                "5",
+                "--y-mm",
+                "0",
+                "--pose",
+                "truth",
+                "--pose-noise-mm",
+                "-1",
+            ],
+            "pose noise must be finite and >= 0",
+        ),
     ];
     for (args, message) in cases {
         let mut command = vfm();

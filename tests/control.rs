@@ -565,3 +565,46 @@ fn a_pulsed_erm_drives_the_disk_slower_on_the_twin_and_through_the_serial_path()
         "{through_firmware:.2} mm pulsed through the firmware against {continuous:.2} mm continuous"
     );
 }
+
+/// `--pose-noise-mm` (a tracker as noisy as the thesis' ArUco, without rendering): ground-truth
+/// readings scatter about the truth with the σ asked for, anew each frame and the same for every
+/// read of one frame.
+#[test]
+fn noisy_truth_poses_scatter_about_the_truth_with_the_sigma_asked() {
+    use vfm_core::{Clock, PoseSource, Rig};
+    let mut rig = twin_rig([5.0, -3.0]).with_truth_noise(1.5, 1.0, 3).unwrap();
+    let period = 1.0 / rig.frame_hz();
+    let (mut dx, mut dyaw) = (Vec::new(), Vec::new());
+    for k in 1..=120 {
+        let t = rig.now_s() + period;
+        rig.wait_until(t).unwrap();
+        let reading = rig.latest_pose().unwrap();
+        assert_eq!(rig.latest_pose().unwrap(), reading, "frame {k} read twice");
+        let (pose, truth) = (reading.pose().unwrap(), rig.true_pose().unwrap());
+        dx.push((pose.x_m - truth.x_m) * 1e3);
+        dx.push((pose.y_m - truth.y_m) * 1e3);
+        dyaw.push(vfm_core::wrap_pi(pose.yaw_rad - truth.yaw_rad).to_degrees());
+    }
+    let sd = |v: &[f64]| {
+        let m = v.iter().sum::<f64>() / v.len() as f64;
+        (
+            (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt(),
+            m,
+        )
+    };
+    let ((sd_mm, mean_mm), (sd_deg, _)) = (sd(&dx), sd(&dyaw));
+    assert!((sd_mm - 1.5).abs() < 0.25, "σ {sd_mm:.2} mm");
+    assert!(mean_mm.abs() < 0.3, "mean {mean_mm:.2} mm");
+    assert!((sd_deg - 1.0).abs() < 0.25, "σ {sd_deg:.2}°");
+    // the camera's poses keep their own error
+    let camera = TwinRig::with_camera(
+        Twin::new(TwinConfig::default()).unwrap(),
+        PoseMode::Camera,
+        30.0,
+        [0.0, 0.0],
+        vfm_vision::Degradation::CLEAN,
+        1,
+    )
+    .unwrap();
+    assert!(camera.with_truth_noise(1.5, 1.0, 3).is_err());
+}

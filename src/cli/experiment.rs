@@ -194,6 +194,8 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
     results.adaptive_drive = args
         .adaptive
         .then(|| super::control::adaptive_drive(settings.freq_hz).into());
+    results.pose_noise_mm_deg = (args.rig.pose_noise_mm != 0.0 || args.rig.pose_noise_deg != 0.0)
+        .then_some([args.rig.pose_noise_mm, args.rig.pose_noise_deg]);
     let csv = trials_csv(direct.iter().chain(&via));
     let report = results.report(settings.rest_frames);
     super::write_report_set(

@@ -107,6 +107,13 @@ pub struct RigFlags {
     /// Seed of the twin camera's sensor noise (repeated runs differ by it).
     #[arg(long, default_value_t = 1)]
     pub camera_seed: u64,
+    /// With `--pose truth`: Gaussian noise on each frame's pose, σ per axis (mm) and on the yaw
+    /// (deg), seeded by `--camera-seed`: a tracker's error without rendering (the thesis' ArUco:
+    /// ~1.5 mm and 1°).
+    #[arg(long, default_value_t = 0.0)]
+    pub pose_noise_mm: f64,
+    #[arg(long, default_value_t = 0.0)]
+    pub pose_noise_deg: f64,
     /// The twin camera delivers each frame this many frames after it took it [default: 1 with
     /// webcam realism (a 30 Hz USB webcam's exposure, transfer and tracking take at least a
     /// frame), 0 with clean frames]. Each record's `pose_latency_ms` shows it.
@@ -149,6 +156,9 @@ pub struct RigArgs {
     pub erm_steer_tolerance_deg: f64,
     pub camera_seed: u64,
     pub camera_latency_frames: Option<usize>,
+    /// Noise on ground-truth poses (`--pose-noise-mm`, `--pose-noise-deg`).
+    pub pose_noise_mm: f64,
+    pub pose_noise_deg: f64,
     /// How the full scene's arm holds the inclination (`--arm`).
     pub arm: vfm_twin::ArmMode,
     /// Where `--params` was read from (for records); its text is in `models`.
@@ -184,6 +194,8 @@ impl Default for RigArgs {
             erm_steer_tolerance_deg: vfm_core::DEFAULT_ERM_STEER_TOLERANCE_DEG,
             camera_seed: 1,
             camera_latency_frames: None,
+            pose_noise_mm: 0.0,
+            pose_noise_deg: 0.0,
             arm: vfm_twin::ArmMode::Servoed,
             params: None,
             models: vfm_twin::ModelSource::Embedded,
@@ -249,6 +261,8 @@ impl RigFlags {
             erm_steer_tolerance_deg: self.erm_steer_tolerance_deg,
             camera_seed: self.camera_seed,
             camera_latency_frames: self.camera_latency_frames,
+            pose_noise_mm: self.pose_noise_mm,
+            pose_noise_deg: self.pose_noise_deg,
             arm: self.arm,
             params: self.params.clone(),
             models,
@@ -347,6 +361,8 @@ fn refuse_flags_without_effect(args: &RigArgs, given: &dyn Fn(&str) -> bool) -> 
                 ("start_mm", "--start-mm"),
                 ("camera_seed", "--camera-seed"),
                 ("camera_latency_frames", "--camera-latency-frames"),
+                ("pose_noise_mm", "--pose-noise-mm"),
+                ("pose_noise_deg", "--pose-noise-deg"),
                 ("arm", "--arm"),
                 ("params", "--params"),
             ],
@@ -357,6 +373,8 @@ fn refuse_flags_without_effect(args: &RigArgs, given: &dyn Fn(&str) -> bool) -> 
                 ("realism", "--realism"),
                 ("camera_seed", "--camera-seed"),
                 ("camera_latency_frames", "--camera-latency-frames"),
+                ("pose_noise_mm", "--pose-noise-mm"),
+                ("pose_noise_deg", "--pose-noise-deg"),
                 ("arm", "--arm"),
                 ("scene", "--scene"),
             ],
@@ -611,12 +629,17 @@ impl RigArgs {
             !(self.pose == PoseMode::Truth && self.camera_latency_frames.is_some()),
             "--camera-latency-frames sets the twin camera's delay, which --pose truth does not use"
         );
+        let noisy = self.pose_noise_mm != 0.0 || self.pose_noise_deg != 0.0;
+        anyhow::ensure!(
+            !(noisy && self.pose == PoseMode::Camera),
+            "--pose-noise-mm/--pose-noise-deg add noise to --pose truth: the camera's poses carry their tracker's own error"
+        );
         let twin = Twin::new(self.twin_config()?)?;
         let (degradation, latency_frames) = match self.realism_or_default() {
             super::camera_check::Realism::Clean => (vfm_vision::Degradation::CLEAN, 0),
             super::camera_check::Realism::Webcam => (vfm_vision::Degradation::WEBCAM, 1),
         };
-        Ok(TwinRig::with_camera(
+        let rig = TwinRig::with_camera(
             twin,
             self.pose,
             self.frame_hz,
@@ -625,7 +648,15 @@ impl RigArgs {
             self.camera_seed,
         )?
         .with_camera_latency_frames(self.camera_latency_frames.unwrap_or(latency_frames))
-        .with_camera_thread()?)
+        .with_camera_thread()?;
+        if noisy {
+            return Ok(rig.with_truth_noise(
+                self.pose_noise_mm,
+                self.pose_noise_deg,
+                self.camera_seed,
+            )?);
+        }
+        Ok(rig)
     }
 
     pub fn reduced_rig(&self) -> anyhow::Result<ReducedRig> {

@@ -140,6 +140,9 @@ pub struct GoalsResults {
     /// thesis' drive and 2 mm tolerance.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub adaptive_drive: Option<AdaptiveDriveSettings>,
+    /// Noise added to ground-truth poses (`--pose-noise-mm`, `--pose-noise-deg`): σ in mm and deg.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pose_noise_mm_deg: Option<[f64; 2]>,
 }
 
 /// [`vfm_core::control::AdaptiveDrive`] as results.json records it.
@@ -186,6 +189,7 @@ impl GoalsResults {
             rig: rig.to_string(),
             pose: pose.to_string(),
             adaptive_drive: None,
+            pose_noise_mm_deg: None,
         }
     }
 
@@ -216,9 +220,15 @@ impl GoalsResults {
                 a.full_hz, a.min_hz, a.slow_within_mm, a.tolerance_mm
             )
         });
+        let noise = self.pose_noise_mm_deg.map_or(String::new(), |[mm, deg]| {
+            format!(
+                "Ground-truth poses with Gaussian noise of {mm} mm per axis and {deg}° (a tracker \
+                 as noisy as the thesis' ArUco, ~1.5 mm and 1°).\n\n"
+            )
+        });
         let mut report = format!(
             "# Table 5.1 in the twin\n\n{} trials, seed {}, goals uniform within {:.0} mm of O, \
-             rig `{}`, pose `{}`.\n\n{adaptive}\
+             rig `{}`, pose `{}`.\n\n{adaptive}{noise}\
              | strategy | error (mm) | thesis | orientation change (deg) | thesis | path length (mm) \
              | thesis | reached |\n|---|---|---|---|---|---|---|---|\n",
             self.trials, self.seed, self.goal_radius_mm, self.rig, self.pose

@@ -53,6 +53,17 @@ pub struct TwinRig {
     frame_forces: Option<[f64; 3]>,
     /// MuJoCo's viewer watching the run (`--view`).
     view: Option<crate::view::LiveView>,
+    /// Gaussian noise on ground-truth poses (`PoseMode::Truth`), per frame: σ per axis (m), σ of
+    /// the yaw (rad), and its generator.
+    truth_noise: Option<TruthNoise>,
+}
+
+/// A tracker's error as noise on ground-truth poses (a camera as noisy as the thesis' ArUco,
+/// ~1.5 mm and 1°, without rendering).
+struct TruthNoise {
+    sigma_m: f64,
+    sigma_yaw_rad: f64,
+    rng: rand::rngs::StdRng,
 }
 
 /// Forces are sampled every this many physics steps (50 kHz / 8: 31 samples per 200 Hz period).
@@ -107,6 +118,7 @@ impl TwinRig {
             force_samples: 0,
             frame_forces: None,
             view: None,
+            truth_noise: None,
         };
         rig.capture_frame()?;
         Ok(rig)
@@ -127,6 +139,34 @@ impl TwinRig {
             self.latency_frames = frames;
         }
         self
+    }
+
+    /// Ground-truth poses with Gaussian noise of `sigma_mm` per axis and `sigma_deg` on the yaw,
+    /// drawn anew each frame from `seed`: a tracker's error without its frames (the thesis' ArUco
+    /// was ~1.5 mm and 1°). Camera poses keep their own error: this is refused there.
+    pub fn with_truth_noise(
+        mut self,
+        sigma_mm: f64,
+        sigma_deg: f64,
+        seed: u64,
+    ) -> Result<Self, RigError> {
+        use rand::SeedableRng;
+        if self.mode != PoseMode::Truth {
+            return Err(RigError::Setup(
+                "pose noise is for ground-truth poses: camera poses carry their tracker's own error".into(),
+            ));
+        }
+        if !(sigma_mm.is_finite() && sigma_mm >= 0.0 && sigma_deg.is_finite() && sigma_deg >= 0.0) {
+            return Err(RigError::Setup(format!(
+                "pose noise must be finite and >= 0 (got {sigma_mm} mm, {sigma_deg} deg)"
+            )));
+        }
+        self.truth_noise = Some(TruthNoise {
+            sigma_m: sigma_mm * 1e-3,
+            sigma_yaw_rad: sigma_deg.to_radians(),
+            rng: rand::rngs::StdRng::seed_from_u64(seed),
+        });
+        Ok(self)
     }
 
     /// With a delay of a frame or more, renders and tracks each frame on a second thread while the
@@ -169,10 +209,15 @@ impl TwinRig {
         let stamp_s = self.twin.sim_time_s();
         match self.mode {
             PoseMode::Truth => {
-                self.latest = PoseReading::Tracked {
-                    pose: self.twin.object_point_o(self.point_local_m),
-                    stamp_s,
-                };
+                let mut pose = self.twin.object_point_o(self.point_local_m);
+                if let Some(noise) = self.truth_noise.as_mut() {
+                    use rand_distr::{Distribution, StandardNormal};
+                    let mut draw = || -> f64 { StandardNormal.sample(&mut noise.rng) };
+                    pose.x_m += draw() * noise.sigma_m;
+                    pose.y_m += draw() * noise.sigma_m;
+                    pose.yaw_rad = vfm_core::wrap_pi(pose.yaw_rad + draw() * noise.sigma_yaw_rad);
+                }
+                self.latest = PoseReading::Tracked { pose, stamp_s };
             }
             PoseMode::Camera => {
                 if let Some(thread) = self.camera_thread.as_mut() {
