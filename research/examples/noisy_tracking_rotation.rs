@@ -3,94 +3,11 @@
 //! orientation change direct and via the origin, and the via-origin cut. The thesis' ArUco was
 //! ~1.5 mm / 1° (its Table 5.1 cut 62 %); the twin's webcam pipeline is ~0.15 mm.
 //! `-- TRIALS SIGMA_MM...` (default 30 trials, σ 0 0.5 1.0 1.5).
-use rand::SeedableRng;
-use rand_distr::{Distribution, Normal};
 use rayon::prelude::*;
 
-use vfm_core::{
-    Clock, Finger, FingerTelemetry, PlanarPose, PoseReading, PoseSource, Rig, RigError,
-    RunSettings, Spin,
-};
+use vfm_core::RunSettings;
 use vfm_experiments::goals::{random_goals, run_goal_trials, Strategy};
 use vfm_twin::{PoseMode, Twin, TwinConfig, TwinRig};
-
-/// The twin with noise added to each frame's pose (the same noise for every read of one frame).
-struct NoisyPoses {
-    inner: TwinRig,
-    sigma_m: f64,
-    sigma_yaw_rad: f64,
-    rng: rand::rngs::StdRng,
-    last: Option<(f64, [f64; 3])>,
-}
-
-impl Finger for NoisyPoses {
-    fn steer(&mut self, theta_rad: f64) -> Result<(), RigError> {
-        self.inner.steer(theta_rad)
-    }
-    fn set_erm(&mut self, freq_hz: f64, spin: Spin) -> Result<(), RigError> {
-        self.inner.set_erm(freq_hz, spin)
-    }
-    fn stop_erm(&mut self) -> Result<(), RigError> {
-        self.inner.stop_erm()
-    }
-    fn telemetry(&mut self) -> Result<FingerTelemetry, RigError> {
-        self.inner.telemetry()
-    }
-}
-
-impl PoseSource for NoisyPoses {
-    fn latest_pose(&mut self) -> Result<PoseReading, RigError> {
-        let reading = self.inner.latest_pose()?;
-        let PoseReading::Tracked { pose, stamp_s } = reading else {
-            return Ok(reading);
-        };
-        let noise = match self.last {
-            Some((s, n)) if s == stamp_s => n,
-            _ => {
-                let unit = Normal::new(0.0, 1.0).unwrap();
-                let n = [
-                    unit.sample(&mut self.rng) * self.sigma_m,
-                    unit.sample(&mut self.rng) * self.sigma_m,
-                    unit.sample(&mut self.rng) * self.sigma_yaw_rad,
-                ];
-                self.last = Some((stamp_s, n));
-                n
-            }
-        };
-        Ok(PoseReading::Tracked {
-            pose: PlanarPose {
-                x_m: pose.x_m + noise[0],
-                y_m: pose.y_m + noise[1],
-                yaw_rad: pose.yaw_rad + noise[2],
-            },
-            stamp_s,
-        })
-    }
-    fn frame_hz(&self) -> f64 {
-        self.inner.frame_hz()
-    }
-    fn sync_frames(&mut self) -> Result<(), RigError> {
-        self.inner.sync_frames()
-    }
-}
-
-impl Clock for NoisyPoses {
-    fn now_s(&self) -> f64 {
-        self.inner.now_s()
-    }
-    fn wait_until(&mut self, t_s: f64) -> Result<(), RigError> {
-        self.inner.wait_until(t_s)
-    }
-}
-
-impl Rig for NoisyPoses {
-    fn name(&self) -> &'static str {
-        "twin-noisy"
-    }
-    fn true_pose(&self) -> Option<PlanarPose> {
-        self.inner.true_pose()
-    }
-}
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<f64> = std::env::args()
@@ -109,19 +26,16 @@ fn main() -> anyhow::Result<()> {
         let rows: Vec<(Strategy, f64, f64, usize)> = [Strategy::Direct, Strategy::ViaOrigin]
             .par_iter()
             .map(|&strategy| {
-                let mut rig = NoisyPoses {
-                    inner: TwinRig::new(
-                        Twin::new(TwinConfig::default()).expect("twin"),
-                        PoseMode::Truth,
-                        30.0,
-                        [0.0, 0.0],
-                    ),
-                    sigma_m: sigma_mm * 1e-3,
-                    // the thesis' 1.5 mm went with 1°
-                    sigma_yaw_rad: (sigma_mm / 1.5).to_radians(),
-                    rng: rand::rngs::StdRng::seed_from_u64(7),
-                    last: None,
-                };
+                // the twin's own pose noise (`--pose truth --pose-noise-mm`); the thesis' 1.5 mm
+                // went with 1°
+                let mut rig = TwinRig::new(
+                    Twin::new(TwinConfig::default()).expect("twin"),
+                    PoseMode::Truth,
+                    30.0,
+                    [0.0, 0.0],
+                )
+                .with_truth_noise(sigma_mm, sigma_mm / 1.5, 7)
+                .expect("truth poses take noise");
                 let settings = RunSettings {
                     timeout_s: 15.0,
                     ..RunSettings::default()

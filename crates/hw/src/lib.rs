@@ -286,13 +286,13 @@ pub fn follow_plant(
     // A pulsing ERM is sampled here once a frame, at some phase of its pulses: the world runs the
     // firmware's pulses in its own time at the frequency the firmware commands.
     let duty_cycle = f64::from(plant.erm_duty_cycle);
-    if duty_cycle < 1.0 {
+    let hz = if duty_cycle < 1.0 {
         world.set_erm_duty_cycle(duty_cycle, f64::from(plant.erm_pulse_period_ms) * 1e-3)?;
-        let hz = f64::from(plant.erm_commanded_hz);
-        return world.set_erm(hz.abs(), if hz >= 0.0 { Spin::Ccw } else { Spin::Cw });
-    }
-    world.set_erm_duty_cycle(1.0, 0.1)?;
-    let hz = f64::from(plant.erm_hz);
+        f64::from(plant.erm_commanded_hz)
+    } else {
+        world.set_erm_duty_cycle(1.0, 0.1)?;
+        f64::from(plant.erm_hz)
+    };
     world.set_erm(hz.abs(), if hz >= 0.0 { Spin::Ccw } else { Spin::Cw })
 }
 

@@ -53,7 +53,7 @@ pub enum ArmMode {
     /// The arm's bodies welded at the inclined pose, the joints and servos compiled away: a run at
     /// one inclination, as every manipulation is (the arm holds still while the finger works),
     /// with 7 fewer degrees of freedom to step (a step takes 30 % less time; the disk's drift
-    /// moves +0.9 % at 200 Hz, +0.5 % at 250 Hz and +3 % at 150 Hz, where the servoed arm's
+    /// moves +0.7 % at 200 Hz, +0.5 % at 250 Hz and +3.3 % at 150 Hz, where the servoed arm's
     /// joints take part in the slow stick-slip).
     Fixed,
 }
@@ -651,12 +651,6 @@ impl Twin {
         }
         self.gate_erm();
         Ok(())
-    }
-
-    /// The ERM's duty cycle and pulse period (1 and 0: continuous).
-    pub fn erm_duty_cycle(&self) -> (f64, f64) {
-        self.erm_pulse
-            .map_or((1.0, 0.0), |p| (p.duty_cycle, p.period_s))
     }
 
     /// The ERM's speed command for the present step: the commanded speed, or zero in a pulse's

@@ -11,6 +11,7 @@
 //! by the via-origin strategy, whose legs sweep almost no area. At rest the controller checks both
 //! and goes round again where one is off.
 
+use super::goal::mean_point;
 use super::{
     distance_m, steering_towards, AdaptiveDrive, Command, Controller, GoalController, Observation,
 };
@@ -111,12 +112,6 @@ impl FullStateController {
         self.adaptive = Some(drive);
         self.settings.position_tolerance_m = drive.tolerance_m;
         self
-    }
-
-    /// The sense the controller has settled on (+1: counter-clockwise sweeps turn the object
-    /// counter-clockwise).
-    pub fn sense(&self) -> f64 {
-        self.sense
     }
 
     fn stop(&self) -> Command {
@@ -229,10 +224,7 @@ impl Controller for FullStateController {
                 let kept = &readings[SETTLE_FRAMES..];
                 let points: Vec<[f64; 2]> = kept.iter().map(|r| r.0).collect();
                 let yaws: Vec<f64> = kept.iter().map(|r| r.1).collect();
-                let n = points.len() as f64;
-                let mean = points
-                    .iter()
-                    .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
+                let mean = mean_point(&points);
                 let yaw_off = wrap_pi(self.goal_yaw_rad - mean_angle(&yaws));
                 self.recent_yaw.clear();
                 if yaw_off.abs() > self.settings.yaw_tolerance_rad {

@@ -125,7 +125,7 @@ impl GoalController {
 }
 
 /// The mean of some points.
-fn mean_point(points: &[[f64; 2]]) -> [f64; 2] {
+pub(super) fn mean_point(points: &[[f64; 2]]) -> [f64; 2] {
     let n = points.len() as f64;
     points
         .iter()
