@@ -593,12 +593,12 @@ fn the_twin_the_virtual_finger_and_the_hardware_rig_log_the_same_record() {
     // layout.
     let dir = std::env::temp_dir().join(format!("vfm-hw-frames-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let mut twin = Twin::new(TwinConfig::default()).unwrap();
+    let twin = Twin::new(TwinConfig::default()).unwrap();
     let mut camera = TwinCamera::new(&twin).unwrap();
     for i in 0..30 {
         std::fs::write(
             dir.join(format!("{i:04}.png")),
-            camera.render(&mut twin).unwrap().to_png().unwrap(),
+            camera.render(&twin).unwrap().to_png().unwrap(),
         )
         .unwrap();
     }

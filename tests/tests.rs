@@ -2,6 +2,7 @@
 
 mod util;
 
+mod camera_window;
 mod cli;
 mod control;
 mod mechanism;

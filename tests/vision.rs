@@ -79,7 +79,7 @@ fn detected_pose_matches_ground_truth_level_and_inclined() {
             .enumerate()
         {
             pose_kinematically(&mut rig.twin, inclination_deg, x, y, yaw).unwrap();
-            let frame = rig.camera.render(&mut rig.twin).unwrap();
+            let frame = rig.camera.render(&rig.twin).unwrap();
             let observation = rig.tracker.observe(&frame, i as f64).unwrap();
             let Observation::Tracked(t) = observation else {
                 panic!("pose {i} at {inclination_deg}°: {observation:?}")
@@ -141,7 +141,7 @@ fn the_fingers_hide_some_board_markers_and_the_others_track() {
             (1..10).contains(&visible),
             "{visible} markers in view at ({x}, {y}, {yaw})"
         );
-        let frame = rig.camera.render(&mut rig.twin).unwrap();
+        let frame = rig.camera.render(&rig.twin).unwrap();
         let Observation::Tracked(t) = rig.tracker.observe(&frame, 1.5).unwrap() else {
             panic!("({x}, {y}): not tracked")
         };
@@ -159,7 +159,7 @@ fn the_fingers_hide_some_board_markers_and_the_others_track() {
 fn hidden_or_absent_markers_report_not_tracked() {
     let mut rig = rig();
     pose_kinematically(&mut rig.twin, 0.0, 0.01, 0.0, 0.0).unwrap();
-    let frame = rig.camera.render(&mut rig.twin).unwrap();
+    let frame = rig.camera.render(&rig.twin).unwrap();
     // Every object marker hidden (only the reference left): no pose.
     let only_reference: Vec<DetectedMarker> = rig
         .tracker
@@ -221,7 +221,7 @@ fn a_marker_with_another_id_is_ignored() {
     let mut rig = rig();
     let (x, y, yaw) = visible_poses(&mut rig, 0.0, 1, 3)[0];
     pose_kinematically(&mut rig.twin, 0.0, x, y, yaw).unwrap();
-    let frame = rig.camera.render(&mut rig.twin).unwrap();
+    let frame = rig.camera.render(&rig.twin).unwrap();
     // A tracker told the object carries only id 9: the disk's markers must not be taken for it.
     let mut layout = marker_layout(&rig.twin).unwrap();
     let first = layout.objects[0].markers[0].clone();
@@ -493,7 +493,7 @@ fn a_recorded_image_sequence_is_tracked_through_the_same_module() {
     let poses = visible_poses(&mut rig, 10.0, 3, 11);
     for (i, (x, y, yaw)) in poses.iter().enumerate() {
         pose_kinematically(&mut rig.twin, 10.0, *x, *y, *yaw).unwrap();
-        let frame = rig.camera.render(&mut rig.twin).unwrap();
+        let frame = rig.camera.render(&rig.twin).unwrap();
         std::fs::write(
             dir.join(format!("frame_{i:03}.png")),
             frame.to_png().unwrap(),
@@ -528,11 +528,16 @@ fn realism_knobs_are_reproducible_and_validated() {
     }
     .apply(&frame, 0)
     .unwrap();
+    // a degraded frame is the luma the tracker reads (Y = 0.299 R + 0.587 G + 0.114 B), scaled
+    let luma =
+        |p: &[u8]| 0.299 * f64::from(p[0]) + 0.587 * f64::from(p[1]) + 0.114 * f64::from(p[2]);
     assert!(dark
         .rgb
-        .iter()
-        .zip(&frame.rgb)
-        .all(|(d, f)| (f64::from(*d) - f64::from(*f) * 0.5).abs() <= 1.0));
+        .chunks_exact(3)
+        .zip(frame.rgb.chunks_exact(3))
+        .all(|(d, f)| d[0] == d[1]
+            && d[1] == d[2]
+            && (f64::from(d[0]) - luma(f) * 0.5).abs() <= 1.0));
     for bad in [
         Degradation {
             exposure_gain: 0.0,
@@ -687,7 +692,7 @@ fn a_pose_flip_and_a_misdetected_corner_are_reported() {
     let mut rig = rig();
     let (x, y, yaw) = visible_poses(&mut rig, 0.0, 1, 5)[0];
     pose_kinematically(&mut rig.twin, 0.0, x, y, yaw).unwrap();
-    let frame = rig.camera.render(&mut rig.twin).unwrap();
+    let frame = rig.camera.render(&rig.twin).unwrap();
     let detections = rig.tracker.detector().detect(&frame).unwrap();
     assert!(rig
         .tracker
@@ -1084,7 +1089,7 @@ fn a_flag_declared_one_percent_wrong_moves_the_tracked_position_by_at_most_0_1_m
             .enumerate()
         {
             pose_kinematically(&mut rig.twin, inclination_deg, x, y, yaw).unwrap();
-            let frame = rig.camera.render(&mut rig.twin).unwrap();
+            let frame = rig.camera.render(&rig.twin).unwrap();
             let (Observation::Tracked(a), Observation::Tracked(b)) = (
                 rig.tracker.observe(&frame, i as f64).unwrap(),
                 wrong.observe(&frame, i as f64).unwrap(),
@@ -1297,7 +1302,7 @@ fn corners_from_the_whole_border_halve_the_webcam_pose_scatter() {
     let (x, y, yaw) = visible_poses(&mut rig, 20.0, 1, 11)[0];
     pose_kinematically(&mut rig.twin, 20.0, x, y, yaw).unwrap();
     let truth = rig.twin.object_pose_o();
-    let clean = rig.camera.render(&mut rig.twin).unwrap();
+    let clean = rig.camera.render(&rig.twin).unwrap();
     let layout = marker_layout(&rig.twin).unwrap();
     let tracker = |refine_edges| {
         ObjectTracker::new(

@@ -38,7 +38,7 @@ fn main() -> anyhow::Result<()> {
             pose_kinematically(&mut twin, inc, r * a.cos(), r * a.sin(), yaw)?;
             77 + trial
         };
-        let frame = camera.render(&mut twin)?;
+        let frame = camera.render(&twin)?;
         let frame = Degradation::WEBCAM.apply(&frame, seed)?;
         let gray = frame.to_gray()?;
         let mut found = [false; 6];

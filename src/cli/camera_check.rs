@@ -110,6 +110,8 @@ pub fn run(args: CameraCheckArgs) -> anyhow::Result<()> {
         max_inclination_deg: args.max_inclination_deg,
         degradation,
         seed: args.seed,
+        // kept frames are a camera input (`vfm track-camera`): whole frames
+        whole_frames: args.save_raw.is_some(),
     };
     for dir in [&args.save_frames, &args.save_raw].into_iter().flatten() {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;

@@ -24,7 +24,7 @@ pub use finger::{
 pub use pose::{wrap_pi, PlanarPose, Pose3};
 pub use pose_source::{
     CameraShot, FrameMarkers, MarkerDetection, NotTracked, PinholeIntrinsics, PoseReading,
-    PoseSource,
+    PoseSource, SensorWindow,
 };
 pub use rig::{Clock, Rig, WorldView};
 pub use run::{

@@ -127,6 +127,16 @@ pub struct PinholeIntrinsics {
     pub cy: f64,
 }
 
+/// A rectangle of a camera's sensor that an image covers: the image's pixel (0, 0) is sensor pixel
+/// (`x`, `y`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SensorWindow {
+    pub x: u32,
+    pub y: u32,
+    pub sensor_width: u32,
+    pub sensor_height: u32,
+}
+
 /// One detected marker: its id and its four corners in image pixels (OpenCV order).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MarkerDetection {
@@ -142,6 +152,9 @@ pub struct CameraShot<'a> {
     pub height: u32,
     /// Row-major RGB8 pixels (`width * height * 3` bytes).
     pub rgb8: &'a [u8],
+    /// Where the image lies on the sensor when it is a window of it (the twin renders only the
+    /// pixels its tracker needs); `None`: the whole sensor.
+    pub window: Option<SensorWindow>,
     pub intrinsics: PinholeIntrinsics,
     /// The markers the tracker detected in this frame.
     pub detections: &'a [MarkerDetection],

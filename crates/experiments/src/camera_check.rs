@@ -29,6 +29,9 @@ pub struct CameraCheckConfig {
     pub max_inclination_deg: f64,
     pub degradation: Degradation,
     pub seed: u64,
+    /// Render whole frames instead of the tracking loop's windows (the same poses, to 0.01 mm):
+    /// for frames to keep as a camera input.
+    pub whole_frames: bool,
 }
 
 impl Default for CameraCheckConfig {
@@ -40,6 +43,7 @@ impl Default for CameraCheckConfig {
             max_inclination_deg: 30.0,
             degradation: Degradation::CLEAN,
             seed: 1,
+            whole_frames: false,
         }
     }
 }
@@ -151,7 +155,8 @@ pub struct CameraCheckReport {
     pub per_frame: Vec<CheckedFrame>,
 }
 
-/// Runs the check; `on_frame` sees every frame with its detections drawn (for `--save-frames` and a
+/// Runs the check; `on_frame` sees every frame (a window of the sensor, as the tracker saw it) with
+/// its detections drawn on the whole frame (for `--save-frames` and a
 /// progress bar).
 pub fn run_camera_check(
     config: &CameraCheckConfig,
@@ -183,7 +188,12 @@ pub fn run_camera_check(
         let visible = visible_object_markers(&mut twin, &camera)?;
         let reference_visible = marker_visible(&mut twin, &camera, REFERENCE_MARKER_GEOM)?;
         let t0 = Instant::now();
-        let rendered = camera.render(&mut twin)?;
+        // the tracking loop's frame (the window of the sensor the markers occupy), or the whole
+        let rendered = if config.whole_frames {
+            camera.render(&twin)?
+        } else {
+            camera.render_tracking(&twin)?
+        };
         render_s += t0.elapsed().as_secs_f64();
         let t1 = Instant::now();
         let frame = config.degradation.apply(
@@ -269,7 +279,7 @@ pub fn run_camera_check(
         let detections = tracker.last_detections().to_vec();
         let draw = || -> Result<Vec<u8>, CameraError> {
             Ok(vfm_vision::frame::encode_png(&draw_detections(
-                &frame,
+                &frame.on_sensor(),
                 &detections,
                 &caption,
             )?)?)

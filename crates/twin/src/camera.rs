@@ -79,11 +79,43 @@ pub fn intrinsics_of(
 
 /// The twin's overhead camera.
 pub struct TwinCamera {
-    renderer: MjRenderer,
+    /// A copy of the twin's model (without multisampling) and of its state: the camera's
+    /// intrinsics are set per window on this copy, and the state to render is loaded into it.
+    data: MjData<Box<MjModel>>,
+    /// The whole frame's renderer, and the tracking windows' (MuJoCo's renderer has a fixed size:
+    /// every window is rendered at the largest size asked so far, so it is made a few times at
+    /// the start and then kept).
+    whole: MjRenderer,
+    window: Option<((u32, u32), MjRenderer)>,
     intrinsics: CameraIntrinsics,
     camera_id: usize,
+    /// The marker sites a tracking window must hold (the reference's and the object's) and each
+    /// one's printed side (m).
+    marker_sites: Vec<(usize, f64)>,
     /// The 30 Hz grid, by physics step from the first frame.
     schedule: Option<vfm_core::FrameSchedule>,
+}
+
+/// A tracking window's corners lie on this grid of sensor pixels, so that its JPEG blocks are the
+/// whole frame's; its size grows in steps of [`WINDOW_SIZE_STEP_PX`].
+const WINDOW_ORIGIN_STEP_PX: u32 = 16;
+const WINDOW_SIZE_STEP_PX: u32 = 32;
+/// Pixels kept around each marker's quiet zone: the blur's reach and a JPEG block (8), then the
+/// largest adaptive-threshold window's half (16), so the markers' pixels and their thresholds are
+/// the whole frame's.
+const WINDOW_MARGIN_PX: f64 = 24.0;
+/// A window larger than this share of the sensor is rendered as the whole frame.
+const MAX_WINDOW_SHARE: f64 = 0.6;
+/// Pixel pitch of the sensor MuJoCo is given for a window (m): only ratios matter.
+const PIXEL_PITCH_M: f32 = 1e-6;
+
+/// A rectangle of sensor pixels.
+#[derive(Debug, Clone, Copy)]
+struct PixelRect {
+    x: u32,
+    y: u32,
+    width: u32,
+    height: u32,
 }
 
 impl TwinCamera {
@@ -99,18 +131,28 @@ impl TwinCamera {
         // either, and 4x MSAA is most of llvmpipe's cost (the screenshot and the viewer keep it).
         let mut tracking_model = model.clone();
         tracking_model.vis_mut().quality.offsamples = 0;
-        let renderer = MjRenderer::builder()
-            .width(IMAGE_WIDTH)
-            .height(IMAGE_HEIGHT)
-            .rgb(true)
-            .depth(false)
-            .camera(MjvCamera::new_fixed(camera_id))
-            .build(&tracking_model)
-            .map_err(|e| CameraError::Renderer(format!("{e:?}")))?;
+        // Round geoms tessellated less finely than MuJoCo's 28 × 16: the triangles are a fixed
+        // cost of every frame, however small the window (llvmpipe: 1.5 ms of a 256×256 window's
+        // 3.2), and the tracker sees only the flat markers; at 20 slices a round silhouette is
+        // within 1.2 % of its radius (a pixel of the disk's rim).
+        tracking_model.vis_mut().quality.numslices = 20;
+        tracking_model.vis_mut().quality.numstacks = 10;
+        let reference = find(model, MjtObjBase::mjOBJ_SITE, "site", REFERENCE_MARKER_SITE)?;
+        let mut marker_sites = vec![(
+            reference,
+            marker_user(model, reference, REFERENCE_MARKER_SITE)?.1 * 1e-3,
+        )];
+        for (site, name) in object_marker_sites(model) {
+            marker_sites.push((site, marker_user(model, site, &name)?.1 * 1e-3));
+        }
+        let whole = renderer_of(&tracking_model, camera_id, IMAGE_WIDTH, IMAGE_HEIGHT)?;
         Ok(Self {
-            renderer,
+            data: MjData::new(Box::new(tracking_model)),
+            whole,
+            window: None,
             intrinsics: intrinsics_of(model, OVERHEAD_CAMERA, IMAGE_WIDTH, IMAGE_HEIGHT)?,
             camera_id,
+            marker_sites,
             schedule: None,
         })
     }
@@ -119,29 +161,145 @@ impl TwinCamera {
         &self.intrinsics
     }
 
-    /// Renders the twin's current state.
-    pub fn render(&mut self, twin: &mut Twin) -> Result<Frame, CameraError> {
-        // After a step MuJoCo's poses are still those of the state before it: recompute them, so
-        // the frame shows the state at its time stamp.
-        let data = twin.data_mut();
-        data.kinematics();
-        data.camlight();
-        self.render_data(data)
+    /// Renders the twin's current state: the whole frame.
+    pub fn render(&mut self, twin: &Twin) -> Result<Frame, CameraError> {
+        self.load_state(twin.data().qpos());
+        self.render_window(None)
     }
 
-    /// Renders a state (its kinematics up to date).
-    pub fn render_data(&mut self, data: &mut MjData<Box<MjModel>>) -> Result<Frame, CameraError> {
-        self.renderer
-            .sync_data(data)
+    /// Renders what the tracker needs of the twin's current state: the window of the sensor that
+    /// holds every marker (the reference's and the object's, with their quiet zones and margins
+    /// for the realism's and the detector's reach), or the whole frame when that is most of it.
+    /// Its pixels are the whole frame's there (to a grey level on a pixel or two of thousands:
+    /// the rasteriser's rounding), at a fraction of the cost.
+    pub fn render_tracking(&mut self, twin: &Twin) -> Result<Frame, CameraError> {
+        self.render_tracking_state(twin.data().qpos())
+    }
+
+    /// The same for a state given by its joint positions (the only thing that moves a body).
+    pub fn render_tracking_state(&mut self, qpos: &[f64]) -> Result<Frame, CameraError> {
+        self.load_state(qpos);
+        let window = self.tracking_window();
+        self.render_window(window)
+    }
+
+    /// Poses, then the camera's and the lights' frames, of a state.
+    fn load_state(&mut self, qpos: &[f64]) {
+        self.data.qpos_mut().copy_from_slice(qpos);
+        self.data.kinematics();
+        self.data.camlight();
+    }
+
+    /// The tracking window of the loaded state, `None` for the whole frame.
+    fn tracking_window(&self) -> Option<PixelRect> {
+        let (cam_pos, cam_rot) = camera_pose_cv(&self.data, self.camera_id);
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for &(site, side_m) in &self.marker_sites {
+            let p = self.data.site_xpos()[site];
+            let r = Matrix3::from_row_slice(&self.data.site_xmat()[site]);
+            // the border and a module of quiet zone around it (a 4×4 marker is 6 modules wide)
+            let half = side_m * (0.5 + 1.0 / 6.0);
+            for (sx, sy) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                let corner =
+                    Vector3::new(p[0], p[1], p[2]) + r * Vector3::new(sx * half, sy * half, 0.0);
+                let c = cam_rot.transpose() * (corner - cam_pos);
+                if c.z <= 0.0 {
+                    return None;
+                }
+                let [u, v] = self.intrinsics.project([c.x / c.z, c.y / c.z, 1.0]);
+                lo = [lo[0].min(u), lo[1].min(v)];
+                hi = [hi[0].max(u), hi[1].max(v)];
+            }
+        }
+        let (w, h) = (IMAGE_WIDTH, IMAGE_HEIGHT);
+        let clamp = |v: f64, max: u32| v.clamp(0.0, f64::from(max)) as u32;
+        let snap_down = |v: u32| v / WINDOW_ORIGIN_STEP_PX * WINDOW_ORIGIN_STEP_PX;
+        let x0 = snap_down(clamp(lo[0] - WINDOW_MARGIN_PX, w));
+        let y0 = snap_down(clamp(lo[1] - WINDOW_MARGIN_PX, h));
+        let x1 = clamp(hi[0] + WINDOW_MARGIN_PX, w);
+        let y1 = clamp(hi[1] + WINDOW_MARGIN_PX, h);
+        let size = |from: u32, to: u32, max: u32| {
+            (to.saturating_sub(from).div_ceil(WINDOW_SIZE_STEP_PX) * WINDOW_SIZE_STEP_PX).min(max)
+        };
+        // at least the window renderer's size: the window is rendered at that size anyway
+        let (min_w, min_h) = self.window.as_ref().map_or((0, 0), |(size, _)| *size);
+        let (width, height) = (size(x0, x1, w).max(min_w), size(y0, y1, h).max(min_h));
+        if width == 0
+            || height == 0
+            || f64::from(width * height) > MAX_WINDOW_SHARE * f64::from(w * h)
+        {
+            return None;
+        }
+        // a window that would overhang the sensor is moved back onto it (off the 16-px grid only
+        // at the sensor's far edge)
+        Some(PixelRect {
+            x: x0.min(w - width),
+            y: y0.min(h - height),
+            width,
+            height,
+        })
+    }
+
+    /// Renders the loaded state: the window `rect` of the sensor, or the whole frame. A window
+    /// is MuJoCo's camera with its sensor cut down to the window and the principal point moved
+    /// with it (an off-centre frustum), so the window shows exactly the whole frame's pixels.
+    fn render_window(&mut self, rect: Option<PixelRect>) -> Result<Frame, CameraError> {
+        let (w, h) = (IMAGE_WIDTH, IMAGE_HEIGHT);
+        let rect = rect.unwrap_or(PixelRect {
+            x: 0,
+            y: 0,
+            width: w,
+            height: h,
+        });
+        let whole = rect.width == w && rect.height == h;
+        let id = self.camera_id;
+        let f_px = self.intrinsics.fx as f32;
+        {
+            // SAFETY: only the overhead camera's sensor description changes; nothing holds a
+            // reference into the model's arrays.
+            let model = unsafe { self.data.model_mut() };
+            if whole {
+                // the field of view as the model gives it
+                model.cam_sensorsize_mut()[id] = [0.0, 0.0];
+            } else {
+                let p = PIXEL_PITCH_M;
+                let offset = |from: u32, size: u32, sensor: u32| {
+                    (from as f32 + size as f32 / 2.0 - sensor as f32 / 2.0) * p
+                };
+                model.cam_sensorsize_mut()[id] = [rect.width as f32 * p, rect.height as f32 * p];
+                model.cam_intrinsic_mut()[id] = [
+                    f_px * p,
+                    f_px * p,
+                    offset(rect.x, rect.width, w),
+                    offset(rect.y, rect.height, h),
+                ];
+            }
+        }
+        let renderer = if whole {
+            &mut self.whole
+        } else {
+            let size = (rect.width, rect.height);
+            if self.window.as_ref().is_none_or(|(have, _)| *have != size) {
+                let renderer = renderer_of(self.data.model(), id, rect.width, rect.height)?;
+                self.window = Some((size, renderer));
+            }
+            &mut self.window.as_mut().expect("just made").1
+        };
+        renderer
+            .sync_data(&mut self.data)
             .map_err(|e| CameraError::Renderer(format!("{e:?}")))?;
-        self.renderer
+        renderer
             .render()
             .map_err(|e| CameraError::Renderer(format!("{e:?}")))?;
-        let rgb = self
-            .renderer
+        let rgb = renderer
             .rgb_flat()
             .ok_or_else(|| CameraError::Renderer("RGB rendering is off".into()))?;
-        Ok(Frame::new(IMAGE_WIDTH, IMAGE_HEIGHT, rgb.to_vec())?)
+        let frame = Frame::new(rect.width, rect.height, rgb.to_vec())?;
+        Ok(if whole {
+            frame
+        } else {
+            frame.in_window(rect.x, rect.y, w, h)?
+        })
     }
 
     /// The 30 Hz clock in simulated time: a frame and its time stamp (the simulated time it shows)
@@ -149,26 +307,67 @@ impl TwinCamera {
     /// nearest k/30 s from the first), `None` between frames. The first call renders and starts
     /// the grid.
     pub fn render_if_due(&mut self, twin: &mut Twin) -> Result<Option<(Frame, f64)>, CameraError> {
+        match self.due(twin) {
+            Some(now) => Ok(Some((self.render(twin)?, now))),
+            None => Ok(None),
+        }
+    }
+
+    /// The same, rendering what the tracker needs ([`TwinCamera::render_tracking`]).
+    pub fn render_tracking_if_due(
+        &mut self,
+        twin: &mut Twin,
+    ) -> Result<Option<(Frame, f64)>, CameraError> {
+        match self.due(twin) {
+            Some(now) => Ok(Some((self.render_tracking(twin)?, now))),
+            None => Ok(None),
+        }
+    }
+
+    /// The simulated time when a frame of the 30 Hz grid is due now (and counts it as taken).
+    fn due(&mut self, twin: &Twin) -> Option<f64> {
         let now = twin.sim_time_s();
         let schedule = self.schedule.get_or_insert_with(|| {
             vfm_core::FrameSchedule::new(now, twin.timestep_s(), 1.0 / CAMERA_RATE_HZ)
         });
         if !schedule.due(now) {
-            return Ok(None);
+            return None;
         }
         schedule.taken(now);
-        Ok(Some((self.render(twin)?, now)))
+        Some(now)
     }
 
     /// World pose of the camera: position and rotation with OpenCV's axes (x right, y down, z
     /// forward).
     pub fn pose_world(&self, twin: &Twin) -> (Vector3<f64>, Matrix3<f64>) {
-        let p = twin.data().cam_xpos()[self.camera_id];
-        let m = Matrix3::from_row_slice(&twin.data().cam_xmat()[self.camera_id]);
-        // MuJoCo cameras look along -z with y up: flip y and z.
-        let cv = Matrix3::from_columns(&[m.column(0).into_owned(), -m.column(1), -m.column(2)]);
-        (Vector3::new(p[0], p[1], p[2]), cv)
+        camera_pose_cv(twin.data(), self.camera_id)
     }
+}
+
+/// An off-screen RGB renderer of camera `camera_id`.
+fn renderer_of(
+    model: &MjModel,
+    camera_id: usize,
+    width: u32,
+    height: u32,
+) -> Result<MjRenderer, CameraError> {
+    MjRenderer::builder()
+        .width(width)
+        .height(height)
+        .rgb(true)
+        .depth(false)
+        .camera(MjvCamera::new_fixed(camera_id))
+        .build(model)
+        .map_err(|e| CameraError::Renderer(format!("{e:?}")))
+}
+
+/// A camera's world position and rotation with OpenCV's axes (x right, y down, z forward).
+fn camera_pose_cv(data: &MjData<Box<MjModel>>, camera_id: usize) -> (Vector3<f64>, Matrix3<f64>) {
+    let p = data.cam_xpos()[camera_id];
+    let m = Matrix3::from_row_slice(&data.cam_xmat()[camera_id]);
+    // MuJoCo cameras look along -z with y up: flip y and z.
+    let cv = Matrix3::from_columns(&[m.column(0).into_owned(), -m.column(1), -m.column(2)]);
+    (Vector3::new(p[0], p[1], p[2]), cv)
 }
 
 fn marker_user(model: &MjModel, site: usize, name: &str) -> Result<(i32, f64), CameraError> {
@@ -458,7 +657,7 @@ impl TwinTracking {
     /// Call after every stepping chunk: an observation when a 30 Hz frame was due, `None`
     /// otherwise.
     pub fn poll(&mut self, twin: &mut Twin) -> Result<Option<Observation>, CameraError> {
-        let Some((frame, t)) = self.camera.render_if_due(twin)? else {
+        let Some((frame, t)) = self.camera.render_tracking_if_due(twin)? else {
             return Ok(None);
         };
         self.observe(frame, t).map(Some)
@@ -468,7 +667,7 @@ impl TwinTracking {
     /// (the twin's rig, on the run loop's ticks).
     pub fn capture(&mut self, twin: &mut Twin) -> Result<Observation, CameraError> {
         let t = twin.sim_time_s();
-        let frame = self.camera.render(twin)?;
+        let frame = self.camera.render_tracking(twin)?;
         self.observe(frame, t)
     }
 
@@ -596,14 +795,9 @@ impl CameraThread {
                     }
                 };
                 tracker.set_learnt_corner_noise(learnt);
-                let mut data = MjData::new(Box::new(model));
                 // frame numbers (the realism's seeds) carry on from the tracking's
                 for (frames, (qpos, time_s)) in (frames_before + 1..).zip(job_rx) {
-                    data.qpos_mut().copy_from_slice(&qpos);
-                    // the bodies' poses, then the camera's and the lights' from them
-                    data.kinematics();
-                    data.camlight();
-                    let captured = camera.render_data(&mut data).and_then(|frame| {
+                    let captured = camera.render_tracking_state(&qpos).and_then(|frame| {
                         track_frame(&degradation, seed, frames, &mut tracker, &frame, time_s)
                     });
                     if done_tx.send(captured.map_err(|e| e.to_string())).is_err() {

@@ -330,6 +330,7 @@ impl PoseSource for TwinRig {
             width: frame.width,
             height: frame.height,
             rgb8: &frame.rgb,
+            window: frame.window,
             intrinsics: tracking.camera().intrinsics().pinhole(),
             detections,
             pose_world: Some(crate::sim::pose3(&position, &rotation)),

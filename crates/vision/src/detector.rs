@@ -125,17 +125,47 @@ impl MarkerDetector {
 
     /// Every marker of the dictionary in a grey 8-bit image.
     pub fn detect_gray(&self, gray: &Mat) -> Result<Vec<DetectedMarker>, VisionError> {
+        self.detect_gray_window(gray, [0, 0], [gray.cols() as u32, gray.rows() as u32])
+    }
+
+    /// Every marker in a grey image that is a window of a sensor of `sensor_size` px whose
+    /// top-left pixel is sensor pixel `origin`, in sensor pixels: what the detector finds in the
+    /// whole frame there. ArUco takes its marker size limits as fractions of the image's larger
+    /// side, so a window gets them rescaled to the sensor's.
+    pub fn detect_gray_window(
+        &self,
+        gray: &Mat,
+        origin: [u32; 2],
+        sensor_size: [u32; 2],
+    ) -> Result<Vec<DetectedMarker>, VisionError> {
         let mut corners = Vector::<Vector<Point2f>>::new();
         let mut ids = Vector::<i32>::new();
         let mut rejected = Vector::<Vector<Point2f>>::new();
+        let image_side = gray.cols().max(gray.rows()).max(1) as f64;
+        let sensor_side = f64::from(sensor_size[0].max(sensor_size[1]));
+        let windowed = sensor_side > image_side;
+        let mut scaled;
+        let parameters = if windowed {
+            let scale = sensor_side / image_side;
+            scaled = aruco::DetectorParameters::create()?;
+            copy_parameters(&self.parameters, &mut scaled);
+            scaled
+                .set_min_marker_perimeter_rate(self.parameters.min_marker_perimeter_rate() * scale);
+            scaled
+                .set_max_marker_perimeter_rate(self.parameters.max_marker_perimeter_rate() * scale);
+            &scaled
+        } else {
+            &self.parameters
+        };
         aruco::detect_markers(
             gray,
             &self.dictionary,
             &mut corners,
             &mut ids,
-            &self.parameters,
+            parameters,
             &mut rejected,
         )?;
+        let (dx, dy) = (origin[0] as f32, origin[1] as f32);
         let mut out = Vec::with_capacity(ids.len());
         for (id, quad) in ids.iter().zip(corners.iter()) {
             if quad.len() != 4 {
@@ -143,7 +173,7 @@ impl MarkerDetector {
             }
             let mut c = [[0.0f32; 2]; 4];
             for (k, p) in quad.iter().enumerate() {
-                c[k] = [p.x, p.y];
+                c[k] = [p.x + dx, p.y + dy];
             }
             out.push(DetectedMarker { id, corners_px: c });
         }
@@ -171,6 +201,17 @@ impl MarkerDetector {
         )?;
         Ok(ids.len())
     }
+}
+
+/// The settings this project sets (the rest stay OpenCV's defaults in both).
+fn copy_parameters(from: &Ptr<aruco::DetectorParameters>, to: &mut Ptr<aruco::DetectorParameters>) {
+    to.set_corner_refinement_method(from.corner_refinement_method());
+    to.set_corner_refinement_win_size(from.corner_refinement_win_size());
+    to.set_corner_refinement_min_accuracy(from.corner_refinement_min_accuracy());
+    to.set_corner_refinement_max_iterations(from.corner_refinement_max_iterations());
+    to.set_adaptive_thresh_constant(from.adaptive_thresh_constant());
+    to.set_adaptive_thresh_win_size_max(from.adaptive_thresh_win_size_max());
+    to.set_adaptive_thresh_win_size_step(from.adaptive_thresh_win_size_step());
 }
 
 /// One marker found twice: OpenCV 4.6's `detectMarkers` can return the same printed marker from two

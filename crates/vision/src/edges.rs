@@ -20,9 +20,19 @@ pub struct GrayView<'a> {
     width: usize,
     height: usize,
     step: usize,
+    /// The sensor pixel of the image's top-left pixel (a window of the sensor); positions are
+    /// asked in sensor pixels.
+    origin: [f64; 2],
 }
 
 impl<'a> GrayView<'a> {
+    /// The image as a window of the sensor whose top-left pixel is sensor pixel `origin`.
+    pub fn of_window(gray: &'a Mat, origin: [u32; 2]) -> Result<Self, VisionError> {
+        let mut view = Self::of(gray)?;
+        view.origin = [f64::from(origin[0]), f64::from(origin[1])];
+        Ok(view)
+    }
+
     pub fn of(gray: &'a Mat) -> Result<Self, VisionError> {
         if gray.typ() != CV_8UC1 {
             return Err(VisionError::BadBuffer(
@@ -44,12 +54,14 @@ impl<'a> GrayView<'a> {
             width,
             height,
             step,
+            origin: [0.0, 0.0],
         })
     }
 
     /// The grey level at (x, y) px (pixel centres at integers), bilinearly interpolated; `None`
     /// off the image.
     fn at(&self, x: f64, y: f64) -> Option<f64> {
+        let (x, y) = (x - self.origin[0], y - self.origin[1]);
         if !(x >= 0.0 && y >= 0.0) {
             return None;
         }

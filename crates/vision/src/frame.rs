@@ -15,7 +15,12 @@ pub struct Frame {
     pub height: u32,
     /// `width * height * 3` bytes, R G B per pixel.
     pub rgb: Vec<u8>,
+    /// Where the pixels lie on the camera's sensor when the frame is a window of it (the twin
+    /// renders only the pixels its markers can occupy); `None`: the whole sensor.
+    pub window: Option<SensorWindow>,
 }
+
+pub use vfm_core::SensorWindow;
 
 impl Frame {
     /// Wraps a buffer, checking its length.
@@ -27,7 +32,69 @@ impl Frame {
                 width as usize * height as usize * 3
             )));
         }
-        Ok(Self { width, height, rgb })
+        Ok(Self {
+            width,
+            height,
+            rgb,
+            window: None,
+        })
+    }
+
+    /// The frame as the window of a `sensor_width`×`sensor_height` sensor whose top-left pixel is
+    /// sensor pixel (`x`, `y`).
+    pub fn in_window(
+        mut self,
+        x: u32,
+        y: u32,
+        sensor_width: u32,
+        sensor_height: u32,
+    ) -> Result<Self, VisionError> {
+        if x + self.width > sensor_width || y + self.height > sensor_height {
+            return Err(VisionError::BadBuffer(format!(
+                "a {}x{} window at ({x}, {y}) does not fit a {sensor_width}x{sensor_height} sensor",
+                self.width, self.height
+            )));
+        }
+        self.window = Some(SensorWindow {
+            x,
+            y,
+            sensor_width,
+            sensor_height,
+        });
+        Ok(self)
+    }
+
+    /// The sensor pixel of the frame's top-left pixel.
+    pub fn origin_px(&self) -> [u32; 2] {
+        self.window.map_or([0, 0], |w| [w.x, w.y])
+    }
+
+    /// The size of the sensor the frame comes from (its own size when it is the whole sensor).
+    pub fn sensor_size(&self) -> [u32; 2] {
+        self.window.map_or([self.width, self.height], |w| {
+            [w.sensor_width, w.sensor_height]
+        })
+    }
+
+    /// The whole sensor's image: a window pasted at its place on black (for viewing), the frame
+    /// itself when it is the whole sensor.
+    pub fn on_sensor(&self) -> Frame {
+        let Some(w) = self.window else {
+            return self.clone();
+        };
+        let (sw, sh) = (w.sensor_width as usize, w.sensor_height as usize);
+        let mut rgb = vec![0u8; sw * sh * 3];
+        let row = self.width as usize * 3;
+        for (r, src) in self.rgb.chunks_exact(row).enumerate() {
+            let start = ((w.y as usize + r) * sw + w.x as usize) * 3;
+            rgb[start..start + row].copy_from_slice(src);
+        }
+        Frame {
+            width: w.sensor_width,
+            height: w.sensor_height,
+            rgb,
+            window: None,
+        }
     }
 
     /// A view of the pixels as an OpenCV 3-channel matrix (RGB order).

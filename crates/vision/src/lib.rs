@@ -21,7 +21,7 @@ use std::path::PathBuf;
 
 pub use degrade::Degradation;
 pub use detector::{DetectedMarker, MarkerDetector, MarkerPose};
-pub use frame::Frame;
+pub use frame::{Frame, SensorWindow};
 pub use intrinsics::CameraIntrinsics;
 pub use layout::{MarkerLayout, ObjectBoard, ObjectMarker, ReferenceMarker};
 pub use tracker::{ObjectTracker, Observation, Tracked};

@@ -210,16 +210,19 @@ impl ObjectTracker {
     /// frame of the wrong size); everything about markers is an [`Observation`].
     pub fn observe(&mut self, frame: &Frame, timestamp_s: f64) -> Result<Observation, VisionError> {
         let (w, h) = (self.intrinsics.width, self.intrinsics.height);
-        if frame.width != w || frame.height != h {
+        let [sensor_w, sensor_h] = frame.sensor_size();
+        if sensor_w != w || sensor_h != h {
             return Err(VisionError::ImageSize {
-                got_w: frame.width,
-                got_h: frame.height,
+                got_w: sensor_w,
+                got_h: sensor_h,
                 want_w: w,
                 want_h: h,
             });
         }
+        // a window of the sensor is detected in place: corners in sensor pixels
+        let (origin, sensor) = (frame.origin_px(), [w, h]);
         let gray = frame.to_gray()?;
-        self.last_detections = self.detector.detect_gray(&gray)?;
+        self.last_detections = self.detector.detect_gray_window(&gray, origin, sensor)?;
         let usable = |d: &[DetectedMarker]| {
             d.iter().any(|m| m.id == self.reference.id)
                 && d.iter()
@@ -229,13 +232,13 @@ impl ObjectTracker {
             if usable(&self.last_detections) {
                 break;
             }
-            let again = fallback.detect_gray(&gray)?;
+            let again = fallback.detect_gray_window(&gray, origin, sensor)?;
             if usable(&again) {
                 self.last_detections = again;
             }
         }
         if self.settings.refine_edges {
-            let view = GrayView::of(&gray)?;
+            let view = GrayView::of_window(&gray, origin)?;
             for marker in &mut self.last_detections {
                 if let Some(corners) = refine_corners(&view, marker, &self.intrinsics) {
                     marker.corners_px = corners;
@@ -551,9 +554,11 @@ impl ObjectTracker {
         let (learnt_sq, learnt_dof) = self.corner_noise.get();
         let depth2 = fit.depth_m.powi(2);
         let own = fit.total_squared_misfit_m2 / depth2;
+        // A frame that misfits far more than the learnt scatter has a corner wrong (a speck, a
+        // clipped border): its own estimate stands, pooling would hide it.
         let sigma2 = if learnt_dof > 0.0 {
             let prior = learnt_sq / learnt_dof;
-            (own + POOLED_NOISE_DOF * prior) / (dof + POOLED_NOISE_DOF)
+            ((own + POOLED_NOISE_DOF * prior) / (dof + POOLED_NOISE_DOF)).max(own / dof)
         } else {
             own / dof
         }

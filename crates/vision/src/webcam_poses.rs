@@ -114,6 +114,7 @@ impl PoseSource for WebcamPoses {
             width: frame.width,
             height: frame.height,
             rgb8: &frame.rgb,
+            window: frame.window,
             intrinsics: self.tracker.intrinsics().pinhole(),
             detections: &self.last_detections,
             pose_world: None,
