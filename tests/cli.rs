@@ -190,8 +190,14 @@ fn goto_with_an_orientation_reports_its_final_orientation_error() {
 
 #[test]
 fn rig_commands_fail_clearly_on_bad_input() {
-    let cases: [(&[&str], &str); 8] = [
+    let cases: [(&[&str], &str); 9] = [
         (&["track", "--path", "zigzag"], "unknown path `zigzag`"),
+        (
+            &[
+                "goto", "--x-mm", "1", "--y-mm", "1", "--view", "--arm", "fixed",
+            ],
+            "--view tilts the arm live",
+        ),
         (
             &[
                 "experiment",
@@ -574,6 +580,35 @@ fn json_outputs_respect_fifos_symlinks_and_directories() {
         "temporary files left: {names:?}"
     );
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A run at one inclination welds the arm at its pose unless told otherwise, and Table 5.1 says
+/// which arm it ran on.
+#[test]
+fn table_5_1_runs_on_the_welded_arm_by_default_and_says_so() {
+    let out = std::env::temp_dir().join(format!("vfm-arm-{}", std::process::id()));
+    for (flags, arm) in [(&[][..], "fixed"), (&["--arm", "servoed"][..], "servoed")] {
+        std::fs::remove_dir_all(&out).ok();
+        let run = vfm()
+            .args(["experiment", "goals", "--trials", "1", "--pose", "truth"])
+            .args(flags)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let results: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap())
+                .unwrap();
+        assert_eq!(results["arm"], arm);
+        let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+        assert!(report.contains(&format!("arm `{arm}`")), "{report}");
+    }
+    std::fs::remove_dir_all(&out).ok();
 }
 
 /// An experiment whose output folder cannot be written fails at once, not after its trials.

@@ -46,5 +46,37 @@ fn main() -> anyhow::Result<()> {
             total * 1e3 / n as f64
         );
     }
+    // the camera check's random poses (inclination 0-30°, within 20 mm of O): the slowest
+    // frames are the window renderer's re-makes
+    let mut times = Vec::new();
+    let mut state = 12345u64;
+    let mut uniform = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..n {
+        let (inc, r, a, yaw) = (
+            30.0 * uniform(),
+            0.02 * uniform().sqrt(),
+            6.28 * uniform(),
+            6.28 * uniform(),
+        );
+        pose_kinematically(&mut twin, inc, r * a.cos(), r * a.sin(), yaw)?;
+        let t = Instant::now();
+        let frame = camera.render_tracking(&twin)?;
+        times.push((t.elapsed().as_secs_f64() * 1e3, frame.width, frame.height));
+    }
+    let mean = times.iter().map(|t| t.0).sum::<f64>() / n as f64;
+    let mut sorted: Vec<f64> = times.iter().map(|t| t.0).collect();
+    sorted.sort_by(f64::total_cmp);
+    println!(
+        "random poses: mean {mean:.2} ms, median {:.2}, slowest {:?}, last size {}x{}",
+        sorted[n / 2],
+        &sorted[n.saturating_sub(4)..],
+        times[n - 1].1,
+        times[n - 1].2
+    );
     Ok(())
 }

@@ -160,7 +160,8 @@ struct BenchResults {
     closed_loop: Option<ClosedLoopBench>,
 }
 
-/// One goal (to (14, −12) mm, the full scene) run three ways, wall seconds per simulated second.
+/// One goal (to (14, −12) mm, the full scene with the arm welded, as `vfm goto` runs it) run three
+/// ways, wall seconds per simulated second.
 #[derive(Debug, Serialize)]
 struct ClosedLoopBench {
     /// MuJoCo's ground truth at the frame times.
@@ -179,7 +180,11 @@ fn bench_closed_loop() -> anyhow::Result<ClosedLoopBench> {
     use vfm_twin::{PoseMode, TwinRig};
     let goal = [14e-3, -12e-3];
     let run = |mode: PoseMode, threaded: bool| -> anyhow::Result<f64> {
-        let twin = Twin::new(TwinConfig::default())?;
+        // as `vfm goto` runs it: the arm welded at its pose
+        let twin = Twin::new(TwinConfig {
+            arm: ArmMode::Fixed,
+            ..TwinConfig::default()
+        })?;
         let rig = TwinRig::with_camera(
             twin,
             mode,
@@ -216,11 +221,14 @@ fn bench_closed_loop() -> anyhow::Result<ClosedLoopBench> {
         camera_cost_two_threads: two / truth - 1.0,
     };
     println!(
-        "closed loop (goal (14, -12) mm, full scene): truth {:.2} s per simulated s; camera {:.2} on \
-         one thread (+{:.0} %), {:.2} with the delayed frame on a second thread (+{:.0} %)",
+        "closed loop (goal (14, -12) mm, full scene, arm fixed): truth {:.2} s per simulated s \
+         ({:.2}x real time); camera {:.2} on one thread (+{:.0} %, {:.2}x real time), {:.2} with the \
+         delayed frame on a second thread (+{:.0} %)",
         truth,
+        1.0 / truth,
         one,
         bench.camera_cost_one_thread * 100.0,
+        1.0 / one,
         two,
         bench.camera_cost_two_threads * 100.0
     );
@@ -285,7 +293,8 @@ struct CameraBench {
 fn bench_camera() -> anyhow::Result<CameraBench> {
     use vfm_experiments::camera_check::{run_camera_check, CameraCheckConfig};
     let config = CameraCheckConfig {
-        frames: 60,
+        // enough that the window renderer's few re-makes at the start weigh little
+        frames: 200,
         degradation: vfm_vision::Degradation::WEBCAM,
         ..CameraCheckConfig::default()
     };

@@ -85,16 +85,19 @@ struct GotoOutput<'a> {
     run: &'a RunReport,
 }
 
-pub fn goto(args: GotoArgs) -> anyhow::Result<()> {
+pub fn goto(mut args: GotoArgs) -> anyhow::Result<()> {
     let goal = [args.x_mm * 1e-3, args.y_mm * 1e-3];
     let settings = args.rig.settings(Some(interrupt_flag()))?;
     // The recorder first: `--connect` to no viewer fails before the rig starts.
     let mut recorder = recorder_for(&args.rerun, &args.rig)?;
     // MuJoCo's viewer can tilt the grasp live: the arm on its servos
     anyhow::ensure!(
-        !(args.view && args.rig.arm == vfm_twin::ArmMode::Fixed),
+        !(args.view && args.rig.arm == Some(vfm_twin::ArmMode::Fixed)),
         "--view tilts the arm live, which --arm fixed welds: drop one"
     );
+    if args.view {
+        args.rig.arm = Some(vfm_twin::ArmMode::Servoed);
+    }
     let mut rig = AnyRig::build(&args.rig)?;
     if args.view {
         rig.attach_view()?;
@@ -224,15 +227,18 @@ struct TrackOutput<'a> {
     run: &'a RunReport,
 }
 
-pub fn track(args: TrackArgs) -> anyhow::Result<()> {
+pub fn track(mut args: TrackArgs) -> anyhow::Result<()> {
     let path = Path::parse(&args.path)?;
     let settings = args.rig.settings(Some(interrupt_flag()))?;
     let mut recorder = recorder_for(&args.rerun, &args.rig)?;
     // MuJoCo's viewer can tilt the grasp live: the arm on its servos
     anyhow::ensure!(
-        !(args.view && args.rig.arm == vfm_twin::ArmMode::Fixed),
+        !(args.view && args.rig.arm == Some(vfm_twin::ArmMode::Fixed)),
         "--view tilts the arm live, which --arm fixed welds: drop one"
     );
+    if args.view {
+        args.rig.arm = Some(vfm_twin::ArmMode::Servoed);
+    }
     let mut rig = AnyRig::build(&args.rig)?;
     if args.view {
         rig.attach_view()?;

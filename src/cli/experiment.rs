@@ -196,6 +196,10 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
         .then(|| super::control::adaptive_drive(settings.freq_hz).into());
     results.pose_noise_mm_deg = (args.rig.pose_noise_mm != 0.0 || args.rig.pose_noise_deg != 0.0)
         .then_some([args.rig.pose_noise_mm, args.rig.pose_noise_deg]);
+    results.arm = args
+        .rig
+        .mujoco_full_scene()
+        .then(|| format!("{:?}", args.rig.arm.unwrap_or(vfm_twin::ArmMode::Fixed)).to_lowercase());
     let csv = trials_csv(direct.iter().chain(&via));
     let report = results.report(settings.rest_frames);
     super::write_report_set(

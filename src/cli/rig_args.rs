@@ -119,11 +119,12 @@ pub struct RigFlags {
     /// frame), 0 with clean frames]. Each record's `pose_latency_ms` shows it.
     #[arg(long)]
     pub camera_latency_frames: Option<usize>,
-    /// The full scene's arm: `servoed` = the Gen3's joints on their position servos; `fixed` = its
-    /// bodies welded at the inclined pose (a step takes 30 % less time; the disk's drift moves
-    /// +0.7 % at 200 Hz, +3 % at 150 Hz; see docs/user-guide.md).
-    #[arg(long, value_enum, default_value_t = vfm_twin::ArmMode::Servoed)]
-    pub arm: vfm_twin::ArmMode,
+    /// The full scene's arm: `fixed` = its bodies welded at the inclined pose, as the arm holds
+    /// still while the finger works (a step takes 30 % less time); `servoed` = the Gen3's joints
+    /// on their position servos (the disk drifts 0.7 % slower at 200 Hz, 3 % at 150 Hz; see
+    /// docs/user-guide.md) [default: fixed; servoed with --view, which tilts the arm live].
+    #[arg(long, value_enum)]
+    pub arm: Option<vfm_twin::ArmMode>,
     /// Twin parameter file to use instead of the embedded models/vfm/params.json (the calibrated
     /// set), e.g. `vfm calibrate`'s, or `uncalibrated` for the set before calibration.
     #[arg(long)]
@@ -159,8 +160,9 @@ pub struct RigArgs {
     /// Noise on ground-truth poses (`--pose-noise-mm`, `--pose-noise-deg`).
     pub pose_noise_mm: f64,
     pub pose_noise_deg: f64,
-    /// How the full scene's arm holds the inclination (`--arm`).
-    pub arm: vfm_twin::ArmMode,
+    /// How the full scene's arm holds the inclination (`--arm`; `None`: welded, unless a live
+    /// viewer asks for the servos).
+    pub arm: Option<vfm_twin::ArmMode>,
     /// Where `--params` was read from (for records); its text is in `models`.
     pub params: Option<std::path::PathBuf>,
     /// The model files and the parameter file in force.
@@ -196,7 +198,7 @@ impl Default for RigArgs {
             camera_latency_frames: None,
             pose_noise_mm: 0.0,
             pose_noise_deg: 0.0,
-            arm: vfm_twin::ArmMode::Servoed,
+            arm: None,
             params: None,
             models: vfm_twin::ModelSource::Embedded,
             recording: None,
@@ -511,6 +513,13 @@ impl RigArgs {
         }
     }
 
+    /// Whether these flags run the MuJoCo twin's full scene (the one with an arm).
+    pub fn mujoco_full_scene(&self) -> bool {
+        self.rig == RigKind::Twin
+            && self.model == PhysicsModel::Mujoco
+            && self.scene == vfm_twin::SceneKind::Full
+    }
+
     pub fn twin_config(&self) -> anyhow::Result<TwinConfig> {
         let object: ObjectKind = self.object.parse()?;
         let models = self.model_source()?; // reads a --params file once
@@ -522,7 +531,7 @@ impl RigArgs {
             grip: Grip::Force { newtons },
             object_start_m: [self.start_mm[0] * 1e-3, self.start_mm[1] * 1e-3],
             models,
-            arm: self.arm,
+            arm: self.arm.unwrap_or(vfm_twin::ArmMode::Fixed),
             ..TwinConfig::default()
         })
     }

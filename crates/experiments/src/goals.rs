@@ -143,6 +143,10 @@ pub struct GoalsResults {
     /// Noise added to ground-truth poses (`--pose-noise-mm`, `--pose-noise-deg`): σ in mm and deg.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pose_noise_mm_deg: Option<[f64; 2]>,
+    /// How the MuJoCo twin's full scene held its arm (`--arm`: `fixed` or `servoed`); `None`
+    /// elsewhere.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub arm: Option<String>,
 }
 
 /// [`vfm_core::control::AdaptiveDrive`] as results.json records it.
@@ -190,6 +194,7 @@ impl GoalsResults {
             pose: pose.to_string(),
             adaptive_drive: None,
             pose_noise_mm_deg: None,
+            arm: None,
         }
     }
 
@@ -226,9 +231,13 @@ impl GoalsResults {
                  as noisy as the thesis' ArUco, ~1.5 mm and 1°).\n\n"
             )
         });
+        let arm = self
+            .arm
+            .as_ref()
+            .map_or(String::new(), |arm| format!(", arm `{arm}`"));
         let mut report = format!(
             "# Table 5.1 in the twin\n\n{} trials, seed {}, goals uniform within {:.0} mm of O, \
-             rig `{}`, pose `{}`.\n\n{adaptive}{noise}\
+             rig `{}`, pose `{}`{arm}.\n\n{adaptive}{noise}\
              | strategy | error (mm) | thesis | orientation change (deg) | thesis | path length (mm) \
              | thesis | reached |\n|---|---|---|---|---|---|---|---|\n",
             self.trials, self.seed, self.goal_radius_mm, self.rig, self.pose

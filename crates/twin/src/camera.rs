@@ -221,9 +221,20 @@ impl TwinCamera {
         let size = |from: u32, to: u32, max: u32| {
             (to.saturating_sub(from).div_ceil(WINDOW_SIZE_STEP_PX) * WINDOW_SIZE_STEP_PX).min(max)
         };
-        // at least the window renderer's size: the window is rendered at that size anyway
-        let (min_w, min_h) = self.window.as_ref().map_or((0, 0), |(size, _)| *size);
-        let (width, height) = (size(x0, x1, w).max(min_w), size(y0, y1, h).max(min_h));
+        // at least the window renderer's size (the window is rendered at that size anyway); a
+        // window that outgrows it grows by a step more, so the renderer is seldom made again
+        let (have_w, have_h) = self.window.as_ref().map_or((0, 0), |(size, _)| *size);
+        let grown = |need: u32, have: u32, max: u32| {
+            if need <= have {
+                have
+            } else {
+                (need + WINDOW_SIZE_STEP_PX).min(max)
+            }
+        };
+        let (width, height) = (
+            grown(size(x0, x1, w), have_w, w),
+            grown(size(y0, y1, h), have_h, h),
+        );
         if width == 0
             || height == 0
             || f64::from(width * height) > MAX_WINDOW_SHARE * f64::from(w * h)
