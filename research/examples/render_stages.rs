@@ -60,8 +60,8 @@ fn main() -> anyhow::Result<()> {
         let (inc, r, a, yaw) = (
             30.0 * uniform(),
             0.02 * uniform().sqrt(),
-            6.28 * uniform(),
-            6.28 * uniform(),
+            std::f64::consts::TAU * uniform(),
+            std::f64::consts::TAU * uniform(),
         );
         pose_kinematically(&mut twin, inc, r * a.cos(), r * a.sin(), yaw)?;
         let t = Instant::now();
