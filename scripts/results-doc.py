@@ -39,6 +39,10 @@ def goals(j):
         for mode in ("direct", "via_origin")
     ]
     note = f"rig {j.get('rig')}, poses {j.get('pose')}, seed {j.get('seed')}, goals within {j.get('goal_radius_mm')} mm of O"
+    if j.get("arm"):
+        note += f", arm {j['arm']}"
+    if j.get("wall_time_s"):
+        note += f"; {j['trials']} trials per chain in {j['wall_time_s']:.0f} s wall on {j.get('cores')} cores"
     return note, table(["mode", "reached", "final error (mm)", "orientation change (deg)", "path length (mm)"], rows)
 
 
@@ -123,7 +127,26 @@ def camera_bound(r):
                    "kept poses over 2 mm", "refused (reason: frames)"], rows))
 
 
-KINDS = {"full-state": full_state, "camera-bound": camera_bound, "camera": camera, "goals": goals, "paths": paths, "objects": objects, "frequency": frequency, "inclination": inclination}
+def bench(j):
+    m = j["machine"]
+    rows = [[s["scene"], f"{s['real_time_factor']:.2f}x", f"{s['vs_finger_scene']:.2f}x", f"{s['loop_overhead'] * 100:+.1f} %"]
+            for s in j["scenes"]]
+    body = table(["scene", "real time", "cost over the finger scene", "loop overhead"], rows)
+    c = j.get("camera")
+    if c:
+        body += "\n\n" + table(["camera frame (ms)", "render + read-back", "realism", "detection", "fit", "position error (mm)"],
+                               [[f"{c['total_ms']:.1f}", f"{c['render_ms']:.1f}", f"{c['degrade_ms']:.1f}", f"{c['detect_ms']:.1f}",
+                                 f"{c['fit_ms']:.1f}", f"{c['position_error_mean_mm']:.2f}"]])
+    loop = j.get("closed_loop")
+    if loop:
+        body += "\n\n" + table(["closed loop (wall s per simulated s)", "truth", "camera, one thread", "camera, two threads"],
+                               [["goal (14, -12) mm, full scene, arm fixed", f"{loop['truth_s_per_s']:.2f}",
+                                 f"{loop['camera_one_thread_s_per_s']:.2f} (+{loop['camera_cost_one_thread'] * 100:.0f} %)",
+                                 f"{loop['camera_two_threads_s_per_s']:.2f} (+{loop['camera_cost_two_threads'] * 100:.0f} %)"]])
+    return f"`vfm bench --camera` on {m['cores']} cores ({m['cpu']}), built from `{m['commit']}`", body
+
+
+KINDS = {"bench": bench, "full-state": full_state, "camera-bound": camera_bound, "camera": camera, "goals": goals, "paths": paths, "objects": objects, "frequency": frequency, "inclination": inclination}
 
 
 def main():
@@ -140,14 +163,15 @@ def main():
         else:
             if not source.exists():
                 continue
-            kind = {"camera-check": "camera", "camera-bound": "camera-bound"}.get(name) or next(
+            kind = {"camera-check": "camera", "camera-bound": "camera-bound", "bench": "bench"}.get(name) or next(
                 (k for k in KINDS if name.startswith(f"experiment-{k}")), None)
             if kind is None:
                 continue
             commit, date = provenance(source)
             note, body = KINDS[kind](json.loads(source.read_text()))
+        report = "report.md" if (directory / "report.md").exists() else "results.json"
         out += [f"## {name}", "", f"Run of {date}, commit `{commit}`; {note}. Full report: "
-                f"[`assets/results/{name}/report.md`](../assets/results/{name}/report.md).", "", body, ""]
+                f"[`assets/results/{name}/{report}`](../assets/results/{name}/{report}).", "", body, ""]
     target = repo / "docs" / "measurements.md"
     target.write_text("\n".join(out))
     print(f"results-doc: wrote {target.relative_to(repo)}", file=sys.stderr)

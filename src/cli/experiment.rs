@@ -150,6 +150,7 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
     // Each trial's row as it finishes, so a run that stops part-way (Ctrl-C, a lost object)
     // keeps what it measured; replaced by trials.csv at the end.
     let so_far = RowsSoFar::create(&args.out.join("trials-so-far.csv"))?;
+    let started = std::time::Instant::now();
     // The two strategies are independent chains: one rig each, in parallel.
     let chains: Vec<anyhow::Result<Vec<GoalTrial>>> = [Strategy::Direct, Strategy::ViaOrigin]
         .par_iter()
@@ -196,6 +197,8 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
         .then(|| super::control::adaptive_drive(settings.freq_hz).into());
     results.pose_noise_mm_deg = (args.rig.pose_noise_mm != 0.0 || args.rig.pose_noise_deg != 0.0)
         .then_some([args.rig.pose_noise_mm, args.rig.pose_noise_deg]);
+    results.wall_time_s = Some(started.elapsed().as_secs_f64());
+    results.cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     results.arm = args
         .rig
         .mujoco_full_scene()

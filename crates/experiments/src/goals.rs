@@ -147,6 +147,11 @@ pub struct GoalsResults {
     /// elsewhere.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub arm: Option<String>,
+    /// How long the two chains took (wall s, side by side) on how many cores: what a run of
+    /// Table 5.1 costs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall_time_s: Option<f64>,
+    pub cores: usize,
 }
 
 /// [`vfm_core::control::AdaptiveDrive`] as results.json records it.
@@ -195,6 +200,8 @@ impl GoalsResults {
             adaptive_drive: None,
             pose_noise_mm_deg: None,
             arm: None,
+            wall_time_s: None,
+            cores: 1,
         }
     }
 
@@ -266,6 +273,13 @@ impl GoalsResults {
                 "Ground truth: {d} direct, {v} via the origin, a {:.0} % cut. Start and end \
                  orientation are each the mean of {rest_frames} frames at rest.",
                 (1.0 - v.mean / d.mean) * 100.0,
+            );
+        }
+        if let Some(wall_s) = self.wall_time_s {
+            let _ = writeln!(
+                report,
+                "\nThe two chains took {wall_s:.0} s of wall time side by side, on {} cores.",
+                self.cores
             );
         }
         report
