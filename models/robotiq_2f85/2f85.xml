@@ -1,7 +1,8 @@
 <!-- Robotiq 2F-85 adaptive gripper: body tree only (included at the Gen3 flange).
      Each finger is a parallelogram four-bar: the driver (outer knuckle) and the spring link (inner
-     knuckle) pivot on the base, the follower (fingertip) hangs on the driver and is closed onto the
-     spring link by a `connect` equality (gripper_actuators.xml). Numbers (Robotiq's public data sheet):
+     knuckle) pivot on the base, the follower (fingertip) hangs on the driver, and the loop is closed by
+     joint equalities (2f85_actuators.xml: a parallelogram's follower and spring link turn by the
+     driver's angle). Numbers (Robotiq's public data sheet):
      85 mm stroke, driver 0..0.8 rad, pads 22 x 6.35 x 37.5 mm. Link length 57.1 mm and the 40.1 deg
      rest angle are chosen so that 0.8 rad of driver travel closes the pads by exactly 85 mm.
      Frame: z = approach (out of the flange), x = closing axis; the VFM sits on the +x finger, the
