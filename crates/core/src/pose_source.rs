@@ -137,6 +137,30 @@ pub struct SensorWindow {
     pub sensor_height: u32,
 }
 
+impl SensorWindow {
+    /// The whole sensor's RGB8 image with `rgb` (this window's pixels, `width` wide) at its place,
+    /// black elsewhere: a window shown in the frame it was cut from. Rows that would fall off the
+    /// sensor are left out.
+    pub fn paste_rgb8(&self, rgb: &[u8], width: u32) -> Vec<u8> {
+        let (sw, sh) = (self.sensor_width as usize, self.sensor_height as usize);
+        let mut whole = vec![0u8; sw * sh * 3];
+        let row = width as usize * 3;
+        let (x0, y0) = (self.x as usize, self.y as usize);
+        if row == 0 || x0 + width as usize > sw {
+            return whole;
+        }
+        for (r, src) in rgb
+            .chunks_exact(row)
+            .enumerate()
+            .take(sh.saturating_sub(y0))
+        {
+            let start = ((y0 + r) * sw + x0) * 3;
+            whole[start..start + row].copy_from_slice(src);
+        }
+        whole
+    }
+}
+
 /// One detected marker: its id and its four corners in image pixels (OpenCV order).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MarkerDetection {
@@ -180,5 +204,25 @@ pub trait PoseSource {
     /// The frame the latest reading came from, where the source has a camera.
     fn camera_shot(&self) -> Option<CameraShot<'_>> {
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::SensorWindow;
+
+    #[test]
+    fn a_window_is_pasted_at_its_place_on_black() {
+        let window = SensorWindow {
+            x: 1,
+            y: 1,
+            sensor_width: 4,
+            sensor_height: 3,
+        };
+        // a 2×2 window: pixel values 1, 2 / 3, 4 (grey)
+        let rgb: Vec<u8> = [1u8, 2, 3, 4].iter().flat_map(|&v| [v; 3]).collect();
+        let whole = window.paste_rgb8(&rgb, 2);
+        let grey: Vec<u8> = whole.chunks_exact(3).map(|p| p[0]).collect();
+        assert_eq!(grey, [0, 0, 0, 0, 0, 1, 2, 0, 0, 3, 4, 0]);
     }
 }

@@ -150,7 +150,7 @@ impl RunObserver for RunLogger<'_> {
             // a window of the sensor is shown at its place in the whole frame, black around it
             let pasted = shot
                 .window
-                .map(|window| (window, paste_window(&shot, window)));
+                .map(|window| (window, window.paste_rgb8(shot.rgb8, shot.width)));
             let (width, height, rgb8) = match &pasted {
                 Some((w, rgb)) => (w.sensor_width, w.sensor_height, rgb.as_slice()),
                 None => (shot.width, shot.height, shot.rgb8),
@@ -241,21 +241,4 @@ pub fn log_run_end(recorder: &mut Recorder, reached: bool, safety_events: &[Stri
         },
     );
     recorder.flush();
-}
-
-/// The whole sensor's RGB8 image with the window `shot` pasted at its place (black elsewhere).
-fn paste_window(shot: &vfm_core::CameraShot<'_>, window: vfm_core::SensorWindow) -> Vec<u8> {
-    let (sw, sh) = (window.sensor_width as usize, window.sensor_height as usize);
-    let mut rgb = vec![0u8; sw * sh * 3];
-    let row = shot.width as usize * 3;
-    let (x0, y0) = (window.x as usize, window.y as usize);
-    for (r, src) in shot.rgb8.chunks_exact(row.max(1)).enumerate() {
-        let y = y0 + r;
-        if y >= sh || x0 + shot.width as usize > sw {
-            break;
-        }
-        let start = (y * sw + x0) * 3;
-        rgb[start..start + row].copy_from_slice(src);
-    }
-    rgb
 }

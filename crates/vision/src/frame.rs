@@ -79,21 +79,14 @@ impl Frame {
     /// The whole sensor's image: a window pasted at its place on black (for viewing), the frame
     /// itself when it is the whole sensor.
     pub fn on_sensor(&self) -> Frame {
-        let Some(w) = self.window else {
-            return self.clone();
-        };
-        let (sw, sh) = (w.sensor_width as usize, w.sensor_height as usize);
-        let mut rgb = vec![0u8; sw * sh * 3];
-        let row = self.width as usize * 3;
-        for (r, src) in self.rgb.chunks_exact(row).enumerate() {
-            let start = ((w.y as usize + r) * sw + w.x as usize) * 3;
-            rgb[start..start + row].copy_from_slice(src);
-        }
-        Frame {
-            width: w.sensor_width,
-            height: w.sensor_height,
-            rgb,
-            window: None,
+        match self.window {
+            None => self.clone(),
+            Some(w) => Frame {
+                width: w.sensor_width,
+                height: w.sensor_height,
+                rgb: w.paste_rgb8(&self.rgb, self.width),
+                window: None,
+            },
         }
     }
 
