@@ -398,7 +398,10 @@ fn the_test_vector_file_is_what_we_send() {
         add(format!("reply seq {seq}: {reply:?}"), encode(seq, &reply));
     }
     let text = lines.join("\n") + "\n";
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("test-vectors.txt");
+    // The package's folder as cargo gives it to the running test (a test binary built from
+    // another checkout sharing the target folder would otherwise read that checkout's file).
+    let package = std::env::var("CARGO_MANIFEST_DIR").unwrap_or(env!("CARGO_MANIFEST_DIR").into());
+    let path = std::path::Path::new(&package).join("test-vectors.txt");
     if std::env::var_os("VFM_BLESS").is_some() {
         std::fs::write(&path, &text).unwrap();
     }
