@@ -198,6 +198,7 @@ fn rig_init_virtual_finger_rig_check_and_goto_through_the_serial_path() {
     assert_eq!(goto["run"]["rig"], "hardware");
     assert_eq!(goto["reached"], true, "{goto}");
     let error = goto["final_error_mm"].as_f64().unwrap();
+    eprintln!("through the serial path: final error {error:.3} mm");
     assert!(error < 2.0, "final error {error} mm");
     // Every frame carries the finger's telemetry and the link's counters (the same record as the
     // twin's).
