@@ -96,6 +96,8 @@ impl Drop for Running {
 fn rig_init_virtual_finger_rig_check_and_goto_through_the_serial_path() {
     let dir = temp_dir("rig-path");
     let info = dir.join("virtual-finger.json");
+    // what the virtual finger says, for the failure messages below (why it stopped, if it did)
+    let finger_log = dir.join("virtual-finger.log");
     let child = vfm()
         .args([
             "virtual-finger",
@@ -107,10 +109,11 @@ fn rig_init_virtual_finger_rig_check_and_goto_through_the_serial_path() {
             info.to_str().unwrap(),
         ])
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
+        .stderr(std::fs::File::create(&finger_log).unwrap())
         .spawn()
         .unwrap();
     let _finger = Running(child);
+    let finger_said = || std::fs::read_to_string(&finger_log).unwrap_or_default();
     let start = Instant::now();
     while !info.exists() {
         assert!(
@@ -136,8 +139,9 @@ fn rig_init_virtual_finger_rig_check_and_goto_through_the_serial_path() {
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         out.status.success(),
-        "{stdout}\n{}",
-        String::from_utf8_lossy(&out.stderr)
+        "{stdout}\n{}\nvirtual finger: {}",
+        String::from_utf8_lossy(&out.stderr),
+        finger_said()
     );
     let steps: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
@@ -190,8 +194,9 @@ fn rig_init_virtual_finger_rig_check_and_goto_through_the_serial_path() {
         .unwrap();
     assert!(
         out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        "{}\nvirtual finger: {}",
+        String::from_utf8_lossy(&out.stderr),
+        finger_said()
     );
     let goto: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
@@ -199,7 +204,11 @@ fn rig_init_virtual_finger_rig_check_and_goto_through_the_serial_path() {
     assert_eq!(goto["reached"], true, "{goto}");
     let error = goto["final_error_mm"].as_f64().unwrap();
     eprintln!("through the serial path: final error {error:.3} mm");
-    assert!(error < 2.0, "final error {error} mm");
+    assert!(
+        error < 2.0,
+        "final error {error} mm; virtual finger: {}",
+        finger_said()
+    );
     // Every frame carries the finger's telemetry and the link's counters (the same record as the
     // twin's).
     let frame = &goto["run"]["frames"][0];
