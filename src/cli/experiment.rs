@@ -202,7 +202,7 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
     results.arm = args
         .rig
         .mujoco_full_scene()
-        .then(|| format!("{:?}", args.rig.arm.unwrap_or(vfm_twin::ArmMode::Fixed)).to_lowercase());
+        .then(|| format!("{:?}", args.rig.arm_mode()).to_lowercase());
     let csv = trials_csv(direct.iter().chain(&via));
     let report = results.report(settings.rest_frames);
     super::write_report_set(

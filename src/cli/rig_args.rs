@@ -513,6 +513,11 @@ impl RigArgs {
         }
     }
 
+    /// How the full scene holds its arm: as `--arm` says, else welded at its pose.
+    pub fn arm_mode(&self) -> vfm_twin::ArmMode {
+        self.arm.unwrap_or(vfm_twin::ArmMode::Fixed)
+    }
+
     /// Whether these flags run the MuJoCo twin's full scene (the one with an arm).
     pub fn mujoco_full_scene(&self) -> bool {
         self.rig == RigKind::Twin
@@ -531,7 +536,7 @@ impl RigArgs {
             grip: Grip::Force { newtons },
             object_start_m: [self.start_mm[0] * 1e-3, self.start_mm[1] * 1e-3],
             models,
-            arm: self.arm.unwrap_or(vfm_twin::ArmMode::Fixed),
+            arm: self.arm_mode(),
             ..TwinConfig::default()
         })
     }

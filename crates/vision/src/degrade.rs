@@ -130,7 +130,7 @@ impl Degradation {
 
 /// The standard deviation of the luma (Y = 0.299 R + 0.587 G + 0.114 B, JPEG's and the tracker's)
 /// of independent unit noise on each channel: √(0.299² + 0.587² + 0.114²).
-pub const LUMA_NOISE_FACTOR: f64 = 0.668_562;
+pub const LUMA_NOISE_FACTOR: f64 = 0.668_555;
 
 /// Noise draws come in runs of this many pixels along a row, each run from its own generator seeded
 /// by its place on the sensor.
