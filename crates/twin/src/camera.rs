@@ -10,7 +10,8 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::arm;
 use super::names::*;
-use super::sim::Twin;
+use super::scene::SceneKind;
+use super::sim::{ArmMode, Twin};
 use super::TwinError;
 use vfm_vision::layout::LAYOUT_VERSION;
 use vfm_vision::markers::DICTIONARY_NAME;
@@ -94,6 +95,9 @@ pub struct TwinCamera {
     marker_sites: Vec<(usize, f64)>,
     /// The 30 Hz grid, by physics step from the first frame.
     schedule: Option<vfm_core::FrameSchedule>,
+    /// Each geom's own visibility group, restored on geoms in view; `None` when a light casts
+    /// shadows (a geom out of view may shade one in view, so none is culled).
+    geom_groups: Option<Vec<i32>>,
 }
 
 /// A tracking window's corners lie on this grid of sensor pixels, so that its JPEG blocks are the
@@ -106,6 +110,9 @@ const WINDOW_SIZE_STEP_PX: u32 = 32;
 const WINDOW_MARGIN_PX: f64 = 24.0;
 /// A window larger than this share of the sensor is rendered as the whole frame.
 const MAX_WINDOW_SHARE: f64 = 0.6;
+/// The visibility group a geom out of a frame's view is moved to: one the renderers hide (MuJoCo
+/// shows groups 0-2 by default; the models put nothing in 5).
+const CULLED_GROUP: i32 = 5;
 /// Pixel pitch of the sensor MuJoCo is given for a window (m): only ratios matter.
 const PIXEL_PITCH_M: f32 = 1e-6;
 
@@ -145,6 +152,8 @@ impl TwinCamera {
         for (site, name) in object_marker_sites(model) {
             marker_sites.push((site, marker_user(model, site, &name)?.1 * 1e-3));
         }
+        let shadows = tracking_model.light_castshadow().iter().any(|&c| c);
+        let geom_groups = (!shadows).then(|| tracking_model.geom_group().to_vec());
         let whole = renderer_of(&tracking_model, camera_id, IMAGE_WIDTH, IMAGE_HEIGHT)?;
         Ok(Self {
             data: MjData::new(Box::new(tracking_model)),
@@ -154,6 +163,7 @@ impl TwinCamera {
             camera_id,
             marker_sites,
             schedule: None,
+            geom_groups,
         })
     }
 
@@ -286,6 +296,7 @@ impl TwinCamera {
                 ];
             }
         }
+        self.cull_geoms_out_of(rect);
         let renderer = if whole {
             &mut self.whole
         } else {
@@ -311,6 +322,49 @@ impl TwinCamera {
         } else {
             frame.in_window(rect.x, rect.y, w, h)?
         })
+    }
+
+    /// Hides the geoms whose bounding spheres lie wholly outside the frustum of `rect` (a pixel
+    /// more on each side, against the rasteriser's rounding): they draw no pixel of it, and every
+    /// frame's triangles cost llvmpipe whatever the window's size (the arm's capsules are most
+    /// of a small window's render). Planes, unbounded, always stay.
+    fn cull_geoms_out_of(&mut self, rect: PixelRect) {
+        let Some(groups) = &self.geom_groups else {
+            return;
+        };
+        let (cam_pos, cam_rot) = camera_pose_cv(&self.data, self.camera_id);
+        let k = &self.intrinsics;
+        // inward normals of the window's four side planes, in the camera's frame
+        let (left, right) = (
+            (f64::from(rect.x) - 1.0 - k.cx) / k.fx,
+            (f64::from(rect.x + rect.width) + 1.0 - k.cx) / k.fx,
+        );
+        let (top, bottom) = (
+            (f64::from(rect.y) - 1.0 - k.cy) / k.fy,
+            (f64::from(rect.y + rect.height) + 1.0 - k.cy) / k.fy,
+        );
+        let planes = [
+            Vector3::new(1.0, 0.0, -left).normalize(),
+            Vector3::new(-1.0, 0.0, right).normalize(),
+            Vector3::new(0.0, 1.0, -top).normalize(),
+            Vector3::new(0.0, -1.0, bottom).normalize(),
+        ];
+        let in_view: Vec<bool> = (0..groups.len())
+            .map(|g| {
+                let r = self.data.model().geom_rbound()[g];
+                if r <= 0.0 {
+                    return true;
+                }
+                let p = self.data.geom_xpos()[g];
+                let c = cam_rot.transpose() * (Vector3::new(p[0], p[1], p[2]) - cam_pos);
+                c.z > -r && planes.iter().all(|n| n.dot(&c) > -r)
+            })
+            .collect();
+        // SAFETY: only the visibility groups change; nothing holds a reference into the model.
+        let model = unsafe { self.data.model_mut() };
+        for ((group, &own), shown) in model.geom_group_mut().iter_mut().zip(groups).zip(in_view) {
+            *group = if shown { own } else { CULLED_GROUP };
+        }
     }
 
     /// The 30 Hz clock in simulated time: a frame and its time stamp (the simulated time it shows)
@@ -369,6 +423,10 @@ fn renderer_of(
         .depth(false)
         .camera(MjvCamera::new_fixed(camera_id))
         .build(model)
+        .map(|mut renderer| {
+            renderer.opts_mut().geomgroup[CULLED_GROUP as usize] = 0;
+            renderer
+        })
         .map_err(|e| CameraError::Renderer(format!("{e:?}")))
 }
 
@@ -491,10 +549,8 @@ pub fn pose_kinematically(
         let servoed = model
             .name_to_id(MjtObjBase::mjOBJ_JOINT, ARM_JOINTS[0])
             .is_some();
-        let fixed_arm = !servoed
-            && model
-                .name_to_id(MjtObjBase::mjOBJ_BODY, "base_link")
-                .is_some();
+        let fixed_arm =
+            twin.config().scene == SceneKind::Full && twin.config().arm == ArmMode::Fixed;
         if fixed_arm && (inclination_deg - twin.config().inclination_deg).abs() > 1e-9 {
             return Err(CameraError::Twin(TwinError::InvalidSetting(format!(
                 "the arm is compiled rigid at {}°: posing it at {inclination_deg}° needs \

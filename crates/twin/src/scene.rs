@@ -493,6 +493,9 @@ impl ParsedScene {
                 })?;
             }
         }
+        // With its joints gone the arm is rigid on the world: fusing the jointless bodies into
+        // their parents takes them out of every step's kinematics and inertia passes.
+        self.spec.compiler_mut().set_fusestatic(true);
         Ok(())
     }
 

@@ -50,9 +50,10 @@ pub enum ArmMode {
     /// [`Twin::set_inclination_deg`]; posing it kinematically works at any inclination).
     #[default]
     Servoed,
-    /// The arm's bodies welded at the inclined pose, the joints and servos compiled away: a run at
-    /// one inclination, as every manipulation is (the arm holds still while the finger works),
-    /// with 7 fewer degrees of freedom to step (a step takes 30 % less time; the disk's drift
+    /// The arm's bodies welded at the inclined pose, the joints and servos compiled away and the
+    /// jointless bodies fused into their parents: a run at one inclination, as every manipulation
+    /// is (the arm holds still while the finger works), with 7 fewer degrees of freedom and 14
+    /// fewer bodies to step (a step takes 40 % less time; the disk's drift
     /// moves +0.7 % at 200 Hz, +0.5 % at 250 Hz and +3.3 % at 150 Hz, where the servoed arm's
     /// joints take part in the slow stick-slip).
     Fixed,
