@@ -120,7 +120,7 @@ pub struct RigFlags {
     #[arg(long)]
     pub camera_latency_frames: Option<usize>,
     /// The full scene's arm: `fixed` = its bodies welded at the inclined pose, as the arm holds
-    /// still while the finger works (a step takes 30 % less time); `servoed` = the Gen3's joints
+    /// still while the finger works (a step takes 40 % less time); `servoed` = the Gen3's joints
     /// on their position servos (the disk drifts 0.7 % slower at 200 Hz, 3 % at 150 Hz; see
     /// docs/user-guide.md) [default: fixed; servoed with --view, which tilts the arm live].
     #[arg(long, value_enum)]
