@@ -332,6 +332,9 @@ fn an_arm_welded_at_its_pose_holds_the_plane_and_drives_the_disk_as_the_servoed_
             "{inclination}°: servoed {a:.3}°, fixed {b:.3}°"
         );
         assert!(fixed.model().ffi().nv + 7 == servoed.model().ffi().nv);
+        // the welded arm's jointless bodies are fused into their parents, every part still drawn
+        assert!(fixed.model().ffi().nbody + 7 <= servoed.model().ffi().nbody);
+        assert_eq!(fixed.model().ffi().ngeom, servoed.model().ffi().ngeom);
         assert!(fixed.set_inclination_deg(10.0).is_err());
     }
     // (250 Hz drives the disk out of the grasp within 1 s)
