@@ -134,15 +134,21 @@ def bench(j):
     body = table(["scene", "real time", "cost over the finger scene", "loop overhead"], rows)
     c = j.get("camera")
     if c:
-        body += "\n\n" + table(["camera frame (ms)", "render + read-back", "realism", "detection", "fit", "position error (mm)"],
+        cpu = "total_cpu_ms" in c
+        body += "\n\n" + table(["camera frame (ms)", "render + read-back", "realism", "detection", "fit"]
+                               + (["CPU time, all threads (render)"] if cpu else []) + ["position error (mm)"],
                                [[f"{c['total_ms']:.1f}", f"{c['render_ms']:.1f}", f"{c['degrade_ms']:.1f}", f"{c['detect_ms']:.1f}",
-                                 f"{c['fit_ms']:.1f}", f"{c['position_error_mean_mm']:.2f}"]])
+                                 f"{c['fit_ms']:.1f}"] + ([f"{c['total_cpu_ms']:.1f} ({c['render_cpu_ms']:.1f})"] if cpu else [])
+                                + [f"{c['position_error_mean_mm']:.2f}"]])
     loop = j.get("closed_loop")
     if loop:
         body += "\n\n" + table(["closed loop (wall s per simulated s)", "truth", "camera, one thread", "camera, two threads"],
                                [["goal (14, -12) mm, full scene, arm fixed", f"{loop['truth_s_per_s']:.2f}",
                                  f"{loop['camera_one_thread_s_per_s']:.2f} (+{loop['camera_cost_one_thread'] * 100:.0f} %)",
-                                 f"{loop['camera_two_threads_s_per_s']:.2f} (+{loop['camera_cost_two_threads'] * 100:.0f} %)"]])
+                                 f"{loop['camera_two_threads_s_per_s']:.2f} (+{loop['camera_cost_two_threads'] * 100:.0f} %)"]]
+                               + ([["the same, CPU s (all threads) per simulated s", f"{loop['truth_cpu_s_per_s']:.2f}",
+                                    f"{loop['camera_one_thread_cpu_s_per_s']:.2f}", f"{loop['camera_two_threads_cpu_s_per_s']:.2f}"]]
+                                  if "truth_cpu_s_per_s" in loop else []))
     return f"`vfm bench --camera` on {m['cores']} cores ({m['cpu']}), built from `{m['commit']}`", body
 
 

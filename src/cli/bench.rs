@@ -8,6 +8,7 @@ use clap::Args;
 use serde::Serialize;
 
 use vfm_core::Spin;
+use vfm_experiments::cpu_time::process_cpu_s;
 use vfm_twin::{ArmMode, SceneKind, Twin, TwinConfig};
 
 #[derive(Debug, Args)]
@@ -161,7 +162,8 @@ struct BenchResults {
 }
 
 /// One goal (to (14, −12) mm, the full scene with the arm welded, as `vfm goto` runs it) run three
-/// ways, wall seconds per simulated second.
+/// ways, wall seconds per simulated second, and CPU seconds (all threads) per simulated second:
+/// the wall time one core would take.
 #[derive(Debug, Serialize)]
 struct ClosedLoopBench {
     /// MuJoCo's ground truth at the frame times.
@@ -173,13 +175,16 @@ struct ClosedLoopBench {
     /// What the camera adds to a truth run, on one thread and on two (0.45 = 45 %).
     camera_cost_one_thread: f64,
     camera_cost_two_threads: f64,
+    truth_cpu_s_per_s: f64,
+    camera_one_thread_cpu_s_per_s: f64,
+    camera_two_threads_cpu_s_per_s: f64,
 }
 
 fn bench_closed_loop() -> anyhow::Result<ClosedLoopBench> {
     use vfm_core::control::{GoalController, GOAL_TOLERANCE_M};
     use vfm_twin::{PoseMode, TwinRig};
     let goal = [14e-3, -12e-3];
-    let run = |mode: PoseMode, threaded: bool| -> anyhow::Result<f64> {
+    let run = |mode: PoseMode, threaded: bool| -> anyhow::Result<(f64, f64)> {
         // as `vfm goto` runs it: the arm welded at its pose
         let twin = Twin::new(TwinConfig {
             arm: ArmMode::Fixed,
@@ -199,7 +204,7 @@ fn bench_closed_loop() -> anyhow::Result<ClosedLoopBench> {
         } else {
             rig
         };
-        let t = Instant::now();
+        let (t, cpu) = (Instant::now(), process_cpu_s());
         let report = vfm_core::run_controller(
             &mut rig,
             &mut GoalController::direct(goal, GOAL_TOLERANCE_M),
@@ -208,29 +213,41 @@ fn bench_closed_loop() -> anyhow::Result<ClosedLoopBench> {
             |_| {},
         )?;
         // the whole run on the rig's clock: the rest frames, the drive, the settle
-        Ok(t.elapsed().as_secs_f64() / report.time_s.max(1e-9))
+        let simulated_s = report.time_s.max(1e-9);
+        Ok((
+            t.elapsed().as_secs_f64() / simulated_s,
+            (process_cpu_s() - cpu) / simulated_s,
+        ))
     };
-    let truth = run(PoseMode::Truth, false)?;
-    let one = run(PoseMode::Camera, false)?;
-    let two = run(PoseMode::Camera, true)?;
+    let (truth, truth_cpu) = run(PoseMode::Truth, false)?;
+    let (one, one_cpu) = run(PoseMode::Camera, false)?;
+    let (two, two_cpu) = run(PoseMode::Camera, true)?;
     let bench = ClosedLoopBench {
         truth_s_per_s: truth,
         camera_one_thread_s_per_s: one,
         camera_two_threads_s_per_s: two,
         camera_cost_one_thread: one / truth - 1.0,
         camera_cost_two_threads: two / truth - 1.0,
+        truth_cpu_s_per_s: truth_cpu,
+        camera_one_thread_cpu_s_per_s: one_cpu,
+        camera_two_threads_cpu_s_per_s: two_cpu,
     };
     println!(
         "closed loop (goal (14, -12) mm, full scene, arm fixed): truth {:.2} s per simulated s \
          ({:.2}x real time); camera {:.2} on one thread (+{:.0} %, {:.2}x real time), {:.2} with the \
-         delayed frame on a second thread (+{:.0} %)",
+         delayed frame on a second thread (+{:.0} %); CPU s per simulated s (one core's time): \
+         truth {:.2}, camera {:.2} ({:.2}x real time on one core), {:.2} on two threads",
         truth,
         1.0 / truth,
         one,
         bench.camera_cost_one_thread * 100.0,
         1.0 / one,
         two,
-        bench.camera_cost_two_threads * 100.0
+        bench.camera_cost_two_threads * 100.0,
+        truth_cpu,
+        one_cpu,
+        1.0 / one_cpu,
+        two_cpu
     );
     Ok(bench)
 }
@@ -286,6 +303,10 @@ struct CameraBench {
     /// The rest of the tracker: grey conversion, the markers' poses, the plane fit, frame O.
     fit_ms: f64,
     total_ms: f64,
+    /// CPU time on all threads: the render (llvmpipe rasterises on several threads, so its wall
+    /// time above undercounts it) and the whole frame (what the issue's 10 ms is about).
+    render_cpu_ms: f64,
+    total_cpu_ms: f64,
     /// The check's accuracy on these frames (the same figures `vfm camera-check` reports).
     position_error_mean_mm: f64,
 }
@@ -308,11 +329,14 @@ fn bench_camera() -> anyhow::Result<CameraBench> {
         opencv_detect_ms: report.opencv_detect_ms,
         fit_ms,
         total_ms: report.render_ms + report.degrade_ms + report.detect_ms,
+        render_cpu_ms: report.render_cpu_ms,
+        total_cpu_ms: report.frame_cpu_ms,
         position_error_mean_mm: report.position_error_mm.mean,
     };
     println!(
         "camera frame ({} frames, 640x480, webcam realism): {:.1} ms = render + read-back {:.1}, \
-         realism {:.1}, detection {:.1} (OpenCV's own {:.1}), fit {:.1}; position error {:.2} mm mean",
+         realism {:.1}, detection {:.1} (OpenCV's own {:.1}), fit {:.1}; CPU time {:.1} ms (render \
+         {:.1}, on every thread); position error {:.2} mm mean",
         bench.frames,
         bench.total_ms,
         bench.render_ms,
@@ -320,6 +344,8 @@ fn bench_camera() -> anyhow::Result<CameraBench> {
         bench.detect_ms,
         bench.opencv_detect_ms,
         bench.fit_ms,
+        bench.total_cpu_ms,
+        bench.render_cpu_ms,
         bench.position_error_mean_mm
     );
     Ok(bench)

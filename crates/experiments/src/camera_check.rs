@@ -4,6 +4,8 @@
 
 use std::time::Instant;
 
+use crate::cpu_time::process_cpu_s;
+
 use rand::{Rng, SeedableRng};
 use serde::Serialize;
 
@@ -131,6 +133,11 @@ pub struct CameraCheckReport {
     pub detect_fps: f64,
     /// Mean per frame: the realism knobs (0 on clean frames).
     pub degrade_ms: f64,
+    /// Mean per frame, CPU time on all the process's threads: the render (llvmpipe rasterises on
+    /// several, so it exceeds `render_ms` on a machine with cores to spare), and the whole frame
+    /// (render, realism, tracker).
+    pub render_cpu_ms: f64,
+    pub frame_cpu_ms: f64,
     pub degradation: Degradation,
     pub max_offset_mm: f64,
     pub max_inclination_deg: f64,
@@ -176,6 +183,7 @@ pub fn run_camera_check(
     let mut rng = rand::rngs::StdRng::seed_from_u64(config.seed);
     let (mut render_s, mut detect_s, mut raw_s, mut wrapper_s, mut degrade_s) =
         (0.0, 0.0, 0.0, 0.0, 0.0);
+    let (mut render_cpu_s, mut frame_cpu_s) = (0.0, 0.0);
     let mut markers_used = 0u64;
     let mut results = Vec::with_capacity(config.frames);
     for index in 0..config.frames {
@@ -187,6 +195,7 @@ pub fn run_camera_check(
         pose_kinematically(&mut twin, inclination_deg, r * a.cos(), r * a.sin(), yaw)?;
         let visible = visible_object_markers(&mut twin, &camera)?;
         let reference_visible = marker_visible(&mut twin, &camera, REFERENCE_MARKER_GEOM)?;
+        let cpu0 = process_cpu_s();
         let t0 = Instant::now();
         // the tracking loop's frame (the window of the sensor the markers occupy), or the whole
         let rendered = if config.whole_frames {
@@ -195,6 +204,7 @@ pub fn run_camera_check(
             camera.render_tracking(&twin)?
         };
         render_s += t0.elapsed().as_secs_f64();
+        render_cpu_s += process_cpu_s() - cpu0;
         let t1 = Instant::now();
         let frame = config.degradation.apply(
             &rendered,
@@ -208,6 +218,7 @@ pub fn run_camera_check(
         let observation =
             tracker.observe(&frame, index as f64 / vfm_twin::camera::CAMERA_RATE_HZ)?;
         detect_s += t2.elapsed().as_secs_f64();
+        frame_cpu_s += process_cpu_s() - cpu0;
         // Our detector wrapper against OpenCV's bare detectMarkers on the same grey frame, in
         // alternating order so that cache warmth favours neither.
         let gray = frame.to_gray()?;
@@ -315,6 +326,8 @@ pub fn run_camera_check(
         render_fps: n / render_s,
         detect_fps: n / detect_s,
         degrade_ms: degrade_s / n * 1e3,
+        render_cpu_ms: render_cpu_s / n * 1e3,
+        frame_cpu_ms: frame_cpu_s / n * 1e3,
         degradation: config.degradation,
         max_offset_mm: config.max_offset_m * 1e3,
         max_inclination_deg: config.max_inclination_deg,

@@ -5,6 +5,7 @@
 
 pub mod calibrate;
 pub mod camera_check;
+pub mod cpu_time;
 pub mod drift;
 mod drift_log;
 pub mod full_state;
