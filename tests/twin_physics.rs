@@ -335,6 +335,14 @@ fn an_arm_welded_at_its_pose_holds_the_plane_and_drives_the_disk_as_the_servoed_
         // the welded arm's jointless bodies are fused into their parents, every part still drawn
         assert!(fixed.model().ffi().nbody + 7 <= servoed.model().ffi().nbody);
         assert_eq!(fixed.model().ffi().ngeom, servoed.model().ffi().ngeom);
+        // ... and the links' geoms, now on the world, are named after them (the Rerun view)
+        assert!(fixed
+            .model()
+            .name_to_id(
+                mujoco_rs::prelude::MjtObjBase::mjOBJ_GEOM,
+                "shoulder_link_geom0"
+            )
+            .is_some());
         assert!(fixed.set_inclination_deg(10.0).is_err());
     }
     // (250 Hz drives the disk out of the grasp within 1 s)

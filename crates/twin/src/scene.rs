@@ -444,6 +444,7 @@ impl ParsedScene {
         use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
         let model = self.compile_model()?;
         let mut frames = Vec::with_capacity(7);
+        let mut welded_bodies = Vec::with_capacity(7);
         for (name, &q) in ARM_JOINTS.iter().zip(joint_rad) {
             let missing =
                 || TwinError::InvalidSetting(format!("the scene has no arm joint `{name}`"));
@@ -468,6 +469,7 @@ impl ParsedScene {
                 .ok_or_else(missing)?
                 .to_string();
             frames.push((name, body_name, model.body_pos()[body], frame));
+            welded_bodies.push(body);
         }
         for (joint, body_name, pos, frame) in frames {
             let body = self
@@ -494,7 +496,29 @@ impl ParsedScene {
             }
         }
         // With its joints gone the arm is rigid on the world: fusing the jointless bodies into
-        // their parents takes them out of every step's kinematics and inertia passes.
+        // their parents takes them out of every step's kinematics and inertia passes. Their
+        // unnamed geoms are named after their bodies first, so that a viewer still tells the
+        // links apart (`shoulder_link_geom0`) once they hang off the world.
+        let fused: Vec<String> = (1..model.ffi().nbody as usize)
+            .filter(|&b| model.body_jntnum()[b] == 0 || welded_bodies.contains(&b))
+            .filter_map(|b| model.id_to_name(MjtObjBase::mjOBJ_BODY, b))
+            .map(str::to_string)
+            .collect();
+        for body_name in fused {
+            let Some(body) = self.spec.body_mut(&body_name) else {
+                continue;
+            };
+            let mut unnamed = 0;
+            for geom in body.geom_iter_mut(false) {
+                if geom.name().is_empty() {
+                    let name = format!("{body_name}_geom{unnamed}");
+                    geom.set_name(&name).map_err(|e| {
+                        TwinError::InvalidSetting(format!("naming geom `{name}`: {e:?}"))
+                    })?;
+                    unnamed += 1;
+                }
+            }
+        }
         self.spec.compiler_mut().set_fusestatic(true);
         Ok(())
     }
