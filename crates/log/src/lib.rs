@@ -38,8 +38,9 @@
 //!
 //! # Entity tree
 //! See [`paths`]. `world` is `RIGHT_HAND_Z_UP`; the model's bodies nest as in MuJoCo's kinematic
-//! tree (`world/arm_mount/base_link/shoulder_link/...`), each with its transform relative to its
-//! parent and its geoms under `<body>/geoms/<geom>` (static).
+//! tree (`world/arm_mount/base_link/shoulder_link/...` with the servoed arm; a welded arm's links
+//! are fused into the world, their geoms `world/geoms/shoulder_link_geom0`, ...), each with its
+//! transform relative to its parent and its geoms under `<body>/geoms/<geom>` (static).
 
 mod args;
 mod blueprint;
