@@ -190,8 +190,20 @@ fn goto_with_an_orientation_reports_its_final_orientation_error() {
 
 #[test]
 fn rig_commands_fail_clearly_on_bad_input() {
-    let cases: [(&[&str], &str); 9] = [
+    let cases: [(&[&str], &str); 10] = [
         (&["track", "--path", "zigzag"], "unknown path `zigzag`"),
+        (
+            &[
+                "export-model",
+                "--scene",
+                "finger",
+                "--arm",
+                "fixed",
+                "--out",
+                "/tmp/vfm-never-written",
+            ],
+            "the finger scene has no arm",
+        ),
         (
             &[
                 "goto", "--x-mm", "1", "--y-mm", "1", "--view", "--arm", "fixed",

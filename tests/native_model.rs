@@ -202,6 +202,40 @@ fn exported_model_loads_in_mujoco_and_drifts_as_vfm_sim() {
     std::fs::remove_dir_all(&out).ok();
 }
 
+/// `vfm export-model --arm fixed --inclination-deg 20`: the full scene with the Gen3 welded at a
+/// 20° tilt, as `vfm goto` and the experiments step it, loads in plain MuJoCo (XML and `.mjb`)
+/// without the arm's joints or its fused bodies, and drifts as the twin does.
+#[test]
+fn exported_welded_arm_scene_loads_in_mujoco_and_drifts_as_the_twin() {
+    let out = std::env::temp_dir().join(format!("vfm-export-welded-{}", std::process::id()));
+    std::fs::remove_dir_all(&out).ok();
+    let config = TwinConfig {
+        arm: vfm_twin::ArmMode::Fixed,
+        inclination_deg: 20.0,
+        ..sim_config(SceneKind::Full, SHIPPED_OBJECT)
+    };
+    let exported = export_model(&config, SIM_START, &out).unwrap();
+    let servoed =
+        vfm_twin::scene::load_scene(&ModelSource::Embedded, SceneKind::Full, SHIPPED_OBJECT)
+            .unwrap()
+            .model;
+    let from_xml = MjModel::from_xml(&exported.xml).unwrap();
+    assert!(from_xml
+        .name_to_id(MjtObjBase::mjOBJ_JOINT, vfm_twin::names::ARM_JOINTS[0])
+        .is_none());
+    assert_eq!(from_xml.ffi().nv + 7, servoed.ffi().nv);
+    assert!(from_xml.ffi().nbody + 7 <= servoed.ffi().nbody);
+    let sim = sim_drift_mm_s(config);
+    assert_within_1_percent(
+        "exported welded scene.xml",
+        keyframe_drift_mm_s(from_xml),
+        sim,
+    );
+    let from_mjb = keyframe_drift_mm_s(MjModel::from_mjb(&exported.mjb).unwrap());
+    assert_within_1_percent("exported welded scene.mjb", from_mjb, sim);
+    std::fs::remove_dir_all(&out).ok();
+}
+
 /// `vfm …` under a fresh X server (Xvfb, software GL), as a headless machine runs the viewer.
 fn under_xvfb(args: &[&str]) -> std::process::Output {
     let output = std::process::Command::new("xvfb-run")

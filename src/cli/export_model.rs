@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 use vfm_core::Spin;
 use vfm_twin::export::{export_model, DriftStart, DRIFT_START_KEY};
-use vfm_twin::{Grip, ObjectKind, SceneKind, TwinConfig};
+use vfm_twin::{ArmMode, Grip, ObjectKind, SceneKind, TwinConfig};
 
 #[derive(Debug, Args)]
 pub struct ExportModelArgs {
@@ -33,10 +33,15 @@ pub struct ExportModelArgs {
     /// Steering angle θ (deg) in the keyframe.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub steer_deg: f64,
-    /// Inclination (deg): the finger scene's gravity is tilted by it (the full scene's arm is
-    /// tilted in MuJoCo, so it exports level).
+    /// Inclination (deg): the finger scene's gravity is tilted by it; the full scene's servoed
+    /// arm exports level (tilt it in MuJoCo), a welded one at the inclination.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub inclination_deg: f64,
+    /// The full scene's arm: `servoed` (default, as `vfm sim` runs it) = the Gen3 on its joint
+    /// servos; `fixed` = welded at the inclined pose with its jointless bodies fused, as `vfm goto`
+    /// and `vfm experiment` run it by default.
+    #[arg(long, value_enum)]
+    pub arm: Option<ArmMode>,
     /// Output folder: <scene>.xml, <scene>.mjb, assets/.
     #[arg(long)]
     pub out: PathBuf,
@@ -44,6 +49,9 @@ pub struct ExportModelArgs {
 
 pub fn run(args: ExportModelArgs) -> anyhow::Result<()> {
     let object: ObjectKind = args.object.parse()?;
+    if args.scene == SceneKind::Finger && args.arm.is_some() {
+        anyhow::bail!("--arm sets the full scene's Gen3, and the finger scene has no arm");
+    }
     super::rig_args::check_erm_hz("--freq-hz", args.freq_hz, true)?;
     super::rig_args::check_steer_deg("--steer-deg", args.steer_deg)?;
     let models = super::rig_args::model_source(args.models.as_deref(), args.params.as_deref())?;
@@ -55,6 +63,7 @@ pub fn run(args: ExportModelArgs) -> anyhow::Result<()> {
         grip: Grip::Force { newtons },
         steer_start_rad: args.steer_deg.to_radians(),
         models,
+        arm: args.arm.unwrap_or(ArmMode::Servoed),
         ..TwinConfig::default()
     };
     let start = DriftStart {

@@ -8,8 +8,9 @@ use std::path::{Path, PathBuf};
 use mujoco_rs::prelude::*;
 use vfm_core::Spin;
 
+use super::arm;
 use super::scene::{parse_scene, SceneKind, MODEL_ASSETS};
-use super::sim::{Twin, TwinConfig};
+use super::sim::{ArmMode, Twin, TwinConfig};
 use super::TwinError;
 
 /// The keyframe that starts a `vfm sim` run.
@@ -100,15 +101,35 @@ pub fn export_model(
 ) -> Result<ExportedModel, TwinError> {
     config.validate()?;
     let keyframe = drift_start_keyframe(config, start)?;
-    let mut parsed = parse_scene(&config.models, config.scene, config.object, Some(&keyframe))?;
+    let welded = config.scene == SceneKind::Full && config.arm == ArmMode::Fixed;
+    let mut parsed = if welded {
+        // The arm is welded on the scene as it is (its keyframe is the servoed arm's), then the
+        // welded twin's state goes in as the keyframe: what `vfm goto` and the experiments step.
+        let mut parsed = parse_scene(&config.models, config.scene, config.object, None)?;
+        parsed.fix_arm_at(&arm::inclined_pose_rad(config.inclination_deg))?;
+        let twin = drift_start_twin(config, start)?;
+        let data = twin.data();
+        let key = parsed.spec.add_key();
+        key.set_name(DRIFT_START_KEY)
+            .map_err(|e| TwinError::InvalidSetting(format!("naming the keyframe: {e:?}")))?;
+        key.set_time(data.time());
+        key.set_qpos(data.qpos());
+        key.set_qvel(data.qvel());
+        key.set_act(data.act());
+        key.set_ctrl(data.ctrl());
+        parsed
+    } else {
+        parse_scene(&config.models, config.scene, config.object, Some(&keyframe))?
+    };
     if config.scene == SceneKind::Finger {
         // The finger scene has no arm to tilt: its inclination is gravity's, as in the twin.
         let a = config.inclination_deg.to_radians();
         parsed.spec.option_mut().gravity = [0.0, 9.81 * a.sin(), -9.81 * a.cos()];
-    } else if config.inclination_deg != 0.0 {
+    } else if config.inclination_deg != 0.0 && !welded {
         return Err(TwinError::InvalidSetting(
             "the full scene's inclination is the arm's pose, which the keyframe carries: export \
-             it at 0 deg and tilt the arm in MuJoCo, or export --scene finger"
+             it at 0 deg and tilt the arm in MuJoCo, export it with the arm welded at the \
+             inclination (--arm fixed), or export --scene finger"
                 .into(),
         ));
     }
