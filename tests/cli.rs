@@ -190,8 +190,23 @@ fn goto_with_an_orientation_reports_its_final_orientation_error() {
 
 #[test]
 fn rig_commands_fail_clearly_on_bad_input() {
-    let cases: [(&[&str], &str); 10] = [
+    let far_path = std::env::temp_dir().join(format!("vfm-far-path-{}.csv", std::process::id()));
+    std::fs::write(&far_path, "x_mm,y_mm\n0,0\n100,0\n").unwrap();
+    let far_path = far_path.to_str().unwrap();
+    let cases: [(&[&str], &str); 13] = [
         (&["track", "--path", "zigzag"], "unknown path `zigzag`"),
+        (
+            &["goto", "--x-mm", "nan", "--y-mm", "0"],
+            "the goal (NaN, 0) mm is not a finite point",
+        ),
+        (
+            &["goto", "--x-mm", "40", "--y-mm", "0"],
+            "beyond the disk's reach",
+        ),
+        (
+            &["track", "--path", far_path],
+            "(point 2) (100.0, 0.0) mm is 100.0 mm from O, beyond the disk's reach",
+        ),
         (
             &[
                 "export-model",

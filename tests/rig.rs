@@ -338,6 +338,31 @@ fn track_camera_on_a_rendered_video_of_known_poses_is_within_half_a_millimetre()
     );
 }
 
+/// `track-camera` on a file OpenCV opens but cannot decode (a corrupt JPEG) stops with an error
+/// naming it and writes no pose file.
+#[test]
+fn track_camera_on_a_corrupt_file_says_so_and_writes_nothing() {
+    let dir = temp_dir("track-camera-corrupt");
+    let corrupt = dir.join("frame.jpg");
+    std::fs::write(&corrupt, b"\xff\xd8 not a JPEG").unwrap();
+    let rig = rig_file("track-camera-corrupt", "/dev/ttyVFM-not-needed", "0");
+    let poses = dir.join("poses");
+    let out = vfm()
+        .args(["track-camera", "--rig", rig.to_str().unwrap(), "--camera"])
+        .arg(&corrupt)
+        .arg("--out")
+        .arg(&poses)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("frame.jpg") && stderr.contains("nothing written"),
+        "{stderr}"
+    );
+    assert!(!poses.join("poses.csv").exists() && !poses.join("poses.json").exists());
+}
+
 /// The printed sheet is at true scale: its resolution is in the file, ArUco finds the reference
 /// and the object's markers in it, and a 12 mm marker spans 12 mm at that resolution.
 #[test]

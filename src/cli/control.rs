@@ -85,8 +85,43 @@ struct GotoOutput<'a> {
     run: &'a RunReport,
 }
 
+/// Refuses, before any rig starts, a point (frame O, m) that is not finite or lies further from O
+/// than the grasped object reaches: driving there would push the pad off its contact face.
+fn check_within_reach(
+    rig: &RigArgs,
+    what: &str,
+    points_m: impl Iterator<Item = [f64; 2]>,
+) -> anyhow::Result<()> {
+    let object = rig.twin_config()?.object;
+    let reach_m = vfm_twin::scene::grasp_reach_m(&rig.model_source()?, object)?;
+    for (i, [x, y]) in points_m.enumerate() {
+        let at = if i == 0 && what == "the goal" {
+            String::new()
+        } else {
+            format!(" (point {})", i + 1)
+        };
+        anyhow::ensure!(
+            x.is_finite() && y.is_finite(),
+            "{what}{at} ({}, {}) mm is not a finite point",
+            x * 1e3,
+            y * 1e3
+        );
+        anyhow::ensure!(
+            x.hypot(y) <= reach_m,
+            "{what}{at} ({:.1}, {:.1}) mm is {:.1} mm from O, beyond the {object}'s reach of \
+             {:.1} mm: further out the pad would leave its contact face",
+            x * 1e3,
+            y * 1e3,
+            x.hypot(y) * 1e3,
+            reach_m * 1e3
+        );
+    }
+    Ok(())
+}
+
 pub fn goto(mut args: GotoArgs) -> anyhow::Result<()> {
     let goal = [args.x_mm * 1e-3, args.y_mm * 1e-3];
+    check_within_reach(&args.rig, "the goal", std::iter::once(goal))?;
     let settings = args.rig.settings(Some(interrupt_flag()))?;
     // The recorder first: `--connect` to no viewer fails before the rig starts.
     let mut recorder = recorder_for(&args.rerun, &args.rig)?;
@@ -229,6 +264,11 @@ struct TrackOutput<'a> {
 
 pub fn track(mut args: TrackArgs) -> anyhow::Result<()> {
     let path = Path::parse(&args.path)?;
+    check_within_reach(
+        &args.rig,
+        &format!("path `{}`", path.name),
+        path.points_m.iter().copied(),
+    )?;
     let settings = args.rig.settings(Some(interrupt_flag()))?;
     let mut recorder = recorder_for(&args.rerun, &args.rig)?;
     // MuJoCo's viewer can tilt the grasp live: the arm on its servos

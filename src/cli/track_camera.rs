@@ -158,6 +158,13 @@ pub fn run(args: TrackCameraArgs) -> anyhow::Result<()> {
     }
     bar.finish_and_clear();
     recorder.flush();
+    // nothing to write: a source that opens but yields no frame (an unreadable file) is an error
+    anyhow::ensure!(
+        !frames.is_empty(),
+        "{} gave no frame (an unreadable or corrupt file?): nothing written to {}",
+        file.camera_text,
+        args.out.display()
+    );
     let tracked = frames.iter().filter(|f| f.tracked).count() as u64;
     let mut by_reason = std::collections::BTreeMap::new();
     for f in frames.iter().filter_map(|f| f.not_tracked.as_ref()) {
@@ -213,9 +220,6 @@ pub fn run(args: TrackCameraArgs) -> anyhow::Result<()> {
         },
         args.out.display()
     );
-    if report.frames == 0 {
-        anyhow::bail!("the camera gave no frame");
-    }
     Ok(())
 }
 

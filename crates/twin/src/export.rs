@@ -137,7 +137,7 @@ pub fn export_model(
     let model = parsed.compile_model()?;
     let vfs_xml = save_xml(&parsed.spec)?;
 
-    let io = |path: &Path, e: std::io::Error| TwinError::ModelFile {
+    let io = |path: &Path, e: std::io::Error| TwinError::WriteFile {
         path: path.to_path_buf(),
         reason: e.to_string(),
     };

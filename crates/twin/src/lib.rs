@@ -32,6 +32,8 @@ pub enum TwinError {
     UnknownObject { name: String, known: String },
     #[error("cannot read model file {path}: {reason}")]
     ModelFile { path: PathBuf, reason: String },
+    #[error("cannot write {path}: {reason}")]
+    WriteFile { path: PathBuf, reason: String },
     #[error("MuJoCo cannot compile {scene}: {reason}")]
     ModelCompile { scene: String, reason: String },
     #[error("model is missing the {kind} `{name}` the twin drives")]
