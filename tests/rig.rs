@@ -94,7 +94,9 @@ impl Drop for Running {
 /// then `goto --rig rig.toml` reaching the goal.
 #[test]
 fn rig_init_virtual_finger_rig_check_and_goto_through_the_serial_path() {
-    let dir = temp_dir("rig-path");
+    // (not "rig-path": `rig_file("path", ..)` makes and first removes `vfm-rig-path-<pid>`, which
+    // took the virtual finger's info and logs away while it ran)
+    let dir = temp_dir("serial-path");
     let info = dir.join("virtual-finger.json");
     // what the virtual finger says, for the failure messages below (why it stopped, if it did)
     let finger_log = dir.join("virtual-finger.log");
@@ -108,12 +110,23 @@ fn rig_init_virtual_finger_rig_check_and_goto_through_the_serial_path() {
             "--info",
             info.to_str().unwrap(),
         ])
-        .stdout(Stdio::null())
+        .stdout(std::fs::File::create(dir.join("virtual-finger.out")).unwrap())
         .stderr(std::fs::File::create(&finger_log).unwrap())
         .spawn()
         .unwrap();
-    let _finger = Running(child);
-    let finger_said = || std::fs::read_to_string(&finger_log).unwrap_or_default();
+    let finger = std::cell::RefCell::new(Running(child));
+    let finger_said = || {
+        let status = match finger.borrow_mut().0.try_wait() {
+            Ok(Some(status)) => format!("exited ({status})"),
+            Ok(None) => "running".to_string(),
+            Err(e) => format!("status unknown ({e})"),
+        };
+        format!(
+            "[{status}] {}\n(its stdout) {}",
+            std::fs::read_to_string(&finger_log).unwrap_or_default(),
+            std::fs::read_to_string(dir.join("virtual-finger.out")).unwrap_or_default()
+        )
+    };
     let start = Instant::now();
     while !info.exists() {
         assert!(
@@ -183,6 +196,12 @@ fn rig_init_virtual_finger_rig_check_and_goto_through_the_serial_path() {
             "8",
             "--y-mm",
             "-6",
+            // At 5 frames a second the thesis' controller, which stops the ERM on the first frame
+            // inside 2 mm, sees the disk move 3.6 mm a frame at 200 Hz, and it coasts on through
+            // the camera's delay: final errors of 2.5-2.8 mm in 2 of 8 runs. At 175 Hz (about
+            // 9 mm/s) a frame is 1.8 mm, as a user slows the drive for a slow camera.
+            "--freq-hz",
+            "175",
             "--timeout-s",
             "60",
             "--rig",

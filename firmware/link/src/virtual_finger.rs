@@ -28,7 +28,7 @@ pub struct VirtualFingerConfig {
 }
 
 /// Ground truth of the simulated hardware, for tests.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlantSnapshot {
     /// True shaft angle from the switch edge, deg.
     pub shaft_angle_deg: f32,
@@ -44,6 +44,21 @@ pub struct PlantSnapshot {
     pub erm_pulse_period_ms: u16,
     /// Simulated milliseconds since spawn.
     pub sim_ms: u32,
+}
+
+impl Default for PlantSnapshot {
+    /// A finger at rest as it powers up: ERM off and driven continuously (duty cycle 1).
+    fn default() -> Self {
+        Self {
+            shaft_angle_deg: 0.0,
+            erm_hz: 0.0,
+            outputs: ActuatorOutputs::default(),
+            erm_commanded_hz: 0.0,
+            erm_duty_cycle: 1.0,
+            erm_pulse_period_ms: 0,
+            sim_ms: 0,
+        }
+    }
 }
 
 /// A running virtual finger; stops when dropped.
@@ -68,13 +83,18 @@ pub fn spawn(config: VirtualFingerConfig) -> Result<VirtualFinger, LinkError> {
     })?;
     let _ = device_end.set_timeout(Duration::from_millis(1));
     let stop = Arc::new(AtomicBool::new(false));
-    let snapshot = Arc::new(Mutex::new(PlantSnapshot::default()));
+    let server = FingerServer::new(Finger::new(config.finger, 0));
+    let plant = SimPlant::new(config.plant);
+    // The state before the first tick, there before `spawn` returns: a reader that comes before the
+    // thread's first tick sees the finger as it starts (ERM off, continuous drive), not a zeroed
+    // snapshot (a duty cycle of 0, which a world following the plant refuses).
+    let snapshot = Arc::new(Mutex::new(snapshot_of(&server, &plant, 0)));
     let thread = {
         let stop = Arc::clone(&stop);
         let snapshot = Arc::clone(&snapshot);
         thread::Builder::new()
             .name("vfm-virtual-finger".into())
-            .spawn(move || serve(device_end, config, &stop, &snapshot))
+            .spawn(move || serve(device_end, server, plant, &stop, &snapshot))
             .map_err(|source| LinkError::Io {
                 path: path.clone(),
                 source,
@@ -89,15 +109,33 @@ pub fn spawn(config: VirtualFingerConfig) -> Result<VirtualFinger, LinkError> {
     })
 }
 
+/// What the simulated hardware and the firmware show at `sim_ms`.
+fn snapshot_of(server: &FingerServer, plant: &SimPlant, sim_ms: u32) -> PlantSnapshot {
+    let t = server.finger().telemetry(sim_ms);
+    let sign = if t.erm_spin == Spin::Forward {
+        1.0
+    } else {
+        -1.0
+    };
+    PlantSnapshot {
+        shaft_angle_deg: plant.shaft_angle_deg(),
+        erm_hz: plant.erm_hz(),
+        outputs: server.finger().outputs(),
+        erm_commanded_hz: sign * f32::from(t.erm_frequency_hz),
+        erm_duty_cycle: t.erm_duty_cycle,
+        erm_pulse_period_ms: t.erm_pulse_period_ms,
+        sim_ms,
+    }
+}
+
 fn serve(
     mut port: TTYPort,
-    config: VirtualFingerConfig,
+    mut server: FingerServer,
+    mut plant: SimPlant,
     stop: &AtomicBool,
     snapshot: &Mutex<PlantSnapshot>,
 ) {
     let start = Instant::now();
-    let mut server = FingerServer::new(Finger::new(config.finger, 0));
-    let mut plant = SimPlant::new(config.plant);
     let mut sim_ms: u32 = 0;
     let mut input = [0u8; 64];
     let mut reply = [0u8; MAX_ENCODED_FRAME_LEN];
@@ -110,21 +148,7 @@ fn serve(
             plant.step(1, &outputs);
         }
         if let Ok(mut s) = snapshot.lock() {
-            let t = server.finger().telemetry(sim_ms);
-            let sign = if t.erm_spin == Spin::Forward {
-                1.0
-            } else {
-                -1.0
-            };
-            *s = PlantSnapshot {
-                shaft_angle_deg: plant.shaft_angle_deg(),
-                erm_hz: plant.erm_hz(),
-                outputs: server.finger().outputs(),
-                erm_commanded_hz: sign * f32::from(t.erm_frequency_hz),
-                erm_duty_cycle: t.erm_duty_cycle,
-                erm_pulse_period_ms: t.erm_pulse_period_ms,
-                sim_ms,
-            };
+            *s = snapshot_of(&server, &plant, sim_ms);
         }
         match port.read(&mut input) {
             Ok(n) => {

@@ -21,6 +21,21 @@ fn eventually(limit: Duration, mut check: impl FnMut() -> bool) -> bool {
     false
 }
 
+/// The plant reads as a powered-up finger from the moment `spawn` returns, before the firmware's
+/// first tick: ERM off and driven continuously. A zeroed snapshot (duty cycle 0) once made
+/// `vfm virtual-finger` exit at start-up, when its world read the plant first and refused the
+/// duty cycle.
+#[test]
+fn the_plant_reads_as_a_powered_up_finger_from_the_start() {
+    assert_eq!(virtual_finger::PlantSnapshot::default().erm_duty_cycle, 1.0);
+    for _ in 0..20 {
+        let finger = virtual_finger::spawn(VirtualFingerConfig::default()).unwrap();
+        let plant = finger.plant();
+        assert_eq!(plant.erm_duty_cycle, 1.0, "{plant:?}");
+        assert_eq!(plant.erm_hz, 0.0, "{plant:?}");
+    }
+}
+
 #[test]
 fn ping_home_steer_erm_then_silence_stops_the_erm() {
     let finger = virtual_finger::spawn(VirtualFingerConfig::default()).unwrap();
