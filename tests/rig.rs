@@ -2,7 +2,7 @@
 //! and `vfm track-camera`, driven as a user drives them (the binary, files, a pty, a stream).
 
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use std::process::{Child, Command};
 use std::time::{Duration, Instant};
 
 use crate::util::rig_file;
