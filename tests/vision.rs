@@ -513,6 +513,52 @@ fn a_recorded_image_sequence_is_tracked_through_the_same_module() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// An image of a sequence that does not decode is one corrupt frame, named, and the sequence goes
+/// on: OpenCV's own reader would end it there and drop the rest unsaid.
+#[test]
+fn a_corrupt_image_in_a_sequence_is_one_corrupt_frame_and_the_rest_is_read() {
+    let mut rig = rig();
+    let dir = temp_path("corrupt-sequence");
+    std::fs::create_dir_all(&dir).unwrap();
+    let poses = visible_poses(&mut rig, 10.0, 4, 12);
+    for (i, (x, y, yaw)) in poses.iter().enumerate() {
+        pose_kinematically(&mut rig.twin, 10.0, *x, *y, *yaw).unwrap();
+        let png = rig.camera.render(&rig.twin).unwrap().to_png().unwrap();
+        // the second image cut short, as a full disk or a dropped transfer leaves it
+        let bytes = if i == 1 { &png[..png.len() / 3] } else { &png[..] };
+        std::fs::write(dir.join(format!("{i:04}.png")), bytes).unwrap();
+    }
+    let mut source =
+        VideoSource::open(VideoInput::File(dir.join("%04d.png")), None, Some(30.0)).unwrap();
+    let mut outcomes = Vec::new();
+    loop {
+        match source.next_frame() {
+            Ok(Some((frame, t))) => {
+                let tracked = matches!(
+                    rig.tracker.observe(&frame, t).unwrap(),
+                    Observation::Tracked(_)
+                );
+                outcomes.push(format!("{t:.4} tracked {tracked}"));
+            }
+            Ok(None) => break,
+            Err(e) => {
+                assert!(e.to_string().contains("0001.png"), "{e}");
+                outcomes.push(format!("{:.4} corrupt", source.last_stamp_s()));
+            }
+        }
+    }
+    assert_eq!(
+        outcomes,
+        [
+            "0.0000 tracked true",
+            "0.0333 corrupt",
+            "0.0667 tracked true",
+            "0.1000 tracked true"
+        ]
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn realism_knobs_are_reproducible_and_validated() {
     let frame = Frame::new(64, 48, (0..64 * 48 * 3).map(|i| (i % 251) as u8).collect()).unwrap();

@@ -101,8 +101,28 @@ pub fn run(args: TrackCameraArgs) -> anyhow::Result<()> {
         if stop.load(Ordering::SeqCst) || args.frames.is_some_and(|n| frames.len() as u64 >= n) {
             break;
         }
-        let Some((frame, t_s)) = source.next_frame()? else {
-            break;
+        let (frame, t_s) = match source.next_frame() {
+            Ok(Some(next)) => next,
+            Ok(None) => break,
+            // one image of a sequence that does not decode: a frame not tracked, and on to the next
+            Err(e @ vfm_vision::VisionError::CorruptImage { .. }) => {
+                let index = frames.len() as u64;
+                let reason = NotTracked::CorruptFrame {
+                    detail: e.to_string(),
+                };
+                recorder.log_event(EventLevel::Warn, &format!("frame {index}: {reason}"));
+                was_tracked = false;
+                frames.push(tracked_frame(
+                    index,
+                    source.last_stamp_s(),
+                    None,
+                    Vec::new(),
+                    Some(reason),
+                ));
+                bar.inc(1);
+                continue;
+            }
+            Err(e) => return Err(e.into()),
         };
         let index = frames.len() as u64;
         let observation = tracker.observe(&frame, t_s)?;

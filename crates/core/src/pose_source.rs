@@ -15,6 +15,9 @@ pub enum NotTracked {
     VideoEnded,
     /// The camera failed to deliver a frame.
     CameraFailed { detail: String },
+    /// A frame arrived but does not decode (a corrupt image of a sequence): it is skipped, and the
+    /// next frame is read as usual.
+    CorruptFrame { detail: String },
     /// No marker of the dictionary in the image.
     NoMarker,
     /// None of the object's markers is in view (occluded, out of frame); ids that were seen are
@@ -43,6 +46,7 @@ impl std::fmt::Display for NotTracked {
             NotTracked::NoFrame => write!(f, "no frame yet"),
             NotTracked::VideoEnded => write!(f, "the video ended"),
             NotTracked::CameraFailed { detail } => write!(f, "camera: {detail}"),
+            NotTracked::CorruptFrame { detail } => write!(f, "corrupt frame: {detail}"),
             NotTracked::NoMarker => write!(f, "no marker in view"),
             NotTracked::ObjectMarkerMissing { seen_ids } => {
                 write!(f, "no object marker in view (seen ids {seen_ids:?})")

@@ -53,11 +53,95 @@ pub struct VideoSource {
     frames_read: u64,
     frames_dropped: u64,
     last_capture: Instant,
+    /// The last frame's time stamp (s), also for a frame that did not decode.
+    last_stamp_s: f64,
 }
 
 enum Reader {
     File(videoio::VideoCapture),
+    /// An image sequence, read file by file: one unreadable image is one corrupt frame (an error
+    /// the caller can pass over), not the end of the sequence as OpenCV's reader makes it.
+    Sequence(ImageSequence),
     Live(LiveGrabber),
+}
+
+/// The files of a `printf`-style pattern with one integer field (`frames/%04d.png`), from the
+/// first index that exists (0 or 1, as cameras and exporters number them).
+struct ImageSequence {
+    /// The pattern split around its field, and the field's zero-padded width.
+    prefix: String,
+    suffix: String,
+    width: usize,
+    next: u64,
+    first: u64,
+    fps: f64,
+    /// The time stamp of the file read last (s), decoded or not.
+    last_stamp_s: f64,
+}
+
+/// Frame rate of an image sequence opened without one: OpenCV's for image sequences.
+const SEQUENCE_DEFAULT_FPS: f64 = 25.0;
+
+impl ImageSequence {
+    /// `None` when `pattern` has no single `%d`/`%0Nd` field (then OpenCV reads it).
+    fn parse(pattern: &str, fps: Option<f64>) -> Option<Self> {
+        let start = pattern.find('%')?;
+        let rest = &pattern[start + 1..];
+        let digits = rest.chars().take_while(char::is_ascii_digit).count();
+        if !rest[digits..].starts_with('d') || rest[digits + 1..].contains('%') {
+            return None;
+        }
+        let width = if digits == 0 {
+            0
+        } else {
+            rest[..digits].parse().ok()?
+        };
+        Some(Self {
+            prefix: pattern[..start].to_string(),
+            suffix: rest[digits + 1..].to_string(),
+            width,
+            next: 0,
+            first: 0,
+            last_stamp_s: 0.0,
+            fps: fps
+                .filter(|f| f.is_finite() && *f > 0.0)
+                .unwrap_or(SEQUENCE_DEFAULT_FPS),
+        })
+    }
+
+    fn path(&self, index: u64) -> PathBuf {
+        PathBuf::from(format!(
+            "{}{index:0width$}{}",
+            self.prefix,
+            self.suffix,
+            width = self.width
+        ))
+    }
+
+    /// Starts at the first file that exists among indices 0 and 1.
+    fn start(mut self) -> Option<Self> {
+        let first = (0..=1).find(|&i| self.path(i).is_file())?;
+        self.first = first;
+        self.next = first;
+        Some(self)
+    }
+
+    /// The next image and its time stamp; `Ok(None)` past the last file; a file that does not
+    /// decode is `Err(CorruptImage)`, and the next call reads the one after it.
+    fn next_frame(&mut self) -> Result<Option<(Frame, f64)>, VisionError> {
+        let path = self.path(self.next);
+        if !path.is_file() {
+            return Ok(None);
+        }
+        let stamp = (self.next - self.first) as f64 / self.fps;
+        self.last_stamp_s = stamp;
+        self.next += 1;
+        let mat = opencv::imgcodecs::imread(path.as_os_str(), opencv::imgcodecs::IMREAD_COLOR)
+            .ok()
+            .filter(|m| !m.empty())
+            .ok_or(VisionError::CorruptImage { path })?;
+        Ok(Some((Frame::from_bgr_mat(&mat)?, stamp)))
+    }
 }
 
 /// The newest frame of a live input, written by the grab thread.
@@ -129,6 +213,26 @@ impl VideoSource {
             source_name: input.describe(),
             reason,
         };
+        if let VideoInput::File(p) = &input {
+            if let Some(sequence) = ImageSequence::parse(&p.to_string_lossy(), fps) {
+                let sequence = sequence.start().ok_or_else(|| {
+                    fail(
+                        "no image of the sequence exists (its first file is numbered 0 or 1)"
+                            .into(),
+                    )
+                })?;
+                let now = Instant::now();
+                return Ok(Self {
+                    input,
+                    reader: Reader::Sequence(sequence),
+                    started: now,
+                    frames_read: 0,
+                    frames_dropped: 0,
+                    last_capture: now,
+                    last_stamp_s: 0.0,
+                });
+            }
+        }
         let capture = match &input {
             VideoInput::Device(i) => videoio::VideoCapture::new(*i, videoio::CAP_ANY)?,
             VideoInput::File(p) => {
@@ -180,6 +284,7 @@ impl VideoSource {
             frames_read: 0,
             frames_dropped: 0,
             last_capture: now,
+            last_stamp_s: 0.0,
         })
     }
 
@@ -189,6 +294,15 @@ impl VideoSource {
     pub fn next_frame(&mut self) -> Result<Option<(Frame, f64)>, VisionError> {
         let source_name = self.input.describe();
         let (frame, timestamp_s) = match &mut self.reader {
+            Reader::Sequence(sequence) => {
+                let next = sequence.next_frame();
+                self.last_capture = Instant::now();
+                self.last_stamp_s = sequence.last_stamp_s;
+                match next? {
+                    Some(frame) => frame,
+                    None => return Ok(None),
+                }
+            }
             Reader::File(capture) => {
                 let mut mat = Mat::default();
                 if !capture.read(&mut mat)? || mat.empty() {
@@ -233,7 +347,14 @@ impl VideoSource {
             }
         };
         self.frames_read += 1;
+        self.last_stamp_s = timestamp_s;
         Ok(Some((frame, timestamp_s)))
+    }
+
+    /// The time stamp of the last frame read (s), as [`VideoSource::next_frame`] gives it; after a
+    /// sequence's image that did not decode, the time that image would have had.
+    pub fn last_stamp_s(&self) -> f64 {
+        self.last_stamp_s
     }
 
     pub fn frames_read(&self) -> u64 {

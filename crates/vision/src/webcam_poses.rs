@@ -8,7 +8,7 @@ use std::time::Instant;
 use vfm_core::{CameraShot, MarkerDetection, NotTracked, PoseReading, PoseSource, RigError};
 
 use crate::tracker::Observation;
-use crate::{Frame, ObjectTracker, VideoSource};
+use crate::{Frame, ObjectTracker, VideoSource, VisionError};
 
 pub struct WebcamPoses {
     source: VideoSource,
@@ -56,6 +56,14 @@ impl PoseSource for WebcamPoses {
                 return Ok(PoseReading::NotTracked {
                     stamp_s,
                     reason: NotTracked::VideoEnded,
+                })
+            }
+            Err(e @ VisionError::CorruptImage { .. }) => {
+                return Ok(PoseReading::NotTracked {
+                    stamp_s,
+                    reason: NotTracked::CorruptFrame {
+                        detail: e.to_string(),
+                    },
                 })
             }
             Err(e) => {
