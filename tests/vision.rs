@@ -525,7 +525,11 @@ fn a_corrupt_image_in_a_sequence_is_one_corrupt_frame_and_the_rest_is_read() {
         pose_kinematically(&mut rig.twin, 10.0, *x, *y, *yaw).unwrap();
         let png = rig.camera.render(&rig.twin).unwrap().to_png().unwrap();
         // the second image cut short, as a full disk or a dropped transfer leaves it
-        let bytes = if i == 1 { &png[..png.len() / 3] } else { &png[..] };
+        let bytes = if i == 1 {
+            &png[..png.len() / 3]
+        } else {
+            &png[..]
+        };
         std::fs::write(dir.join(format!("{i:04}.png")), bytes).unwrap();
     }
     let mut source =
