@@ -87,18 +87,14 @@ struct GotoOutput<'a> {
 
 /// Refuses, before any rig starts, a point (frame O, m) that is not finite or lies further from O
 /// than the grasped object reaches: driving there would push the pad off its contact face.
-fn check_within_reach(
-    rig: &RigArgs,
-    what: &str,
-    points_m: impl Iterator<Item = [f64; 2]>,
-) -> anyhow::Result<()> {
+fn check_within_reach(rig: &RigArgs, what: &str, points_m: &[[f64; 2]]) -> anyhow::Result<()> {
     let object = rig.twin_config()?.object;
     let reach_m = vfm_twin::scene::grasp_reach_m(&rig.model_source()?, object)?;
-    for (i, [x, y]) in points_m.enumerate() {
-        let at = if i == 0 && what == "the goal" {
-            String::new()
-        } else {
+    for (i, &[x, y]) in points_m.iter().enumerate() {
+        let at = if points_m.len() > 1 {
             format!(" (point {})", i + 1)
+        } else {
+            String::new()
         };
         anyhow::ensure!(
             x.is_finite() && y.is_finite(),
@@ -121,7 +117,7 @@ fn check_within_reach(
 
 pub fn goto(mut args: GotoArgs) -> anyhow::Result<()> {
     let goal = [args.x_mm * 1e-3, args.y_mm * 1e-3];
-    check_within_reach(&args.rig, "the goal", std::iter::once(goal))?;
+    check_within_reach(&args.rig, "the goal", &[goal])?;
     let settings = args.rig.settings(Some(interrupt_flag()))?;
     // The recorder first: `--connect` to no viewer fails before the rig starts.
     let mut recorder = recorder_for(&args.rerun, &args.rig)?;
@@ -264,11 +260,7 @@ struct TrackOutput<'a> {
 
 pub fn track(mut args: TrackArgs) -> anyhow::Result<()> {
     let path = Path::parse(&args.path)?;
-    check_within_reach(
-        &args.rig,
-        &format!("path `{}`", path.name),
-        path.points_m.iter().copied(),
-    )?;
+    check_within_reach(&args.rig, &format!("path `{}`", path.name), &path.points_m)?;
     let settings = args.rig.settings(Some(interrupt_flag()))?;
     let mut recorder = recorder_for(&args.rerun, &args.rig)?;
     // MuJoCo's viewer can tilt the grasp live: the arm on its servos

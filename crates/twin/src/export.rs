@@ -67,7 +67,15 @@ pub fn drift_start_twin(config: &TwinConfig, start: DriftStart) -> Result<Twin, 
 
 /// The keyframe file for `config` and `start`, with a comment saying what it starts.
 pub fn drift_start_keyframe(config: &TwinConfig, start: DriftStart) -> Result<String, TwinError> {
-    let twin = drift_start_twin(config, start)?;
+    Ok(keyframe_of(
+        &drift_start_twin(config, start)?,
+        config,
+        start,
+    ))
+}
+
+/// The keyframe file of `twin`, built for `config` and `start`.
+fn keyframe_of(twin: &Twin, config: &TwinConfig, start: DriftStart) -> String {
     let grip = twin.static_grip_n();
     let about = format!(
         "Keyframe `{DRIFT_START_KEY}`: the start of `vfm sim --object {} --freq-hz {} --spin {}` \
@@ -79,7 +87,7 @@ pub fn drift_start_keyframe(config: &TwinConfig, start: DriftStart) -> Result<St
         config.inclination_deg,
         config.steer_start_rad.to_degrees(),
     );
-    Ok(keyframe_xml(&twin, &about))
+    keyframe_xml(twin, &about)
 }
 
 /// The files one export wrote.
@@ -100,14 +108,14 @@ pub fn export_model(
     out_dir: &Path,
 ) -> Result<ExportedModel, TwinError> {
     config.validate()?;
-    let keyframe = drift_start_keyframe(config, start)?;
+    let twin = drift_start_twin(config, start)?;
+    let keyframe = keyframe_of(&twin, config, start);
     let welded = config.scene == SceneKind::Full && config.arm == ArmMode::Fixed;
     let mut parsed = if welded {
         // The arm is welded on the scene as it is (its keyframe is the servoed arm's), then the
         // welded twin's state goes in as the keyframe: what `vfm goto` and the experiments step.
         let mut parsed = parse_scene(&config.models, config.scene, config.object, None)?;
         parsed.fix_arm_at(&arm::inclined_pose_rad(config.inclination_deg))?;
-        let twin = drift_start_twin(config, start)?;
         let data = twin.data();
         let key = parsed.spec.add_key();
         key.set_name(DRIFT_START_KEY)

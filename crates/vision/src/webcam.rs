@@ -75,8 +75,6 @@ struct ImageSequence {
     next: u64,
     first: u64,
     fps: f64,
-    /// The time stamp of the file read last (s), decoded or not.
-    last_stamp_s: f64,
 }
 
 /// Frame rate of an image sequence opened without one: OpenCV's for image sequences.
@@ -102,11 +100,15 @@ impl ImageSequence {
             width,
             next: 0,
             first: 0,
-            last_stamp_s: 0.0,
             fps: fps
                 .filter(|f| f.is_finite() && *f > 0.0)
                 .unwrap_or(SEQUENCE_DEFAULT_FPS),
         })
+    }
+
+    /// The time stamp of the file numbered `index` (s).
+    fn stamp_s(&self, index: u64) -> f64 {
+        index.saturating_sub(self.first) as f64 / self.fps
     }
 
     fn path(&self, index: u64) -> PathBuf {
@@ -133,8 +135,7 @@ impl ImageSequence {
         if !path.is_file() {
             return Ok(None);
         }
-        let stamp = (self.next - self.first) as f64 / self.fps;
-        self.last_stamp_s = stamp;
+        let stamp = self.stamp_s(self.next);
         self.next += 1;
         let mat = opencv::imgcodecs::imread(path.as_os_str(), opencv::imgcodecs::IMREAD_COLOR)
             .ok()
@@ -297,7 +298,8 @@ impl VideoSource {
             Reader::Sequence(sequence) => {
                 let next = sequence.next_frame();
                 self.last_capture = Instant::now();
-                self.last_stamp_s = sequence.last_stamp_s;
+                // the file just read, decoded or not
+                self.last_stamp_s = sequence.stamp_s(sequence.next.saturating_sub(1));
                 match next? {
                     Some(frame) => frame,
                     None => return Ok(None),
