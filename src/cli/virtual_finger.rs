@@ -176,12 +176,6 @@ fn build_world(args: &VirtualFingerArgs) -> anyhow::Result<TwinWorld> {
         scene: args.scene,
         grip_n: args.grip_n,
         inclination_deg: args.inclination_deg,
-        // The arm on its servos, as before the CLI welded it by default. On a loaded machine
-        // the welded arm's world keeps closer to real time, and the thesis' controller, which
-        // stops on a moving frame, then overshoots a 5 Hz serial-path goal more: 2.4 mm final
-        // errors against < 2 mm servoed (test rig_init_virtual_finger_…, beside the rig,
-        // control and recording tests). An at-rest check would end that sensitivity.
-        arm: Some(vfm_twin::ArmMode::Servoed),
         ..RigArgs::default()
     };
     let twin = Twin::new(world_args.twin_config()?)?;
