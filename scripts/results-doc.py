@@ -41,6 +41,8 @@ def goals(j):
     note = f"rig {j.get('rig')}, poses {j.get('pose')}, seed {j.get('seed')}, goals within {j.get('goal_radius_mm')} mm of O"
     if j.get("arm"):
         note += f", arm {j['arm']}"
+    if j.get("pad_contact"):
+        note += f", pad contact {j['pad_contact']}"
     if j.get("wall_time_s"):
         note += f"; {j['trials']} trials per chain in {j['wall_time_s']:.0f} s wall on {j.get('cores')} cores"
     return note, table(["mode", "reached", "final error (mm)", "orientation change (deg)", "path length (mm)"], rows)

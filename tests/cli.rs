@@ -193,8 +193,22 @@ fn rig_commands_fail_clearly_on_bad_input() {
     let far_path = std::env::temp_dir().join(format!("vfm-far-path-{}.csv", std::process::id()));
     std::fs::write(&far_path, "x_mm,y_mm\n0,0\n100,0\n").unwrap();
     let far_path = far_path.to_str().unwrap();
-    let cases: [(&[&str], &str); 13] = [
+    let cases: [(&[&str], &str); 14] = [
         (&["track", "--path", "zigzag"], "unknown path `zigzag`"),
+        (
+            &[
+                "goto",
+                "--x-mm",
+                "1",
+                "--y-mm",
+                "1",
+                "--model",
+                "reduced",
+                "--pad-contact",
+                "exact",
+            ],
+            "--pad-contact set the MuJoCo twin's camera and scene",
+        ),
         (
             &["goto", "--x-mm", "nan", "--y-mm", "0"],
             "the goal (NaN, 0) mm is not a finite point",

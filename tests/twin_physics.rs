@@ -1,7 +1,7 @@
 //! The stick-slip physics of the full rig (arm + gripper + VFM + disk), as the thesis describes it.
 
 use vfm_core::Spin;
-use vfm_twin::{SceneKind, Twin, TwinConfig, TwinError};
+use vfm_twin::{PadContact, SceneKind, Twin, TwinConfig, TwinError};
 
 use crate::util::{angle_diff_deg, drift, full_scene};
 
@@ -359,5 +359,50 @@ fn an_arm_welded_at_its_pose_holds_the_plane_and_drives_the_disk_as_the_servoed_
             (fixed / servoed - 1.0).abs() < bound,
             "{freq_hz} Hz: servoed {servoed:.3}, fixed {fixed:.3} mm/s"
         );
+    }
+}
+
+#[test]
+fn the_exact_pad_contact_keeps_the_pad_on_the_disk_and_drives_it_as_mujocos_contact() {
+    // MuJoCo's soft cone lifts the pad off on part of the sliding steps (an artefact: without
+    // friction it never opens); the exact Coulomb friction on MuJoCo's normal contact keeps it on,
+    // as thesis eq. 4.3 says, and drives the disk as fast.
+    for (freq_hz, grip_n) in [(150.0, 0.5), (200.0, 0.5), (200.0, 1.0), (225.0, 0.5)] {
+        let exact = drift(
+            TwinConfig {
+                pad_contact: PadContact::Exact,
+                ..full_scene(grip_n, 0.0)
+            },
+            freq_hz,
+            Spin::Ccw,
+            0.0,
+            RUN_S,
+        );
+        let soft = drift(full_scene(grip_n, 0.0), freq_hz, Spin::Ccw, 0.0, RUN_S);
+        assert_eq!(exact.pad_contact, "exact");
+        assert_eq!(
+            exact.pad_open_fraction, 0.0,
+            "{freq_hz} Hz, {grip_n} N: the exact contact opened"
+        );
+        if (freq_hz, grip_n) == (200.0, 0.5) {
+            assert!(
+                soft.pad_open_fraction > 0.1,
+                "MuJoCo's cone at 200 Hz, 0.5 N: open on {:.1} % of steps",
+                soft.pad_open_fraction * 100.0
+            );
+        }
+        let ratio = exact.speed_mm_s / soft.speed_mm_s;
+        assert!(
+            (0.95..1.05).contains(&ratio),
+            "{freq_hz} Hz, {grip_n} N: exact {:.2} mm/s against MuJoCo's cone {:.2} mm/s",
+            exact.speed_mm_s,
+            soft.speed_mm_s
+        );
+        assert!(
+            angle_diff_deg(exact.drift_direction_deg, 0.0).abs() < 5.0,
+            "the exact contact drives along θ: {:.1}°",
+            exact.drift_direction_deg
+        );
+        assert!((exact.mean_pad_normal_n - soft.mean_pad_normal_n).abs() < 0.03);
     }
 }

@@ -1,9 +1,9 @@
 //! The pad-object normal force through the ERM's cycle at a grip, MuJoCo's finger scene beside the
 //! reduced model: how often the pad lifts off, and what it presses with. `-- FREQ_HZ GRIP_N...`
-//! (env `VFM_DURATION_S`, `VFM_MODELS`)
+//! (env `VFM_DURATION_S`, `VFM_MODELS`, `VFM_SCENE=full`, `VFM_PAD_CONTACT=exact`)
 use vfm_core::Spin;
 use vfm_twin::reduced::{ReducedModel, ReducedParams};
-use vfm_twin::{Grip, ModelSource, ObjectKind, SceneKind, Twin, TwinConfig};
+use vfm_twin::{Grip, ModelSource, ObjectKind, PadContact, SceneKind, Twin, TwinConfig};
 
 fn stats(normal: &[f64], x: &[f64], dt: f64) -> String {
     let n = normal.len() as f64;
@@ -33,9 +33,18 @@ fn main() -> anyhow::Result<()> {
         .map(|s| s.parse())
         .transpose()?
         .unwrap_or(0.5);
+    let scene = match std::env::var("VFM_SCENE").as_deref() {
+        Ok("full") => SceneKind::Full,
+        _ => SceneKind::Finger,
+    };
+    let pad_contact = match std::env::var("VFM_PAD_CONTACT").as_deref() {
+        Ok("exact") => PadContact::Exact,
+        _ => PadContact::Mujoco,
+    };
     for &grip_n in &args[1..] {
         let config = TwinConfig {
-            scene: SceneKind::Finger,
+            scene,
+            pad_contact,
             grip: Grip::Force { newtons: grip_n },
             models: source.clone(),
             ..TwinConfig::default()

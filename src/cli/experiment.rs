@@ -203,6 +203,9 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
         .rig
         .mujoco_full_scene()
         .then(|| format!("{:?}", args.rig.arm_mode()).to_lowercase());
+    results.pad_contact = (args.rig.rig == super::rig_args::RigKind::Twin
+        && args.rig.model == super::rig_args::PhysicsModel::Mujoco)
+        .then(|| format!("{:?}", args.rig.pad_contact).to_lowercase());
     let csv = trials_csv(direct.iter().chain(&via));
     let report = results.report(settings.rest_frames);
     super::write_report_set(

@@ -125,6 +125,13 @@ pub struct RigFlags {
     /// docs/user-guide.md) [default: fixed; servoed with --view, which tilts the arm live].
     #[arg(long, value_enum)]
     pub arm: Option<vfm_twin::ArmMode>,
+    /// The MuJoCo twin's pad contact: `mujoco` = MuJoCo's soft friction cone, as the MJCF ships
+    /// it (what plain MuJoCo steps; the pad lifts off on part of its sliding steps, an artefact);
+    /// `exact` = MuJoCo's contact for the normal force and the same friction applied exactly, one
+    /// Coulomb impulse per step (the pad stays on, as thesis eq. 4.3 says; docs/reduced-model.md)
+    /// [default: mujoco].
+    #[arg(long, value_enum)]
+    pub pad_contact: Option<vfm_twin::PadContact>,
     /// Twin parameter file to use instead of the embedded models/vfm/params.json (the calibrated
     /// set), e.g. `vfm calibrate`'s, or `uncalibrated` for the set before calibration.
     #[arg(long)]
@@ -163,6 +170,8 @@ pub struct RigArgs {
     /// How the full scene's arm holds the inclination (`--arm`; `None`: welded, unless a live
     /// viewer asks for the servos).
     pub arm: Option<vfm_twin::ArmMode>,
+    /// The MuJoCo twin's pad contact (`--pad-contact`).
+    pub pad_contact: vfm_twin::PadContact,
     /// Where `--params` was read from (for records); its text is in `models`.
     pub params: Option<std::path::PathBuf>,
     /// The model files and the parameter file in force.
@@ -199,6 +208,7 @@ impl Default for RigArgs {
             pose_noise_mm: 0.0,
             pose_noise_deg: 0.0,
             arm: None,
+            pad_contact: vfm_twin::PadContact::Mujoco,
             params: None,
             models: vfm_twin::ModelSource::Embedded,
             recording: None,
@@ -266,6 +276,7 @@ impl RigFlags {
             pose_noise_mm: self.pose_noise_mm,
             pose_noise_deg: self.pose_noise_deg,
             arm: self.arm,
+            pad_contact: self.pad_contact.unwrap_or_default(),
             params: self.params.clone(),
             models,
             hardware,
@@ -366,6 +377,7 @@ fn refuse_flags_without_effect(args: &RigArgs, given: &dyn Fn(&str) -> bool) -> 
                 ("pose_noise_mm", "--pose-noise-mm"),
                 ("pose_noise_deg", "--pose-noise-deg"),
                 ("arm", "--arm"),
+                ("pad_contact", "--pad-contact"),
                 ("params", "--params"),
             ],
             "set the twin, which the real rig does not run: drop them with a rig file",
@@ -378,6 +390,7 @@ fn refuse_flags_without_effect(args: &RigArgs, given: &dyn Fn(&str) -> bool) -> 
                 ("pose_noise_mm", "--pose-noise-mm"),
                 ("pose_noise_deg", "--pose-noise-deg"),
                 ("arm", "--arm"),
+                ("pad_contact", "--pad-contact"),
                 ("scene", "--scene"),
             ],
             "set the MuJoCo twin's camera and scene, which the reduced model does not have",
@@ -537,6 +550,7 @@ impl RigArgs {
             object_start_m: [self.start_mm[0] * 1e-3, self.start_mm[1] * 1e-3],
             models,
             arm: self.arm_mode(),
+            pad_contact: self.pad_contact,
             ..TwinConfig::default()
         })
     }

@@ -9,7 +9,7 @@ use vfm_core::Spin;
 use vfm_experiments::drift::{run_drift_observed, DriftRun};
 use vfm_experiments::{TwinLogRates, TwinLogger};
 use vfm_log::{Clock, Layout, Recorder, RerunFlags};
-use vfm_twin::{Grip, ObjectKind, SceneKind, TwinConfig};
+use vfm_twin::{Grip, ObjectKind, PadContact, SceneKind, TwinConfig};
 
 #[derive(Debug, Args)]
 pub struct SimArgs {
@@ -50,6 +50,12 @@ pub struct SimArgs {
     /// Initial COM position in frame O (mm).
     #[arg(long, num_args = 2, value_names = ["X", "Y"], default_values_t = [0.0, 0.0], allow_negative_numbers = true)]
     pub start_mm: Vec<f64>,
+    /// The pad contact: `mujoco` = MuJoCo's soft friction cone, as the MJCF ships it (the pad
+    /// lifts off on part of its sliding steps, an artefact); `exact` = MuJoCo's contact for the
+    /// normal force and the same friction applied exactly, one Coulomb impulse per step (the pad
+    /// stays on, as thesis eq. 4.3 says). The summary's `pad_open_fraction` shows which.
+    #[arg(long, value_enum, default_value_t = PadContact::Mujoco)]
+    pub pad_contact: PadContact,
     /// Read the models from this directory instead of the embedded copy.
     #[arg(long)]
     pub models: Option<PathBuf>,
@@ -90,6 +96,7 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
         grip,
         object_start_m: [args.start_mm[0] * 1e-3, args.start_mm[1] * 1e-3],
         models,
+        pad_contact: args.pad_contact,
         ..TwinConfig::default()
     };
     let run = DriftRun {
@@ -162,6 +169,12 @@ pub fn run(args: SimArgs) -> anyhow::Result<()> {
         summary.drift_direction_deg
     );
     say!("rotation          {:.3}°", summary.rotation_deg);
+    say!(
+        "pad contact       {}: normal force {:.3} N mean, zero on {:.1} % of steps",
+        summary.pad_contact,
+        summary.mean_pad_normal_n,
+        summary.pad_open_fraction * 100.0
+    );
     say!(
         "time              {:.2} s simulated in {:.2} s wall ({:.2}x real time)",
         summary.sim_time_s,

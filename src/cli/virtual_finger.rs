@@ -48,6 +48,9 @@ pub struct VirtualFingerArgs {
     /// Gripper inclination (deg), set through the twin's arm.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub inclination_deg: f64,
+    /// The twin's pad contact (`exact`: the pad stays on the object; see `vfm goto --help`).
+    #[arg(long, value_enum, default_value_t = vfm_twin::PadContact::Mujoco)]
+    pub pad_contact: vfm_twin::PadContact,
     /// Realism of the served frames.
     #[arg(long, value_enum, default_value_t = Realism::Webcam)]
     pub realism: Realism,
@@ -176,6 +179,7 @@ fn build_world(args: &VirtualFingerArgs) -> anyhow::Result<TwinWorld> {
         scene: args.scene,
         grip_n: args.grip_n,
         inclination_deg: args.inclination_deg,
+        pad_contact: args.pad_contact,
         ..RigArgs::default()
     };
     let twin = Twin::new(world_args.twin_config()?)?;

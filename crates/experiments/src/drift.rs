@@ -76,6 +76,14 @@ pub struct DriftSummary {
     pub inclination_deg: f64,
     /// Mean of the pad's contact normal force over the run (N).
     pub mean_pad_normal_n: f64,
+    /// The pad contact's model: `mujoco` (MuJoCo's soft cone, as the MJCF ships), `exact` (the
+    /// twin's Coulomb friction on MuJoCo's normal contact) or `reduced`.
+    #[serde(default)]
+    pub pad_contact: String,
+    /// Share of the run's physics steps on which the pad's normal force is zero: the pad off the
+    /// object (thesis eq. 4.3 keeps it on).
+    #[serde(default)]
+    pub pad_open_fraction: f64,
     /// Window used for the velocity fit (s, from the ERM start).
     pub fit_window_s: [f64; 2],
     pub sim_time_s: f64,
@@ -186,12 +194,16 @@ pub fn run_drift_observed(
     observer.on_sample_render(&mut twin);
     let every_step = observer.wants_every_step();
     let (mut grip_sum, mut normal_sum) = (0.0, 0.0);
+    let mut open_steps = 0usize;
     for i in 0..samples {
-        if every_step {
-            twin.step_n_observed(steps_per_sample, |twin| observer.on_step(twin))?;
-        } else {
-            twin.step_n(steps_per_sample)?;
-        }
+        twin.step_n_observed(steps_per_sample, |twin| {
+            if twin.pad_normal_force_n() <= 0.0 {
+                open_steps += 1;
+            }
+            if every_step {
+                observer.on_step(twin);
+            }
+        })?;
         grip_sum += twin.sleeve_force_n();
         normal_sum += twin.pad_normal_force_n();
         record(&twin);
@@ -216,6 +228,8 @@ pub fn run_drift_observed(
         mean_sleeve_force_n: grip_sum / n,
         inclination_deg: twin.measured_inclination_deg(),
         mean_pad_normal_n: normal_sum / n,
+        pad_contact: format!("{:?}", twin.config().pad_contact).to_lowercase(),
+        pad_open_fraction: open_steps as f64 / (samples * steps_per_sample).max(1) as f64,
         fit_window_s: [fit_from_s, run.duration_s],
         sim_time_s: twin.sim_time_s() - t0,
         wall_time_s: started.elapsed().as_secs_f64(),
@@ -255,8 +269,14 @@ pub fn run_drift_reduced(config: TwinConfig, run: DriftRun) -> Result<DriftSumma
         });
     };
     record(&model, &mut trajectory);
+    let mut open_steps = 0usize;
     for _ in 0..samples {
-        model.step_n(steps_per_sample);
+        for _ in 0..steps_per_sample {
+            model.step();
+            if model.pad_normal_n() <= 0.0 {
+                open_steps += 1;
+            }
+        }
         record(&model, &mut trajectory);
     }
     let (fit_from_s, [vx, vy]) = fitted_velocity(&trajectory, run.duration_s);
@@ -274,6 +294,8 @@ pub fn run_drift_reduced(config: TwinConfig, run: DriftRun) -> Result<DriftSumma
         mean_sleeve_force_n: newtons,
         inclination_deg: config.inclination_deg,
         mean_pad_normal_n: f64::NAN,
+        pad_contact: "reduced".into(),
+        pad_open_fraction: open_steps as f64 / (samples * steps_per_sample).max(1) as f64,
         fit_window_s: [fit_from_s, run.duration_s],
         sim_time_s: model.time_s(),
         wall_time_s: started.elapsed().as_secs_f64(),

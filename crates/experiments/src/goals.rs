@@ -147,6 +147,9 @@ pub struct GoalsResults {
     /// elsewhere.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub arm: Option<String>,
+    /// The MuJoCo twin's pad contact (`--pad-contact`: `mujoco` or `exact`); `None` elsewhere.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pad_contact: Option<String>,
     /// How long the two chains took (wall s, side by side) on how many cores: what a run of
     /// Table 5.1 costs.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -200,6 +203,7 @@ impl GoalsResults {
             adaptive_drive: None,
             pose_noise_mm_deg: None,
             arm: None,
+            pad_contact: None,
             wall_time_s: None,
             cores: 1,
         }
@@ -242,6 +246,10 @@ impl GoalsResults {
             .arm
             .as_ref()
             .map_or(String::new(), |arm| format!(", arm `{arm}`"));
+        let arm = match &self.pad_contact {
+            Some(contact) => format!("{arm}, pad contact `{contact}`"),
+            None => arm,
+        };
         let mut report = format!(
             "# Table 5.1 in the twin\n\n{} trials, seed {}, goals uniform within {:.0} mm of O, \
              rig `{}`, pose `{}`{arm}.\n\n{adaptive}{noise}\

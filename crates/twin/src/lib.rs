@@ -6,6 +6,7 @@ pub mod camera;
 pub mod export;
 pub mod names;
 pub mod objects;
+pub mod pad_contact;
 pub mod params;
 pub mod reduced;
 mod reduced_rig;
@@ -18,6 +19,7 @@ pub mod view;
 use std::path::PathBuf;
 
 pub use objects::ObjectKind;
+pub use pad_contact::PadContact;
 pub use params::{default_grip_n, inclination_grips_n, MechanismParams, ParamsFile};
 pub use reduced_rig::ReducedRig;
 pub use rig::{PoseMode, TwinRig};

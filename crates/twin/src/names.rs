@@ -38,6 +38,12 @@ pub const FRAME_O_SITE: &str = "vfm_O";
 /// The point on the object the thesis tracked and drove (its single marker's centre, Table 5.3).
 pub const OBJECT_MARKER_SITE: &str = "object_marker";
 pub const PAD_GEOM: &str = "vfm_pad_contact";
+/// The pad's contact pair with the grasped object (models/grasped/object_contacts.xml).
+pub const PAD_OBJECT_PAIR: &str = "pad_object";
+/// The sleeve tip, the body that touches the object.
+pub const SLEEVE_TIP_BODY: &str = "vfm_sleeve_tip";
+/// The steering shaft: its parent is the body the sleeve is mounted on.
+pub const STEER_SHAFT_BODY: &str = "vfm_shaft";
 pub const BALL_GEOM: &str = "passive_ball";
 pub const OBJECT_COLLISION_GEOM: &str = "object_collision";
 pub const OVERHEAD_CAMERA: &str = "overhead";

@@ -9,6 +9,7 @@ use vfm_core::{PlanarPose, Spin};
 use super::arm;
 use super::names::*;
 use super::objects::ObjectKind;
+use super::pad_contact::{ExactPadFriction, PadContact};
 use super::scene::{load_scene, ModelSource, SceneKind};
 use super::TwinError;
 
@@ -41,6 +42,8 @@ pub struct TwinConfig {
     pub models: ModelSource,
     /// How the full scene's arm holds the inclination.
     pub arm: ArmMode,
+    /// How the pad's contact with the object is modelled.
+    pub pad_contact: PadContact,
 }
 
 /// The Gen3 in the full scene: on its joint servos, or compiled rigid at the inclined pose.
@@ -110,6 +113,7 @@ impl Default for TwinConfig {
             steer_start_rad: 0.0,
             models: ModelSource::Embedded,
             arm: ArmMode::Servoed,
+            pad_contact: PadContact::Mujoco,
         }
     }
 }
@@ -274,6 +278,8 @@ pub struct Twin {
     /// at every step.
     erm_command_rad_s: f64,
     erm_pulse: Option<ErmPulse>,
+    /// The pad's friction when the twin applies it exactly ([`PadContact::Exact`]).
+    pad_friction: Option<ExactPadFriction>,
 }
 
 /// The ERM driven for `duty_cycle` of every `period_s`, counted from `start_s` (simulated time).
@@ -305,7 +311,16 @@ impl Twin {
             _ => load_scene(&config.models, config.scene, config.object)?,
         };
         let handles = Handles::resolve(&loaded.model, config.scene)?;
-        let data = MjData::new(loaded.model);
+        let mut data = MjData::new(loaded.model);
+        let pad_friction = match config.pad_contact {
+            PadContact::Mujoco => None,
+            PadContact::Exact => Some(ExactPadFriction::install(
+                &mut data,
+                handles.geom_pad,
+                handles.geom_object,
+                handles.body_object,
+            )?),
+        };
         let timestep_s = data.model_opt().timestep;
         let finger_scene = config.scene == SceneKind::Finger;
         let mut twin = Self {
@@ -317,6 +332,7 @@ impl Twin {
             grip_servo_n: None,
             erm_command_rad_s: 0.0,
             erm_pulse: None,
+            pad_friction,
         };
         if finger_scene {
             twin.tilt_gravity();
@@ -483,7 +499,7 @@ impl Twin {
     ) -> Result<(), TwinError> {
         let h = self.handles.clone();
         for step in 0..self.steps_for(duration_s).max(1) {
-            self.data.step();
+            self.physics_step();
             for (k, &i) in [0usize, 1, 3].iter().enumerate() {
                 self.data.qpos_mut()[h.object_qpos[i]] = held[k];
                 self.data.qvel_mut()[h.object_dof[i]] = 0.0;
@@ -548,6 +564,14 @@ impl Twin {
         Ok(())
     }
 
+    /// One MuJoCo step, with the pad's exact friction where the config asks for it.
+    fn physics_step(&mut self) {
+        match &mut self.pad_friction {
+            Some(friction) => friction.step(&mut self.data),
+            None => self.data.step(),
+        }
+    }
+
     /// Advances the simulation by `steps` steps, checking health every `CHECK_EVERY_STEPS`.
     pub fn step_n(&mut self, steps: usize) -> Result<(), TwinError> {
         let mut left = steps;
@@ -557,7 +581,7 @@ impl Twin {
                 if self.erm_pulse.is_some() {
                     self.gate_erm();
                 }
-                self.data.step();
+                self.physics_step();
             }
             left -= chunk;
             self.servo_grip();
@@ -581,7 +605,7 @@ impl Twin {
                 if self.erm_pulse.is_some() {
                     self.gate_erm();
                 }
-                self.data.step();
+                self.physics_step();
                 after_each(self);
             }
             left -= chunk;
