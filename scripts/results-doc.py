@@ -113,6 +113,8 @@ def full_state(j):
     note = (f"rig {j.get('rig')}, poses {j.get('pose')}, seed {j.get('seed')}, goals within {j.get('goal_radius_mm')} mm "
             f"of O and ±{j.get('max_phi_deg')}°, success within {j.get('success_position_mm')} mm and "
             f"{j.get('success_orientation_deg')}° (by ground truth where known)")
+    if j.get("pad_contact"):
+        note += f", pad contact {j['pad_contact']}"
     return note, table(["", "measured", "ground truth"], rows)
 
 

@@ -203,9 +203,7 @@ fn goals(args: GoalsArgs) -> anyhow::Result<()> {
         .rig
         .mujoco_full_scene()
         .then(|| format!("{:?}", args.rig.arm_mode()).to_lowercase());
-    results.pad_contact = (args.rig.rig == super::rig_args::RigKind::Twin
-        && args.rig.model == super::rig_args::PhysicsModel::Mujoco)
-        .then(|| format!("{:?}", args.rig.pad_contact).to_lowercase());
+    results.pad_contact = args.rig.mujoco_pad_contact();
     let csv = trials_csv(direct.iter().chain(&via));
     let report = results.report(settings.rest_frames);
     super::write_report_set(
@@ -296,7 +294,7 @@ fn full_state_goals(args: FullStateArgs) -> anyhow::Result<()> {
     for (chain, result) in chains.into_iter().enumerate() {
         trials.extend(result.with_context(|| format!("chain {chain}"))?);
     }
-    let results = full_state::FullStateResults::of(
+    let mut results = full_state::FullStateResults::of(
         &trials,
         args.seed,
         args.goal_radius_mm,
@@ -306,6 +304,7 @@ fn full_state_goals(args: FullStateArgs) -> anyhow::Result<()> {
         &format!("{:?}", args.rig.rig).to_lowercase(),
         &format!("{:?}", args.rig.pose).to_lowercase(),
     );
+    results.pad_contact = args.rig.mujoco_pad_contact();
     let report = results.report();
     super::write_report_set(
         &args.out,

@@ -485,6 +485,7 @@ impl RigArgs {
                 || "embedded models/vfm/params.json".into(),
                 |p| p.display().to_string(),
             ),
+            pad_contact: self.mujoco_pad_contact(),
         }
     }
 }
@@ -529,6 +530,12 @@ impl RigArgs {
     /// How the full scene holds its arm: as `--arm` says, else welded at its pose.
     pub fn arm_mode(&self) -> vfm_twin::ArmMode {
         self.arm.unwrap_or(vfm_twin::ArmMode::Fixed)
+    }
+
+    /// The pad contact's name for records, where these flags run the MuJoCo twin.
+    pub fn mujoco_pad_contact(&self) -> Option<String> {
+        (self.rig == RigKind::Twin && self.model == PhysicsModel::Mujoco)
+            .then(|| format!("{:?}", self.pad_contact).to_lowercase())
     }
 
     /// Whether these flags run the MuJoCo twin's full scene (the one with an arm).

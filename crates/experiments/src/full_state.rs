@@ -142,6 +142,9 @@ pub struct FullStateResults {
     pub chains: usize,
     pub rig: String,
     pub pose: String,
+    /// The MuJoCo twin's pad contact (`--pad-contact`: `mujoco` or `exact`); `None` elsewhere.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pad_contact: Option<String>,
 }
 
 impl FullStateResults {
@@ -185,16 +188,21 @@ impl FullStateResults {
             chains,
             rig: rig.to_string(),
             pose: pose.to_string(),
+            pad_contact: None,
         }
     }
 
     /// `report.md`.
     pub fn report(&self) -> String {
         let truth = |v: &Option<MeanStd>| v.as_ref().map_or("—".to_string(), |m| m.to_string());
+        let contact = self
+            .pad_contact
+            .as_ref()
+            .map_or(String::new(), |c| format!(", pad contact `{c}`"));
         format!(
             "# Full-state goals in the twin\n\n{} trials, seed {}: positions uniform within {:.0} mm \
              of O, orientations within ±{:.0}°, each trial from where the last ended ({} chains side \
-             by side); rig `{}`, pose `{}`. The COM is circled about O on a {:.0} mm circle until φ \
+             by side); rig `{}`, pose `{}`{contact}. The COM is circled about O on a {:.0} mm circle until φ \
              is within 1°, then brought to the goal through O.\n\n\
              | | measured | ground truth |\n|---|---|---|\n\
              | position error (mm) | {} | {} |\n\

@@ -27,6 +27,9 @@ pub struct RunSetup {
     pub freq_hz: Option<f64>,
     pub spin: String,
     pub params: String,
+    /// The MuJoCo twin's pad contact (`mujoco` or `exact`); none on other rigs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pad_contact: Option<String>,
 }
 
 impl std::fmt::Display for RunSetup {
@@ -34,6 +37,9 @@ impl std::fmt::Display for RunSetup {
         write!(f, "rig {}, {}", self.rig, self.model)?;
         if let Some(scene) = &self.scene {
             write!(f, " ({scene} scene)")?;
+        }
+        if let Some(contact) = &self.pad_contact {
+            write!(f, ", pad contact {contact}")?;
         }
         write!(f, "; poses: {}", self.poses)?;
         if let Some(realism) = &self.realism {

@@ -151,11 +151,12 @@ impl ExactPadFriction {
         let (jp_tip, _) = data.jac(true, false, pos, self.body_tip);
         let (_, jr_base) = data.jac_body(false, true, self.body_base);
         // rows: the object's slip along the two tangents and its spin about the normal, relative
-        // to the pad
+        // to the pad (no spin row for a contact without torsional friction)
         let axes = [&frame[3..6], &frame[6..9], &frame[0..3]];
+        let rows = if self.mu_torsion_m > 0.0 { 3 } else { 2 };
         let mut jacobian = vec![0.0; 3 * nv];
         for k in 0..nv {
-            for (row, axis) in axes.iter().enumerate() {
+            for (row, axis) in axes.iter().enumerate().take(rows) {
                 let (a, b) = if row < 2 {
                     (&jp_object, &jp_tip)
                 } else {
@@ -185,11 +186,16 @@ impl ExactPadFriction {
                 .map(|k| row[k] * (qvel[k] + dt * self.free_accel[k]))
                 .sum();
         }
+        if rows == 2 {
+            // the spin row is zero: keep the system regular, its impulse stays zero
+            effective_inv_mass[(2, 2)] = 1.0;
+        }
         let Some(stopping) = effective_inv_mass.lu().solve(&(-predicted / dt)) else {
             return;
         };
         let cone = Vector3::new(self.mu, self.mu, self.mu_torsion_m) * normal_n;
-        let inside = stopping.component_div(&cone).norm_squared() <= 1.0;
+        let in_cone_units = stopping.zip_map(&cone, |f, c| if c > 0.0 { f / c } else { 0.0 });
+        let inside = in_cone_units.norm_squared() <= 1.0;
         let impulse = if inside {
             stopping
         } else {
