@@ -2,7 +2,7 @@
 //! a grid of inclinations and grips, with the share of physics steps in which the pad touches the
 //! object in each (after a 0.1 s spin-up): where and why the two disagree at light grips. `cargo
 //! run --release -p vfm-research --example slope_agreement -- [ANGLES_DEG,..] [GRIPS_N,..]
-//! [PARAMS_JSON]`
+//! [PARAMS_JSON]` (env `VFM_PAD_CONTACT=exact`: the twin's exact pad contact)
 use vfm_core::Spin;
 use vfm_experiments::drift::{run_drift_observed, run_drift_reduced, DriftObserver, DriftRun};
 use vfm_twin::reduced::{ReducedModel, ReducedParams};
@@ -77,6 +77,10 @@ fn main() {
         for &grip in &grips {
             let config = TwinConfig {
                 scene: SceneKind::Finger,
+                pad_contact: match std::env::var("VFM_PAD_CONTACT").as_deref() {
+                    Ok("exact") => vfm_twin::PadContact::Exact,
+                    _ => vfm_twin::PadContact::Mujoco,
+                },
                 grip: Grip::Force { newtons: grip },
                 inclination_deg: angle,
                 models: models.clone(),
