@@ -169,7 +169,10 @@ fn every_name_the_code_drives_exists_in_the_scenes() {
         ] {
             id(&model, MjtObjBase::mjOBJ_GEOM, g);
         }
-        id(&model, MjtObjBase::mjOBJ_BODY, OBJECT_BODY);
+        for b in [OBJECT_BODY, SLEEVE_TIP_BODY, STEER_SHAFT_BODY] {
+            id(&model, MjtObjBase::mjOBJ_BODY, b);
+        }
+        id(&model, MjtObjBase::mjOBJ_PAIR, PAD_OBJECT_PAIR);
     }
 }
 
