@@ -125,13 +125,6 @@ impl ExactPadFriction {
         }
     }
 
-    /// Forgets the last step (after the state was set by hand: the next step starts without
-    /// friction, as at first touch).
-    pub fn reset(&mut self) {
-        self.normal_n = 0.0;
-        self.free_accel.fill(0.0);
-    }
-
     fn is_pad_contact(&self, geom: [i32; 2]) -> bool {
         let pair = (geom[0] as usize, geom[1] as usize);
         pair == (self.geom_pad, self.geom_object) || pair == (self.geom_object, self.geom_pad)
@@ -196,7 +189,7 @@ impl ExactPadFriction {
         let cone = Vector3::new(self.mu, self.mu, self.mu_torsion_m) * normal_n;
         let in_cone_units = stopping.zip_map(&cone, |f, c| if c > 0.0 { f / c } else { 0.0 });
         let inside = in_cone_units.norm_squared() <= 1.0;
-        let impulse = if inside {
+        let friction = if inside {
             stopping
         } else {
             // sliding: the cone's edge, the direction that dissipates most against the motion
@@ -208,7 +201,7 @@ impl ExactPadFriction {
         };
         for k in 0..nv {
             self.force[k] += (0..3)
-                .map(|a| jacobian[a * nv + k] * impulse[a])
+                .map(|a| jacobian[a * nv + k] * friction[a])
                 .sum::<f64>();
         }
     }
