@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use vfm_core::Spin;
 use vfm_experiments::cpu_time::process_cpu_s;
-use vfm_twin::{ArmMode, SceneKind, Twin, TwinConfig};
+use vfm_twin::{ArmMode, PadContact, SceneKind, Twin, TwinConfig};
 
 #[derive(Debug, Args)]
 pub struct BenchArgs {
@@ -42,7 +42,8 @@ struct SceneBench {
     raw_steps_per_s: f64,
     /// Simulated seconds per wall second of our loop, on one core.
     real_time_factor: f64,
-    /// Our loop's time over raw mj_step's, minus one (0.03 = 3 % slower).
+    /// Our loop's time over raw mj_step's, minus one (0.03 = 3 % slower). With the exact pad
+    /// contact the raw steps leave out its friction, so this is the friction's cost too.
     loop_overhead: f64,
     /// Its cost per simulated second over the finger scene's, in this run.
     vs_finger_scene: f64,
@@ -59,14 +60,16 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         return super::bench_rerun::run(&args);
     }
     let mut results = Vec::new();
-    for (scene, arm) in [
-        (SceneKind::Finger, ArmMode::Servoed),
-        (SceneKind::Full, ArmMode::Servoed),
-        (SceneKind::Full, ArmMode::Fixed),
+    for (scene, arm, pad_contact) in [
+        (SceneKind::Finger, ArmMode::Servoed, PadContact::Mujoco),
+        (SceneKind::Full, ArmMode::Servoed, PadContact::Mujoco),
+        (SceneKind::Full, ArmMode::Fixed, PadContact::Mujoco),
+        (SceneKind::Full, ArmMode::Fixed, PadContact::Exact),
     ] {
         let mut twin = Twin::new(TwinConfig {
             scene,
             arm,
+            pad_contact,
             ..TwinConfig::default()
         })?;
         twin.set_erm(200.0, Spin::Ccw);
@@ -95,8 +98,11 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         }
         twin.check_health()?;
         let result = SceneBench {
-            scene: match (scene, arm) {
-                (SceneKind::Full, ArmMode::Fixed) => "full, arm fixed".to_string(),
+            scene: match (scene, arm, pad_contact) {
+                (SceneKind::Full, ArmMode::Fixed, PadContact::Exact) => {
+                    "full, arm fixed, exact pad contact".to_string()
+                }
+                (SceneKind::Full, ArmMode::Fixed, _) => "full, arm fixed".to_string(),
                 _ => format!("{scene:?}").to_lowercase(),
             },
             timestep_s: twin.timestep_s(),
