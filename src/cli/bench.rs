@@ -43,7 +43,8 @@ struct SceneBench {
     /// Simulated seconds per wall second of our loop, on one core.
     real_time_factor: f64,
     /// Our loop's time over raw mj_step's, minus one (0.03 = 3 % slower). With the exact pad
-    /// contact the raw steps leave out its friction, so this is the friction's cost too.
+    /// contact, over raw mj_step on the shipped MJCF (MuJoCo's cone): the exact contact's cost
+    /// included.
     loop_overhead: f64,
     /// Its cost per simulated second over the finger scene's, in this run.
     vs_finger_scene: f64,
@@ -60,6 +61,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         return super::bench_rerun::run(&args);
     }
     let mut results = Vec::new();
+    let mut raw_of_previous = f64::NAN;
     for (scene, arm, pad_contact) in [
         (SceneKind::Finger, ArmMode::Servoed, PadContact::Mujoco),
         (SceneKind::Full, ArmMode::Servoed, PadContact::Mujoco),
@@ -87,7 +89,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
                 if ours {
                     twin.step_n(steps)?;
                     best_loop = best_loop.min(t.elapsed().as_secs_f64());
-                } else {
+                } else if pad_contact == PadContact::Mujoco {
                     let data = twin.data_mut();
                     for _ in 0..steps {
                         data.step();
@@ -97,6 +99,12 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             }
         }
         twin.check_health()?;
+        if pad_contact == PadContact::Exact {
+            // Plain MuJoCo has no exact contact: its baseline is plain mj_step on the shipped
+            // MJCF (the row before, the same scene with MuJoCo's cone), timed in this run.
+            best_raw = raw_of_previous;
+        }
+        raw_of_previous = best_raw;
         let result = SceneBench {
             scene: match (scene, arm, pad_contact) {
                 (SceneKind::Full, ArmMode::Fixed, PadContact::Exact) => {
