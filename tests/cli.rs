@@ -53,6 +53,29 @@ fn sim_writes_the_json_summary_users_script_against() {
         "drift towards {direction}° for θ = 30°"
     );
     assert!(json["trajectory"].as_array().unwrap().len() > 100);
+    assert_eq!(json["pad_contact"], "mujoco");
+    std::fs::remove_file(path).ok();
+}
+
+#[test]
+fn sim_with_the_exact_pad_contact_records_it_and_the_pad_never_leaves_the_disk() {
+    let path = std::env::temp_dir().join(format!("vfm-sim-exact-{}.json", std::process::id()));
+    let out = vfm()
+        .args(["sim", "--pad-contact", "exact", "--duration-s", "0.3"])
+        .args(["--scene", "finger", "--json"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(json["pad_contact"], "exact");
+    assert_eq!(json["pad_open_fraction"].as_f64(), Some(0.0));
+    assert!(json["speed_mm_s"].as_f64().unwrap() > 10.0, "{json}");
     std::fs::remove_file(path).ok();
 }
 
