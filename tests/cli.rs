@@ -6,12 +6,31 @@ fn vfm() -> Command {
     Command::new(env!("CARGO_BIN_EXE_vfm"))
 }
 
+/// `vfm sim ARGS --json FILE`, which must succeed: the JSON it wrote.
+fn sim_json(name: &str, args: &[&str]) -> serde_json::Value {
+    let path = std::env::temp_dir().join(format!("vfm-{name}-{}.json", std::process::id()));
+    let out = vfm()
+        .arg("sim")
+        .args(args)
+        .arg("--json")
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    std::fs::remove_file(path).ok();
+    json
+}
+
 #[test]
 fn sim_writes_the_json_summary_users_script_against() {
-    let path = std::env::temp_dir().join(format!("vfm-sim-{}.json", std::process::id()));
-    let out = vfm()
-        .args([
-            "sim",
+    let json = sim_json(
+        "sim",
+        &[
             "--freq-hz",
             "200",
             "--spin",
@@ -22,18 +41,12 @@ fn sim_writes_the_json_summary_users_script_against() {
             "0.5",
             "--inclination-deg",
             "0",
-        ])
-        .args(["--object", "disk", "--duration-s", "0.3", "--json"])
-        .arg(&path)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+            "--object",
+            "disk",
+            "--duration-s",
+            "0.3",
+        ],
     );
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     for field in [
         "mean_velocity_mm_s",
         "speed_mm_s",
@@ -54,29 +67,24 @@ fn sim_writes_the_json_summary_users_script_against() {
     );
     assert!(json["trajectory"].as_array().unwrap().len() > 100);
     assert_eq!(json["pad_contact"], "mujoco");
-    std::fs::remove_file(path).ok();
 }
 
 #[test]
 fn sim_with_the_exact_pad_contact_records_it_and_the_pad_never_leaves_the_disk() {
-    let path = std::env::temp_dir().join(format!("vfm-sim-exact-{}.json", std::process::id()));
-    let out = vfm()
-        .args(["sim", "--pad-contact", "exact", "--duration-s", "0.3"])
-        .args(["--scene", "finger", "--json"])
-        .arg(&path)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let json = sim_json(
+        "sim-exact",
+        &[
+            "--pad-contact",
+            "exact",
+            "--duration-s",
+            "0.3",
+            "--scene",
+            "finger",
+        ],
     );
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(json["pad_contact"], "exact");
     assert_eq!(json["pad_open_fraction"].as_f64(), Some(0.0));
     assert!(json["speed_mm_s"].as_f64().unwrap() > 10.0, "{json}");
-    std::fs::remove_file(path).ok();
 }
 
 #[test]
