@@ -7,11 +7,12 @@
 //! relative motion lies inside the cone, else sliding on the cone's edge against the predicted
 //! motion.
 
-use mujoco_rs::mujoco_c::{mjData, mjModel, mj_solveM};
+use mujoco_rs::mujoco_c::{mjData, mjModel, mj_jac, mj_jacBody, mj_solveM};
 use mujoco_rs::prelude::*;
 use nalgebra::{Matrix3, Vector3};
 
 use super::names::{PAD_OBJECT_PAIR, SLEEVE_TIP_BODY, STEER_SHAFT_BODY};
+use super::sim::find;
 use super::TwinError;
 
 /// How the pad's contact with the object is modelled.
@@ -28,8 +29,18 @@ pub enum PadContact {
     Exact,
 }
 
+impl PadContact {
+    /// The name records carry, as `--pad-contact` takes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Mujoco => "mujoco",
+            Self::Exact => "exact",
+        }
+    }
+}
+
 /// The exact Coulomb friction of the pad–object contacts, applied between `mj_step1` and
-/// `mj_step2` as generalised forces.
+/// `mj_step2` as generalised forces. Its buffers are kept: it runs at every physics step.
 #[derive(Debug, Clone)]
 pub struct ExactPadFriction {
     geom_pad: usize,
@@ -48,6 +59,17 @@ pub struct ExactPadFriction {
     free_accel: Vec<f64>,
     /// This step's generalised friction force.
     force: Vec<f64>,
+    /// This step's pad contacts: index, point, frame.
+    contacts: Vec<(usize, [f64; 3], [f64; 9])>,
+    /// Scratch, 3 × nv each: the Jacobians at the contact, the contact's Jacobian and M⁻¹ Jᵀ;
+    /// and nv: M⁻¹ times the friction force.
+    jac_object_p: Vec<f64>,
+    jac_object_r: Vec<f64>,
+    jac_tip_p: Vec<f64>,
+    jac_base_r: Vec<f64>,
+    jacobian: Vec<f64>,
+    inv_mass_jt: Vec<f64>,
+    friction_accel: Vec<f64>,
 }
 
 impl ExactPadFriction {
@@ -60,17 +82,14 @@ impl ExactPadFriction {
         body_object: usize,
     ) -> Result<Self, TwinError> {
         let model = data.model();
-        let find = |kind, kind_name, name: &str| {
-            model
-                .name_to_id(kind, name)
-                .ok_or_else(|| TwinError::MissingName {
-                    kind: kind_name,
-                    name: name.to_string(),
-                })
-        };
-        let pair = find(MjtObjBase::mjOBJ_PAIR, "contact pair", PAD_OBJECT_PAIR)?;
-        let body_tip = find(MjtObjBase::mjOBJ_BODY, "body", SLEEVE_TIP_BODY)?;
-        let shaft = find(MjtObjBase::mjOBJ_BODY, "body", STEER_SHAFT_BODY)?;
+        let pair = find(
+            model,
+            MjtObjBase::mjOBJ_PAIR,
+            "contact pair",
+            PAD_OBJECT_PAIR,
+        )?;
+        let body_tip = find(model, MjtObjBase::mjOBJ_BODY, "body", SLEEVE_TIP_BODY)?;
+        let shaft = find(model, MjtObjBase::mjOBJ_BODY, "body", STEER_SHAFT_BODY)?;
         let body_base = model.body_parentid()[shaft] as usize;
         let friction = model.pair_friction()[pair];
         let nv = model.ffi().nv as usize;
@@ -87,6 +106,14 @@ impl ExactPadFriction {
             normal_n: 0.0,
             free_accel: vec![0.0; nv],
             force: vec![0.0; nv],
+            contacts: Vec::new(),
+            jac_object_p: vec![0.0; 3 * nv],
+            jac_object_r: vec![0.0; 3 * nv],
+            jac_tip_p: vec![0.0; 3 * nv],
+            jac_base_r: vec![0.0; 3 * nv],
+            jacobian: vec![0.0; 3 * nv],
+            inv_mass_jt: vec![0.0; 3 * nv],
+            friction_accel: vec![0.0; nv],
         })
     }
 
@@ -94,34 +121,32 @@ impl ExactPadFriction {
     pub fn step(&mut self, data: &mut MjData<Box<MjModel>>) {
         data.step1();
         self.force.fill(0.0);
-        let contacts: Vec<(usize, [f64; 3], [f64; 9])> = data
-            .contact()
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| self.is_pad_contact(c.geom))
-            .map(|(i, c)| (i, c.pos, c.frame))
-            .collect();
-        if self.normal_n > 0.0 && !contacts.is_empty() {
-            let share_n = self.normal_n / contacts.len() as f64;
-            for (_, pos, frame) in &contacts {
-                self.add_contact_friction(data, pos, frame, share_n);
+        self.contacts.clear();
+        for (i, c) in data.contact().iter().enumerate() {
+            if self.is_pad_contact(c.geom) {
+                self.contacts.push((i, c.pos, c.frame));
+            }
+        }
+        if self.normal_n > 0.0 && !self.contacts.is_empty() {
+            let share_n = self.normal_n / self.contacts.len() as f64;
+            for k in 0..self.contacts.len() {
+                let (_, pos, frame) = self.contacts[k];
+                self.add_contact_friction(data, &pos, &frame, share_n);
             }
         }
         data.qfrc_applied_mut().copy_from_slice(&self.force);
         data.step2();
-        self.normal_n = contacts
+        self.normal_n = self
+            .contacts
             .iter()
             .map(|(i, _, _)| data.contact_force(*i)[0].max(0.0))
             .sum();
-        let mut friction_accel = vec![0.0; self.force.len()];
-        solve_mass(data, &mut friction_accel, &self.force, 1);
-        for ((free, total), friction) in self
-            .free_accel
-            .iter_mut()
-            .zip(data.qacc())
-            .zip(&friction_accel)
-        {
-            *free = total - friction;
+        self.free_accel.copy_from_slice(data.qacc());
+        if self.force.iter().any(|&f| f != 0.0) {
+            solve_mass(data, &mut self.friction_accel, &self.force, 1);
+            for (free, friction) in self.free_accel.iter_mut().zip(&self.friction_accel) {
+                *free -= friction;
+            }
         }
     }
 
@@ -140,38 +165,63 @@ impl ExactPadFriction {
         normal_n: f64,
     ) {
         let nv = self.force.len();
-        let (jp_object, jr_object) = data.jac(true, true, pos, self.body_object);
-        let (jp_tip, _) = data.jac(true, false, pos, self.body_tip);
-        let (_, jr_base) = data.jac_body(false, true, self.body_base);
+        let model: *const mjModel = data.model().ffi();
+        // SAFETY: MuJoCo writes 3 × nv Jacobians into buffers of that size, from the kinematics
+        // `mj_step1` computed; the bodies exist (resolved at install).
+        unsafe {
+            let d: *const mjData = data.ffi();
+            mj_jac(
+                model,
+                d,
+                self.jac_object_p.as_mut_ptr(),
+                self.jac_object_r.as_mut_ptr(),
+                pos,
+                self.body_object as i32,
+            );
+            mj_jac(
+                model,
+                d,
+                self.jac_tip_p.as_mut_ptr(),
+                std::ptr::null_mut(),
+                pos,
+                self.body_tip as i32,
+            );
+            mj_jacBody(
+                model,
+                d,
+                std::ptr::null_mut(),
+                self.jac_base_r.as_mut_ptr(),
+                self.body_base as i32,
+            );
+        }
         // rows: the object's slip along the two tangents and its spin about the normal, relative
         // to the pad (no spin row for a contact without torsional friction)
         let axes = [&frame[3..6], &frame[6..9], &frame[0..3]];
         let rows = if self.mu_torsion_m > 0.0 { 3 } else { 2 };
-        let mut jacobian = vec![0.0; 3 * nv];
-        for k in 0..nv {
-            for (row, axis) in axes.iter().enumerate().take(rows) {
-                let (a, b) = if row < 2 {
-                    (&jp_object, &jp_tip)
-                } else {
-                    (&jr_object, &jr_base)
-                };
-                jacobian[row * nv + k] = (0..3)
+        self.jacobian.fill(0.0);
+        for (row, axis) in axes.iter().enumerate().take(rows) {
+            let (a, b) = if row < 2 {
+                (&self.jac_object_p, &self.jac_tip_p)
+            } else {
+                (&self.jac_object_r, &self.jac_base_r)
+            };
+            for k in 0..nv {
+                self.jacobian[row * nv + k] = (0..3)
                     .map(|r| axis[r] * (a[r * nv + k] - b[r * nv + k]))
                     .sum();
             }
         }
-        let mut inv_mass_jt = vec![0.0; 3 * nv];
-        solve_mass(data, &mut inv_mass_jt, &jacobian, 3);
+        solve_mass(data, &mut self.inv_mass_jt, &self.jacobian, 3);
         let dt = data.model().opt().timestep;
         let qvel = data.qvel();
         let mut effective_inv_mass = Matrix3::zeros();
         let mut predicted = Vector3::zeros();
         for a in 0..3 {
-            let row = &jacobian[a * nv..(a + 1) * nv];
+            let row = &self.jacobian[a * nv..(a + 1) * nv];
             for b in 0..3 {
                 effective_inv_mass[(a, b)] = row
                     .iter()
-                    .zip(&inv_mass_jt[b * nv..(b + 1) * nv])
+                    .zip(&self.inv_mass_jt[b * nv..(b + 1) * nv])
                     .map(|(j, x)| j * x)
                     .sum();
             }
@@ -201,7 +251,7 @@ impl ExactPadFriction {
         };
         for k in 0..nv {
             self.force[k] += (0..3)
-                .map(|a| jacobian[a * nv + k] * friction[a])
+                .map(|a| self.jacobian[a * nv + k] * friction[a])
                 .sum::<f64>();
         }
     }

@@ -145,7 +145,7 @@ struct Handles {
     geom_object: usize,
 }
 
-fn find(
+pub(crate) fn find(
     model: &MjModel,
     kind: MjtObjBase,
     kind_name: &'static str,
