@@ -485,20 +485,24 @@ fn corrupt_images_and_missing_files_give_clear_errors() {
     assert!(Frame::new(640, 480, vec![0; 10]).is_err());
 }
 
+/// PNGs of `count` frames rendered at random poses with the markers in view (seeded), at 10°.
+fn rendered_pngs(rig: &mut Rig, count: usize, seed: u64) -> Vec<Vec<u8>> {
+    visible_poses(rig, 10.0, count, seed)
+        .into_iter()
+        .map(|(x, y, yaw)| {
+            pose_kinematically(&mut rig.twin, 10.0, x, y, yaw).unwrap();
+            rig.camera.render(&rig.twin).unwrap().to_png().unwrap()
+        })
+        .collect()
+}
+
 #[test]
 fn a_recorded_image_sequence_is_tracked_through_the_same_module() {
     let mut rig = rig();
     let dir = temp_path("sequence");
     std::fs::create_dir_all(&dir).unwrap();
-    let poses = visible_poses(&mut rig, 10.0, 3, 11);
-    for (i, (x, y, yaw)) in poses.iter().enumerate() {
-        pose_kinematically(&mut rig.twin, 10.0, *x, *y, *yaw).unwrap();
-        let frame = rig.camera.render(&rig.twin).unwrap();
-        std::fs::write(
-            dir.join(format!("frame_{i:03}.png")),
-            frame.to_png().unwrap(),
-        )
-        .unwrap();
+    for (i, png) in rendered_pngs(&mut rig, 3, 11).iter().enumerate() {
+        std::fs::write(dir.join(format!("frame_{i:03}.png")), png).unwrap();
     }
     let pattern = dir.join("frame_%03d.png");
     let mut source =
@@ -520,10 +524,7 @@ fn a_corrupt_image_in_a_sequence_is_one_corrupt_frame_and_the_rest_is_read() {
     let mut rig = rig();
     let dir = temp_path("corrupt-sequence");
     std::fs::create_dir_all(&dir).unwrap();
-    let poses = visible_poses(&mut rig, 10.0, 4, 12);
-    for (i, (x, y, yaw)) in poses.iter().enumerate() {
-        pose_kinematically(&mut rig.twin, 10.0, *x, *y, *yaw).unwrap();
-        let png = rig.camera.render(&rig.twin).unwrap().to_png().unwrap();
+    for (i, png) in rendered_pngs(&mut rig, 4, 12).iter().enumerate() {
         // the second image cut short, as a full disk or a dropped transfer leaves it
         let bytes = if i == 1 {
             &png[..png.len() / 3]

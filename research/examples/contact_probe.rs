@@ -3,7 +3,7 @@
 //! (env `VFM_DURATION_S`, `VFM_MODELS`, `VFM_SCENE=full`, `VFM_PAD_CONTACT=exact`)
 use vfm_core::Spin;
 use vfm_twin::reduced::{ReducedModel, ReducedParams};
-use vfm_twin::{Grip, ModelSource, ObjectKind, PadContact, SceneKind, Twin, TwinConfig};
+use vfm_twin::{Grip, ModelSource, ObjectKind, SceneKind, Twin, TwinConfig};
 
 fn stats(normal: &[f64], x: &[f64], dt: f64) -> String {
     let n = normal.len() as f64;
@@ -37,10 +37,7 @@ fn main() -> anyhow::Result<()> {
         Ok("full") => SceneKind::Full,
         _ => SceneKind::Finger,
     };
-    let pad_contact = match std::env::var("VFM_PAD_CONTACT").as_deref() {
-        Ok("exact") => PadContact::Exact,
-        _ => PadContact::Mujoco,
-    };
+    let pad_contact = vfm_research::pad_contact_from_env();
     for &grip_n in &args[1..] {
         let config = TwinConfig {
             scene,

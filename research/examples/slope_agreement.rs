@@ -77,10 +77,7 @@ fn main() {
         for &grip in &grips {
             let config = TwinConfig {
                 scene: SceneKind::Finger,
-                pad_contact: match std::env::var("VFM_PAD_CONTACT").as_deref() {
-                    Ok("exact") => vfm_twin::PadContact::Exact,
-                    _ => vfm_twin::PadContact::Mujoco,
-                },
+                pad_contact: vfm_research::pad_contact_from_env(),
                 grip: Grip::Force { newtons: grip },
                 inclination_deg: angle,
                 models: models.clone(),

@@ -535,7 +535,7 @@ impl RigArgs {
     /// The pad contact's name for records, where these flags run the MuJoCo twin.
     pub fn mujoco_pad_contact(&self) -> Option<String> {
         (self.rig == RigKind::Twin && self.model == PhysicsModel::Mujoco)
-            .then(|| format!("{:?}", self.pad_contact).to_lowercase())
+            .then(|| self.pad_contact.name().to_string())
     }
 
     /// Whether these flags run the MuJoCo twin's full scene (the one with an arm).

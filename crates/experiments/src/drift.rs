@@ -228,7 +228,7 @@ pub fn run_drift_observed(
         mean_sleeve_force_n: grip_sum / n,
         inclination_deg: twin.measured_inclination_deg(),
         mean_pad_normal_n: normal_sum / n,
-        pad_contact: format!("{:?}", twin.config().pad_contact).to_lowercase(),
+        pad_contact: twin.config().pad_contact.name().into(),
         pad_open_fraction: open_steps as f64 / (samples * steps_per_sample).max(1) as f64,
         fit_window_s: [fit_from_s, run.duration_s],
         sim_time_s: twin.sim_time_s() - t0,
